@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Installs what the tests need on a fresh machine, outside the network namespace (the
+# registries are only reachable from the host network; nothing here speaks DDS):
+#   - Debian packages listed in tests/apt.d/*.txt (one name per line, # comments),
+#   - a venv at .venv with the pinned Python packages of tests/requirements.d/*.txt,
+#   - every Rust crate and test binary (cargo build --workspace --all-targets).
+# Idempotent: a second run only checks.
+set -euo pipefail
+top=$(cd "$(dirname "$0")/.." && pwd)
+cd "$top"
+
+pkgs=$(cat tests/apt.d/*.txt 2>/dev/null | sed 's/#.*//' | tr -s ' \n' '\n' | sed '/^$/d' | sort -u || true)
+missing=""
+for p in $pkgs; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
+done
+if [ -n "$missing" ]; then
+  echo "setup: apt-get install$missing"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends $missing >/dev/null
+fi
+
+reqs=$(ls tests/requirements.d/*.txt 2>/dev/null || true)
+if [ -n "$reqs" ]; then
+  if [ ! -x .venv/bin/python ]; then
+    echo "setup: creating .venv"
+    python3 -m venv .venv
+    .venv/bin/pip install -q --upgrade pip
+  fi
+  stamp=.venv/.requirements.sha
+  want=$(cat $reqs | sha256sum | cut -d' ' -f1)
+  if [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; then
+    echo "setup: pip install -r $(echo $reqs)"
+    .venv/bin/pip install -q $(for r in $reqs; do echo -r "$r"; done)
+    echo "$want" > "$stamp"
+  fi
+fi
+
+echo "setup: cargo build --workspace --all-targets"
+cargo build --workspace --all-targets --release -q
