@@ -1,1 +1,37 @@
-//! placeholder
+//! Injury measures of Choi & Wereley (2005), "Biodynamic response mitigation to shock loads
+//! using magnetorheological helicopter crew seat suspensions", as a pure library (no DDS, no I/O).
+//!
+//! The paper judges a seat suspension by (i) the peak force on each body segment of the lumped
+//! occupant model, segment mass × peak deceleration, for the pelvis, the upper torso (split by the
+//! sign of z5 - z3 into cervical compression and tension) and the viscera; (ii) the head injury
+//! criterion HIC15 (Eq. 31) of the head's resultant acceleration in g; and (iii) for sinusoidal
+//! vibration, the transmissibility, rms segment acceleration over rms floor acceleration. The
+//! moderate / severe thresholds of its "Injury Assessment Criteria" section are the
+//! [`Thresholds::default`] values. Units are SI (forces in N, times in s, accelerations in m/s²),
+//! except that HIC takes accelerations in g ([`G`]). z is positive downward, so deceleration = -z̈;
+//! the peak measures use |deceleration| and do not depend on that sign.
+
+mod crossing;
+mod hic;
+mod peaks;
+mod table;
+mod thresholds;
+mod transmissibility;
+
+pub use crossing::first_crossing;
+pub use hic::{hic, hic15, Hic, HIC15_WINDOW};
+pub use peaks::{peak_abs, peak_force, upper_torso_split, Peak, SegmentForces};
+pub use table::{format_injury_table, format_injury_tables, injury_table, InjuryRow};
+pub use thresholds::{InjuryLevel, Threshold, ThresholdError, Thresholds};
+pub use transmissibility::{
+    rms, rms_over, transmissibility, try_transmissibility, TransmissibilityError,
+};
+
+/// Standard gravity (m/s²), the paper's "g" for HIC and for reporting decelerations.
+pub const G: f64 = 9.80665;
+
+/// Converts an acceleration in m/s² to g.
+#[inline]
+pub fn to_g(a: f64) -> f64 {
+    a / G
+}
