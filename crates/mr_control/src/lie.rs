@@ -136,9 +136,8 @@ pub(crate) fn evaluate(params: &RclfParams, m: &Measured) -> (LieDerivatives, f6
     }
     let k = exponent(sigma);
     let (y1, y2) = (ldexp(x1, -k), ldexp(x2, -k));
-    let inv_m = 1.0 / params.total_mass;
-    let km = params.k1 * inv_m;
-    let cm = params.c1 * inv_m;
+    let km = params.k1 / params.total_mass;
+    let cm = params.c1 / params.total_mass;
     let s = y1 + y2;
     let lf = 2.0 * y1 * y2 + y2 * y2 + s * (-km * y1 - cm * y2);
     let ld1 = s * km;
