@@ -1,0 +1,282 @@
+//! Floor motion z0(t), ż0(t), z̈0(t): always exact integrals of the prescribed acceleration, so
+//! that the plant sees a consistent floor (no numerical drift in z0).
+
+use std::f64::consts::PI;
+
+/// Floor position, velocity and acceleration at one instant (downward positive, SI).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FloorMotion {
+    pub position: f64,
+    pub velocity: f64,
+    pub acceleration: f64,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Excitation {
+    /// Eq. 8: z̈0 = -(π v0 / 2 t_s) sin(π t / t_s) for 0 <= t <= t_s, then 0; ż0(0) = v0.
+    HalfSine { sink_rate: f64, duration: f64 },
+    /// z0 = A sin(2π f t), starting at t = 0 with the floor's own velocity A·2πf.
+    Sinusoid { amplitude: f64, frequency: f64 },
+    /// Linear chirp z0 = A sin φ(t), f going from `f_start` to `f_end` over `duration`.
+    Sweep { amplitude: f64, f_start: f64, f_end: f64, duration: f64 },
+    /// A measured acceleration pulse, linearly interpolated and integrated exactly.
+    Table(FloorTable),
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum ExcitationError {
+    #[error("floor CSV {file}: {msg}")]
+    Csv { file: String, msg: String },
+}
+
+impl Excitation {
+    /// Floor motion at time t >= 0.
+    #[inline]
+    pub fn at(&self, t: f64) -> FloorMotion {
+        match self {
+            Excitation::HalfSine { sink_rate: v0, duration: ts } => {
+                if t <= *ts {
+                    let w = PI / ts;
+                    let (s, c) = (w * t).sin_cos();
+                    FloorMotion {
+                        position: 0.5 * v0 * (t + s / w),
+                        velocity: 0.5 * v0 * (1.0 + c),
+                        acceleration: -0.5 * v0 * w * s,
+                    }
+                } else {
+                    FloorMotion { position: 0.5 * v0 * ts, velocity: 0.0, acceleration: 0.0 }
+                }
+            }
+            Excitation::Sinusoid { amplitude: a, frequency: f } => {
+                let w = 2.0 * PI * f;
+                let (s, c) = (w * t).sin_cos();
+                FloorMotion { position: a * s, velocity: a * w * c, acceleration: -a * w * w * s }
+            }
+            Excitation::Sweep { amplitude: a, f_start, f_end, duration } => {
+                let rate = (f_end - f_start) / duration;
+                let (f, fdot, phase) = if t <= *duration {
+                    (f_start + rate * t, rate, 2.0 * PI * (f_start * t + 0.5 * rate * t * t))
+                } else {
+                    let p_end = 2.0 * PI * (f_start * duration + 0.5 * rate * duration * duration);
+                    (*f_end, 0.0, p_end + 2.0 * PI * f_end * (t - duration))
+                };
+                let (w, wdot) = (2.0 * PI * f, 2.0 * PI * fdot);
+                let (s, c) = phase.sin_cos();
+                FloorMotion {
+                    position: a * s,
+                    velocity: a * w * c,
+                    acceleration: -a * w * w * s + a * wdot * c,
+                }
+            }
+            Excitation::Table(table) => table.at(t),
+        }
+    }
+
+    /// ż0(0): the whole system starts moving with the floor (Eq. 6) in a crash.
+    pub fn initial_velocity(&self) -> f64 {
+        self.at(0.0).velocity
+    }
+
+    /// Peak |z̈0| of the excitation (for sanity checks and plots).
+    pub fn nominal_peak_acceleration(&self) -> f64 {
+        match self {
+            Excitation::HalfSine { sink_rate, duration } => PI * sink_rate.abs() / (2.0 * duration),
+            Excitation::Sinusoid { amplitude, frequency } => amplitude * (2.0 * PI * frequency).powi(2),
+            Excitation::Sweep { amplitude, f_end, f_start, .. } => {
+                amplitude * (2.0 * PI * f_end.max(*f_start)).powi(2)
+            }
+            Excitation::Table(t) => t.acc.iter().fold(0.0, |m, a| m.max(a.abs())),
+        }
+    }
+}
+
+/// A floor acceleration time series (downward positive, m/s²), with the exact integrals of its
+/// piecewise-linear interpolation. Before the first sample the floor moves at the initial
+/// velocity with zero acceleration; after the last it keeps its final velocity.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FloorTable {
+    time: Vec<f64>,
+    acc: Vec<f64>,
+    vel: Vec<f64>,
+    pos: Vec<f64>,
+    initial_velocity: f64,
+}
+
+impl FloorTable {
+    /// Builds a table from samples; `time` strictly increasing, starting at >= 0.
+    pub fn new(time: Vec<f64>, acc: Vec<f64>, initial_velocity: f64) -> Result<Self, String> {
+        if time.len() < 2 || time.len() != acc.len() {
+            return Err("need at least two (time, acceleration) samples".into());
+        }
+        if time[0] < 0.0 {
+            return Err(format!("time must start at >= 0 s, got {}", time[0]));
+        }
+        for (i, w) in time.windows(2).enumerate() {
+            if !(w[1] > w[0]) {
+                return Err(format!("time must increase strictly: row {} ({} s) after {} s", i + 2, w[1], w[0]));
+            }
+        }
+        if let Some((i, a)) = acc.iter().enumerate().find(|(_, a)| !a.is_finite()) {
+            return Err(format!("acceleration at row {} is {a}: must be finite", i + 1));
+        }
+        let mut vel = vec![0.0; time.len()];
+        let mut pos = vec![0.0; time.len()];
+        vel[0] = initial_velocity;
+        pos[0] = initial_velocity * time[0];
+        for i in 0..time.len() - 1 {
+            let h = time[i + 1] - time[i];
+            let k = (acc[i + 1] - acc[i]) / h;
+            vel[i + 1] = vel[i] + acc[i] * h + 0.5 * k * h * h;
+            pos[i + 1] = pos[i] + vel[i] * h + 0.5 * acc[i] * h * h + k * h * h * h / 6.0;
+        }
+        Ok(Self { time, acc, vel, pos, initial_velocity })
+    }
+
+    /// Reads a CSV with a header: `time_s` and one of `acceleration_m_s2` (downward positive),
+    /// `acceleration_g` (downward positive, in g) or `deceleration_g` (a drop tower's usual
+    /// record: positive = slowing the downward motion).
+    pub fn from_csv(path: &std::path::Path, initial_velocity: f64) -> Result<Self, ExcitationError> {
+        let file = path.display().to_string();
+        let err = |msg: String| ExcitationError::Csv { file: file.clone(), msg };
+        let mut rdr = csv::ReaderBuilder::new()
+            .trim(csv::Trim::All)
+            .comment(Some(b'#'))
+            .from_path(path)
+            .map_err(|e| err(e.to_string()))?;
+        let headers = rdr.headers().map_err(|e| err(e.to_string()))?.clone();
+        let col = |name: &str| headers.iter().position(|h| h == name);
+        let t_col = col("time_s").ok_or_else(|| err("missing column `time_s`".into()))?;
+        let (a_col, scale) = if let Some(c) = col("acceleration_m_s2") {
+            (c, 1.0)
+        } else if let Some(c) = col("acceleration_g") {
+            (c, seat_config::G)
+        } else if let Some(c) = col("deceleration_g") {
+            (c, -seat_config::G)
+        } else {
+            return Err(err(
+                "need one of the columns `acceleration_m_s2`, `acceleration_g`, `deceleration_g`".into(),
+            ));
+        };
+        let (mut time, mut acc) = (Vec::new(), Vec::new());
+        for (i, rec) in rdr.records().enumerate() {
+            let rec = rec.map_err(|e| err(e.to_string()))?;
+            let num = |c: usize, name: &str| -> Result<f64, ExcitationError> {
+                rec.get(c)
+                    .and_then(|s| s.parse::<f64>().ok())
+                    .ok_or_else(|| err(format!("row {}: `{name}` is not a number", i + 2)))
+            };
+            time.push(num(t_col, "time_s")?);
+            acc.push(scale * num(a_col, &headers[a_col])?);
+        }
+        Self::new(time, acc, initial_velocity).map_err(err)
+    }
+
+    pub fn initial_velocity(&self) -> f64 {
+        self.initial_velocity
+    }
+
+    /// Last sample time, s.
+    pub fn end_time(&self) -> f64 {
+        *self.time.last().unwrap()
+    }
+
+    fn at(&self, t: f64) -> FloorMotion {
+        if t <= self.time[0] {
+            return FloorMotion { position: self.initial_velocity * t, velocity: self.initial_velocity, acceleration: 0.0 };
+        }
+        let n = self.time.len();
+        let i = self.time.partition_point(|&ti| ti <= t).saturating_sub(1);
+        if i >= n - 1 {
+            let s = t - self.time[n - 1];
+            return FloorMotion { position: self.pos[n - 1] + self.vel[n - 1] * s, velocity: self.vel[n - 1], acceleration: 0.0 };
+        }
+        let h = self.time[i + 1] - self.time[i];
+        let k = (self.acc[i + 1] - self.acc[i]) / h;
+        let s = t - self.time[i];
+        FloorMotion {
+            position: self.pos[i] + self.vel[i] * s + 0.5 * self.acc[i] * s * s + k * s * s * s / 6.0,
+            velocity: self.vel[i] + self.acc[i] * s + 0.5 * k * s * s,
+            acceleration: self.acc[i] + k * s,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn half_sine_brings_the_floor_to_rest_at_ts() {
+        let e = Excitation::HalfSine { sink_rate: 6.71, duration: 0.03 };
+        let m0 = e.at(0.0);
+        assert_eq!((m0.position, m0.velocity, m0.acceleration), (0.0, 6.71, 0.0));
+        let end = e.at(0.03);
+        assert!(end.velocity.abs() < 1e-12);
+        assert!((end.position - 6.71 * 0.03 / 2.0).abs() < 1e-12);
+        // Peak deceleration π v0 / (2 t_s) at t_s / 2: 351.3 m/s² = 35.8 g at 6.71 m/s.
+        let mid = e.at(0.015);
+        assert!((mid.acceleration + std::f64::consts::PI * 6.71 / 0.06).abs() < 1e-9);
+        let after = e.at(0.1);
+        assert_eq!((after.velocity, after.acceleration), (0.0, 0.0));
+    }
+
+    #[test]
+    fn derivatives_are_consistent() {
+        // Central differences of position/velocity match velocity/acceleration for every kind.
+        let table = FloorTable::new(vec![0.0, 0.01, 0.02, 0.04], vec![0.0, -300.0, -100.0, 0.0], 5.0).unwrap();
+        let kinds = [
+            Excitation::HalfSine { sink_rate: 8.0, duration: 0.03 },
+            Excitation::Sinusoid { amplitude: 0.0254, frequency: 3.0 },
+            Excitation::Sweep { amplitude: 0.0254, f_start: 0.5, f_end: 20.0, duration: 10.0 },
+            Excitation::Table(table),
+        ];
+        let h = 1e-6;
+        for e in &kinds {
+            for &t in &[0.004, 0.013, 0.027, 0.035, 0.6] {
+                let (a, b, m) = (e.at(t - h), e.at(t + h), e.at(t));
+                let scale = 1.0 + m.velocity.abs();
+                assert!(((b.position - a.position) / (2.0 * h) - m.velocity).abs() < 1e-6 * scale, "{e:?} at {t}");
+                let scale = 1.0 + m.acceleration.abs();
+                assert!(((b.velocity - a.velocity) / (2.0 * h) - m.acceleration).abs() < 1e-4 * scale, "{e:?} at {t}");
+            }
+        }
+    }
+
+    #[test]
+    fn table_reproduces_a_sampled_half_sine() {
+        let exact = Excitation::HalfSine { sink_rate: 6.71, duration: 0.03 };
+        let n = 3001;
+        let time: Vec<f64> = (0..n).map(|i| i as f64 * 0.03 / (n - 1) as f64).collect();
+        let acc: Vec<f64> = time.iter().map(|&t| exact.at(t).acceleration).collect();
+        let table = Excitation::Table(FloorTable::new(time, acc, 6.71).unwrap());
+        for &t in &[0.01, 0.03, 0.05] {
+            let (a, b) = (exact.at(t), table.at(t));
+            assert!((a.velocity - b.velocity).abs() < 1e-6, "v at {t}");
+            // Linear interpolation of a 10 µs-sampled sine leaves ~1e-6 m/s of velocity at t_s, which
+            // grows into ~2e-8 m by 50 ms.
+            assert!((a.position - b.position).abs() < 1e-7, "z at {t}: {} vs {}", a.position, b.position);
+        }
+    }
+
+    #[test]
+    fn table_rejects_bad_rows() {
+        assert!(FloorTable::new(vec![0.0, 0.0], vec![1.0, 2.0], 0.0).unwrap_err().contains("increase"));
+        assert!(FloorTable::new(vec![0.0, 1.0], vec![1.0, f64::NAN], 0.0).unwrap_err().contains("row 2"));
+    }
+
+    #[test]
+    fn csv_in_g_is_read_with_sign() {
+        let dir = std::env::temp_dir().join(format!("floor-csv-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("pulse.csv");
+        std::fs::write(&p, "# drop tower\ntime_s,deceleration_g\n0,0\n0.01,10\n0.02,0\n").unwrap();
+        let t = FloorTable::from_csv(&p, 3.0).unwrap();
+        let m = Excitation::Table(t).at(0.01);
+        assert!((m.acceleration + 10.0 * seat_config::G).abs() < 1e-9);
+        // Velocity lost by 0.01 s: area of the ramp = 0.5 * 0.01 * 10 g.
+        assert!((m.velocity - (3.0 - 0.05 * seat_config::G)).abs() < 1e-9);
+        std::fs::write(&p, "time_s,accel\n0,0\n").unwrap();
+        let e = FloorTable::from_csv(&p, 0.0).unwrap_err().to_string();
+        assert!(e.contains("acceleration_m_s2"), "{e}");
+    }
+}

@@ -1,0 +1,20 @@
+//! Classical fixed-step RK4. Chosen over an adaptive solver because the closed loop holds F0
+//! constant over each control period and the crash pulse ends at t_s: with the step dividing both,
+//! every kink of the forcing falls on a step boundary, and a fixed step makes the lockstep node
+//! and the offline engine identical bit for bit. Accuracy is proven by the step-halving test in
+//! seat_sim (reported peaks move < 0.1%).
+
+use crate::excitation::Excitation;
+use crate::plant::{Plant, State};
+
+/// One RK4 step of length `dt` from (t, y) with the yield-force magnitude `f0` held.
+#[inline]
+pub fn rk4_step(plant: &Plant, floor: &Excitation, t: f64, y: &State, dt: f64, f0: f64) -> State {
+    let h2 = 0.5 * dt;
+    let fm = floor.at(t + h2);
+    let k1 = plant.derivative(&floor.at(t), y, f0);
+    let k2 = plant.derivative(&fm, &(y + k1 * h2), f0);
+    let k3 = plant.derivative(&fm, &(y + k2 * h2), f0);
+    let k4 = plant.derivative(&floor.at(t + dt), &(y + k3 * dt), f0);
+    y + (k1 + (k2 + k3) * 2.0 + k4) * (dt / 6.0)
+}
