@@ -2,24 +2,30 @@
 //!
 //! HIC = max over sample times t1 < t2 with t2 - t1 <= max_window of
 //! (t2 - t1)·[(1/(t2 - t1)) ∫ a dt]^2.5 = I^2.5 / D^1.5 (I = ∫ a dt by the trapezoid rule on the
-//! samples, D = t2 - t1). Brute force is O(n·w) (20,000 samples × 1500 per window = 3e7
-//! evaluations), so candidates are discarded by upper bounds that are valid in exact arithmetic:
+//! samples, from prefix sums P; D = t2 - t1). Brute force is O(n·w) (20,000 samples × 1500 per
+//! window = 3e7 evaluations), so groups of windows are discarded by upper bounds that hold in
+//! exact arithmetic. For any set of windows whose starts are >= s_lo and <= s_hi and whose ends
+//! are in [e_lo, e_hi]:
 //!
-//! * Since a >= 0, I grows with t2, so over t1 = t_i and every t2 up to the last reachable sample
-//!   t_m, I <= I_m := P_m - P_i; and the trapezoid average never exceeds the largest sample in
-//!   the range, A_i := max a[i..=m], so I <= A_i·D. Maximising I^2.5/D^1.5 under both constraints
-//!   (increasing in D while I = A·D, decreasing once I = I_m) gives the start bound
-//!   **B_i = I_m · A_i^1.5**. Starts with B_i <= best are skipped.
-//! * Within a start, end points are taken in blocks [l, h]: I <= P_h - P_i and D >= t_l - t_i, so
-//!   HIC <= min((P_h - P_i)^2.5 / (t_l - t_i)^1.5, (P_h - P_i)·A_i^1.5); blocks with
-//!   bound <= best are skipped.
+//! * I <= P(e_hi) - P(s_lo) =: Ī (a >= 0, so I grows as the window widens);
+//! * D >= t(e_lo) - t(s_hi) =: D̲;
+//! * the trapezoid average never exceeds the largest sample in the span, Â, so I <= Â·D.
 //!
-//! Starts are processed in decreasing B_i after seeding `best` with the start of largest B_i (the
-//! neighbourhood of the peak), so on a pulse only a few starts survive. Skipping needs
-//! bound <= best, so in exact arithmetic the result equals brute force; in floating point it can
-//! differ by a few ulps (the bounds and prefix differences round), tested to 1e-12 relative.
+//! I^2.5/D^1.5 under I <= min(Ī, Â·D), D >= D̲ is at most **min(Ī^2.5/D̲^1.5, Ī·Â^1.5)** (it grows
+//! with D while I = Â·D, falls once I = Ī; the turn is at D = Ī/Â). This bound is applied to
+//! blocks of BLOCK consecutive starts (all their reachable ends: a start-block bound used to
+//! order and stop the search), to tiles of BLOCK starts × BLOCK ends, then to single starts ×
+//! BLOCK ends before the windows themselves are evaluated. Â of a start block is the max of
+//! |a| over everything reachable from it, from block maxima and a monotone deque (O(n)).
+//!
+//! `best` is seeded with all windows from the first start of the most promising block (on a
+//! pulse, the block whose reach covers the crest), then start blocks are visited in decreasing
+//! bound and the search stops at the first one that cannot beat `best`. Pruning needs
+//! bound <= best, so in exact arithmetic the result equals brute force; in floating point it
+//! can differ by a few ulps (bounds and prefix differences round), tested to 1e-12 relative.
 
 use serde::{Deserialize, Serialize};
+use std::collections::VecDeque;
 
 /// The paper's HIC window limit (s): HIC15.
 pub const HIC15_WINDOW: f64 = 0.015;
@@ -29,8 +35,8 @@ pub const HIC15_WINDOW: f64 = 0.015;
 /// must count as a 15 ms window.
 const WINDOW_REL_TOL: f64 = 1e-9;
 
-/// End points per block of the inner bound; 16 keeps the per-start bound loop short at 1500
-/// samples per window while a surviving block costs little to scan.
+/// Starts per start block and ends per tile. 16 makes the tile bounds per start block
+/// (w/16 ≈ 94 at 1500 samples per window) cheap while a surviving tile costs 16 row bounds.
 const BLOCK: usize = 16;
 
 /// A HIC value and the window [t1, t2] (s) achieving it.
@@ -78,50 +84,69 @@ pub fn hic(t: &[f64], a_g: &[f64], max_window: f64) -> Hic {
         return none;
     }
 
-    let a: Vec<f64> = a_g.iter().map(|v| v.abs()).collect();
     // Prefix integral; increments are >= 0 so P is non-decreasing and every P_j - P_i >= 0.
     let mut p = Vec::with_capacity(n);
     p.push(0.0);
+    let mut acc = 0.0;
     for k in 1..n {
-        p.push(p[k - 1] + 0.5 * (a[k - 1] + a[k]) * (t[k] - t[k - 1]));
+        acc += 0.5 * (a_g[k - 1].abs() + a_g[k].abs()) * (t[k] - t[k - 1]);
+        p.push(acc);
     }
-
+    // last[i]: the last end reachable from start i (t_last - t_i <= w); non-decreasing in i.
     let w = max_window * (1.0 + WINDOW_REL_TOL);
-    // last[i]: last reachable end index from start i; amax15[i]: (max a[i..=last[i]])^1.5.
-    // Both window ends move forward monotonically, so a monotone deque gives the maxima in O(n).
-    let mut last = vec![0usize; n];
-    let mut amax15 = vec![0.0f64; n];
-    let mut bound = vec![0.0f64; n];
-    let mut deque = std::collections::VecDeque::<usize>::new();
-    let mut j = 0usize; // next index not yet pushed
+    let mut last = Vec::with_capacity(n);
+    let mut j = 0usize;
     for i in 0..n {
-        while j < n && (j <= i || t[j] - t[i] <= w) {
-            while deque.back().is_some_and(|&b| a[b] <= a[j]) {
-                deque.pop_back();
-            }
-            deque.push_back(j);
+        j = j.max(i);
+        while j + 1 < n && t[j + 1] - t[i] <= w {
             j += 1;
         }
-        while deque.front().is_some_and(|&f| f < i) {
-            deque.pop_front();
-        }
-        last[i] = j - 1;
-        let am = a[*deque.front().expect("deque holds i")];
-        amax15[i] = am * am.sqrt();
-        bound[i] = (p[j - 1] - p[i]) * amax15[i];
+        last.push(j);
     }
 
-    let ctx = Ctx { t, p: &p, last: &last, amax15: &amax15 };
-    let i0 = (0..n).fold(0, |b, i| if bound[i] > bound[b] { i } else { b });
-    let mut best = Best { h: 0.0, i: 0, j: 0 };
-    ctx.scan(i0, &mut best);
-    let mut cand: Vec<usize> = (0..n).filter(|&i| i != i0 && bound[i] > best.h).collect();
-    cand.sort_unstable_by(|&x, &y| bound[y].total_cmp(&bound[x]));
-    for i in cand {
-        if bound[i] <= best.h {
-            break; // sorted: no later start can beat `best` either
+    // Per start block b: Â_b^1.5 over a[b·BLOCK ..= last[block end]] (block maxima of |a|,
+    // then a sliding max over blocks; both ends move forward) and the block's bound Ī·Â^1.5.
+    let nb = n.div_ceil(BLOCK);
+    let bmax: Vec<f64> = a_g
+        .chunks(BLOCK)
+        .map(|c| c.iter().fold(0.0f64, |m, v| m.max(v.abs())))
+        .collect();
+    let mut a15 = Vec::with_capacity(nb);
+    let mut bbound = Vec::with_capacity(nb);
+    let mut deque = VecDeque::<usize>::new();
+    let mut next = 0usize; // next block not yet pushed
+    for b in 0..nb {
+        let il = b * BLOCK;
+        let ih = (il + BLOCK - 1).min(n - 1);
+        let reach = last[ih] / BLOCK;
+        while next <= reach {
+            while deque.back().is_some_and(|&k| bmax[k] <= bmax[next]) {
+                deque.pop_back();
+            }
+            deque.push_back(next);
+            next += 1;
         }
-        ctx.scan(i, &mut best);
+        while deque.front().is_some_and(|&k| k < b) {
+            deque.pop_front();
+        }
+        let am = bmax[*deque.front().expect("block b is in the deque")];
+        let am15 = am * am.sqrt();
+        a15.push(am15);
+        bbound.push((p[last[ih]] - p[il]) * am15);
+    }
+
+    let ctx = Ctx { t, p: &p, last: &last };
+    let b0 = (0..nb).fold(0, |m, b| if bbound[b] > bbound[m] { b } else { m });
+    let mut best = Best { h: 0.0, i: 0, j: 0 };
+    ctx.scan_start(b0 * BLOCK, a15[b0], &mut best);
+    let mut order: Vec<usize> = (0..nb).filter(|&b| bbound[b] > best.h).collect();
+    order.sort_unstable_by(|&x, &y| bbound[y].total_cmp(&bbound[x]));
+    for b in order {
+        if bbound[b] <= best.h {
+            break; // sorted: no later block can beat `best` either
+        }
+        let il = b * BLOCK;
+        ctx.scan_tiles(il, (il + BLOCK - 1).min(n - 1), a15[b], &mut best);
     }
 
     if best.h > 0.0 {
@@ -141,42 +166,73 @@ struct Ctx<'a> {
     t: &'a [f64],
     p: &'a [f64],
     last: &'a [usize],
-    amax15: &'a [f64],
 }
 
-/// x^2.5 / y^1.5 without powf (sqrt is exact-rounded and several times cheaper).
+/// x^2.5 / y^1.5 without powf (sqrt is correctly rounded and several times cheaper).
 #[inline]
 fn pow25_over_pow15(x: f64, y: f64) -> f64 {
     x * x * x.sqrt() / (y * y.sqrt())
 }
 
+/// The module-level bound: I <= `ib`, D >= `dl`, average <= Â with Â^1.5 = `a15`.
+#[inline]
+fn bound(ib: f64, dl: f64, a15: f64) -> f64 {
+    let ub = ib * a15;
+    if dl > 0.0 {
+        ub.min(pow25_over_pow15(ib, dl))
+    } else {
+        ub
+    }
+}
+
 impl Ctx<'_> {
-    /// All windows starting at sample i, skipping blocks of end points that cannot beat `best`.
-    fn scan(&self, i: usize, best: &mut Best) {
+    /// Windows from start i with ends in [jl, jh] (all reachable), bounded first.
+    #[inline]
+    fn row(&self, i: usize, jl: usize, jh: usize, a15: f64, best: &mut Best) {
         let (t, p) = (self.t, self.p);
+        if bound(p[jh] - p[i], t[jl] - t[i], a15) <= best.h {
+            return;
+        }
+        for j in jl..=jh {
+            let d = t[j] - t[i];
+            if d > 0.0 {
+                let h = pow25_over_pow15(p[j] - p[i], d);
+                if h > best.h {
+                    *best = Best { h, i, j };
+                }
+            }
+        }
+    }
+
+    /// All windows from start i, by blocks of BLOCK ends (seeding).
+    fn scan_start(&self, i: usize, a15: f64, best: &mut Best) {
         let m = self.last[i];
-        let a15 = self.amax15[i];
         let mut l = i + 1;
         while l <= m {
-            let h_end = (l + BLOCK - 1).min(m);
-            let ib = p[h_end] - p[i];
-            let dl = t[l] - t[i];
-            let mut ub = ib * a15;
-            if dl > 0.0 {
-                ub = ub.min(pow25_over_pow15(ib, dl));
-            }
-            if ub > best.h {
-                for jj in l..=h_end {
-                    let d = t[jj] - t[i];
-                    if d > 0.0 {
-                        let h = pow25_over_pow15(p[jj] - p[i], d);
-                        if h > best.h {
-                            *best = Best { h, i, j: jj };
-                        }
+            let h = (l + BLOCK - 1).min(m);
+            self.row(i, l, h, a15, best);
+            l = h + 1;
+        }
+    }
+
+    /// All windows with start in [il, ih], by tiles of (up to) BLOCK ends aligned to the
+    /// global grid; a tile's bound uses I <= P(jh) - P(il) and D >= t(jl) - t(ih).
+    fn scan_tiles(&self, il: usize, ih: usize, a15: f64, best: &mut Best) {
+        let (t, p) = (self.t, self.p);
+        let m = self.last[ih];
+        let mut jl = il + 1;
+        while jl <= m {
+            let jh = ((jl / BLOCK) * BLOCK + BLOCK - 1).min(m);
+            if bound(p[jh] - p[il], t[jl] - t[ih], a15) > best.h {
+                for i in il..=ih {
+                    let lo = jl.max(i + 1);
+                    let hi = jh.min(self.last[i]);
+                    if lo <= hi {
+                        self.row(i, lo, hi, a15, best);
                     }
                 }
             }
-            l = h_end + 1;
+            jl = jh + 1;
         }
     }
 }
