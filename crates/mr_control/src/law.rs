@@ -51,7 +51,10 @@ pub fn sontag_gain(psi: f64, lg_v: f64) -> SontagGain {
     };
     let m = saturate(m);
     let u_p = if lg_v > 0.0 { -m } else { m };
-    SontagGain { p: saturate(p), u_p }
+    SontagGain {
+        p: saturate(p),
+        u_p,
+    }
 }
 
 /// u_p of Eq. 22 at the measured state, unclipped (it may be negative or huge;
@@ -64,7 +67,7 @@ pub fn rclf_force(params: &crate::RclfParams, m: &crate::Measured) -> f64 {
 /// it can only dissipate, so the yield-force magnitude F0 >= 0, and the coil current
 /// limits it to F_max). NaN maps to 0 (de-energised coil). Requires f_max >= 0.
 pub fn clip_yield_force(u: f64, f_max: f64) -> f64 {
-    if !(u > 0.0) {
+    if u.is_nan() || u <= 0.0 {
         0.0
     } else if u > f_max {
         f_max
