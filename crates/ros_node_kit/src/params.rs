@@ -1,0 +1,668 @@
+//! Parameter overrides: `--params-file` YAML and `-p`, typed the way rcl_yaml_param_parser does.
+//!
+//! * Scalars: quoted or tagged `!!str` → string; else `true/false/yes/no/on/off/y/n` (three
+//!   casings) → bool; `strtoll(…, 0)` → integer (so `0x10`, `010` work); `strtod` or `.inf`/`.nan`
+//!   → double; anything else → string (even `null`: rcl has no null parameter).
+//! * Sequences: all elements of one type → that array type; mixed or empty → error.
+//! * Files: `NODE: ros__parameters: {...}`, where NODE is `/**`, `name`, `/ns/name`,
+//!   `/**/name`, `/*/name` or nested maps (`rig2: talker: ros__parameters:`); nested parameter
+//!   maps flatten to dotted names. A NODE without a leading `/` is in the root namespace (rclcpp
+//!   prefixes `/`), so `talker:` does *not* match `/rig2/talker`: write `/**/talker` for that.
+//! * Precedence: files in argv order (within a file, later entries win), then every `-p` in
+//!   argv order. (rcl merges `-p` into the same table as the files, so a node-specific file
+//!   entry seen after `/**` could beat a plain `-p`; here `-p` always wins.)
+
+use std::path::Path;
+
+use ros2_client::ParameterValue;
+use yaml_rust2::parser::{Event, MarkedEventReceiver, Parser};
+use yaml_rust2::scanner::{Marker, TScalarStyle};
+
+use crate::args::RosArgs;
+use crate::names::NodeIdentity;
+
+/// A bad parameter source or value; names the file (or `-p`), the key and why.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ParamError {
+    #[error("params file {file}: cannot read: {why}")]
+    Read { file: String, why: String },
+    #[error("params file {file}: line {line}: key `{key}`: {why}")]
+    Yaml { file: String, line: usize, key: String, why: String },
+    #[error("parameter `{name}`: expected {expected}, got {got}")]
+    Type { name: String, expected: &'static str, got: String },
+    #[error("parameter `{name}` is not set (no default, not in params files or -p)")]
+    Missing { name: String },
+}
+
+// ----- a tiny YAML tree that keeps what rcl types by (quoting style, tag) -----
+
+#[derive(Debug, Clone)]
+enum Node {
+    Scalar { text: String, quoted: bool, str_tag: bool, line: usize },
+    Seq { items: Vec<Node>, line: usize },
+    Map { entries: Vec<(Node, Node)>, pending_key: Option<Box<Node>>, line: usize },
+    Alias { line: usize },
+}
+
+impl Node {
+    fn line(&self) -> usize {
+        match self {
+            Node::Scalar { line, .. } | Node::Seq { line, .. } | Node::Map { line, .. } | Node::Alias { line } => {
+                *line
+            }
+        }
+    }
+}
+
+#[derive(Default)]
+struct TreeBuilder {
+    stack: Vec<Node>,
+    docs: Vec<Node>,
+}
+
+impl TreeBuilder {
+    fn push_value(&mut self, n: Node) {
+        match self.stack.last_mut() {
+            Some(Node::Seq { items, .. }) => items.push(n),
+            // Keys and values arrive alternately.
+            Some(Node::Map { entries, pending_key, .. }) => match pending_key.take() {
+                Some(k) => entries.push((*k, n)),
+                None => *pending_key = Some(Box::new(n)),
+            },
+            _ => self.docs.push(n),
+        }
+    }
+}
+
+impl MarkedEventReceiver for TreeBuilder {
+    fn on_event(&mut self, ev: Event, mark: Marker) {
+        let line = mark.line();
+        match ev {
+            Event::Scalar(text, style, _, tag) => {
+                let quoted = matches!(style, TScalarStyle::SingleQuoted | TScalarStyle::DoubleQuoted);
+                let str_tag =
+                    tag.is_some_and(|t| t.suffix == "str" && (t.handle == "!!" || t.handle == "tag:yaml.org,2002:"));
+                self.push_value(Node::Scalar { text, quoted, str_tag, line });
+            }
+            Event::SequenceStart(..) => self.stack.push(Node::Seq { items: Vec::new(), line }),
+            Event::MappingStart(..) => self.stack.push(Node::Map { entries: Vec::new(), pending_key: None, line }),
+            Event::SequenceEnd | Event::MappingEnd => {
+                if let Some(n) = self.stack.pop() {
+                    self.push_value(n);
+                }
+            }
+            Event::Alias(_) => self.push_value(Node::Alias { line }),
+            _ => {}
+        }
+    }
+}
+
+fn parse_tree(text: &str) -> Result<Vec<Node>, (usize, String)> {
+    let mut b = TreeBuilder::default();
+    Parser::new_from_str(text).load(&mut b, true).map_err(|e| (e.marker().line(), e.info().to_owned()))?;
+    Ok(b.docs)
+}
+
+// ----- scalar typing, as rcl_yaml_param_parser's get_value() -----
+
+/// C `strtoll(s, &end, 0)` over the whole string: sign, then `0x` hex, `0` octal or decimal.
+fn c_strtoll(s: &str) -> Option<i64> {
+    let (neg, body) = match s.as_bytes().first()? {
+        b'-' => (true, &s[1..]),
+        b'+' => (false, &s[1..]),
+        _ => (false, s),
+    };
+    let (radix, digits) = if let Some(h) = body.strip_prefix("0x").or_else(|| body.strip_prefix("0X")) {
+        (16, h)
+    } else if body.len() > 1 && body.starts_with('0') {
+        (8, &body[1..])
+    } else {
+        (10, body)
+    };
+    if digits.is_empty() || !digits.chars().all(|c| c.is_digit(radix)) {
+        return None;
+    }
+    // Out of range sets ERANGE in C, and rcl then tries double: same here via None.
+    let mag = i128::from_str_radix(digits, radix).ok()?;
+    i64::try_from(if neg { -mag } else { mag }).ok()
+}
+
+/// C `strtod` over the whole string (decimal forms, inf/nan), plus YAML's `.inf`/`.nan`.
+fn c_strtod(s: &str) -> Option<f64> {
+    match s {
+        ".nan" | ".NaN" | ".NAN" => return Some(f64::NAN),
+        ".inf" | ".Inf" | ".INF" | "+.inf" | "+.Inf" | "+.INF" => return Some(f64::INFINITY),
+        "-.inf" | "-.Inf" | "-.INF" => return Some(f64::NEG_INFINITY),
+        _ => {}
+    }
+    let v: f64 = s.parse().ok()?;
+    // strtod flags overflow (1e999) with ERANGE, which rcl treats as "not a double".
+    let lower = s.trim_start_matches(['+', '-']).to_ascii_lowercase();
+    if v.is_infinite() && !(lower == "inf" || lower == "infinity") {
+        return None;
+    }
+    Some(v)
+}
+
+fn type_scalar(text: &str, quoted: bool, str_tag: bool) -> ParameterValue {
+    if str_tag || quoted {
+        return ParameterValue::String(text.to_owned());
+    }
+    const TRUE: [&str; 11] = ["Y", "y", "yes", "Yes", "YES", "true", "True", "TRUE", "on", "On", "ON"];
+    const FALSE: [&str; 11] = ["N", "n", "no", "No", "NO", "false", "False", "FALSE", "off", "Off", "OFF"];
+    if TRUE.contains(&text) {
+        return ParameterValue::Boolean(true);
+    }
+    if FALSE.contains(&text) {
+        return ParameterValue::Boolean(false);
+    }
+    if let Some(i) = c_strtoll(text) {
+        return ParameterValue::Integer(i);
+    }
+    if let Some(d) = c_strtod(text) {
+        return ParameterValue::Double(d);
+    }
+    ParameterValue::String(text.to_owned())
+}
+
+fn kind_name(v: &ParameterValue) -> &'static str {
+    match v {
+        ParameterValue::NotSet => "not set",
+        ParameterValue::Boolean(_) => "bool",
+        ParameterValue::Integer(_) => "integer",
+        ParameterValue::Double(_) => "double",
+        ParameterValue::String(_) => "string",
+        ParameterValue::ByteArray(_) => "byte array",
+        ParameterValue::BooleanArray(_) => "bool array",
+        ParameterValue::IntegerArray(_) => "integer array",
+        ParameterValue::DoubleArray(_) => "double array",
+        ParameterValue::StringArray(_) => "string array",
+    }
+}
+
+/// A value node (scalar or flat sequence) → typed value; Err is the reason.
+fn value_of(n: &Node) -> Result<ParameterValue, String> {
+    match n {
+        Node::Scalar { text, quoted, str_tag, .. } => {
+            if text.is_empty() && !quoted {
+                return Err("no value (write '' for an empty string)".into());
+            }
+            Ok(type_scalar(text, *quoted, *str_tag))
+        }
+        Node::Seq { items, .. } => {
+            let mut vals = Vec::with_capacity(items.len());
+            for it in items {
+                match it {
+                    Node::Scalar { .. } => vals.push(value_of(it)?),
+                    _ => return Err("sequence elements must be scalars (no nested lists or maps)".into()),
+                }
+            }
+            let first = vals.first().ok_or("empty sequence: rcl cannot type `[]`")?;
+            let k = kind_name(first);
+            if let Some(other) = vals.iter().find(|v| kind_name(v) != k) {
+                return Err(format!(
+                    "sequence should be of same type: {k} then {} (quote strings, write 1.0 for doubles)",
+                    kind_name(other)
+                ));
+            }
+            Ok(match first {
+                ParameterValue::Boolean(_) => ParameterValue::BooleanArray(
+                    vals.into_iter().map(|v| matches!(v, ParameterValue::Boolean(true))).collect(),
+                ),
+                ParameterValue::Integer(_) => ParameterValue::IntegerArray(
+                    vals.into_iter().map(|v| if let ParameterValue::Integer(i) = v { i } else { 0 }).collect(),
+                ),
+                ParameterValue::Double(_) => ParameterValue::DoubleArray(
+                    vals.into_iter().map(|v| if let ParameterValue::Double(d) = v { d } else { 0.0 }).collect(),
+                ),
+                _ => ParameterValue::StringArray(
+                    vals.into_iter().map(|v| if let ParameterValue::String(s) = v { s } else { String::new() }).collect(),
+                ),
+            })
+        }
+        Node::Map { .. } => Err("a map is not a parameter value".into()),
+        Node::Alias { .. } => Err("YAML aliases are not supported (as in rcl)".into()),
+    }
+}
+
+/// Types a `-p NAME:=VALUE` value: a YAML scalar or flow sequence, like `rcl_parse_yaml_value`.
+pub fn parse_yaml_value(text: &str) -> Result<ParameterValue, String> {
+    if text.is_empty() {
+        return Err("no value (write '' for an empty string)".into());
+    }
+    let docs = parse_tree(text).map_err(|(_, why)| format!("not YAML: {why}"))?;
+    match docs.as_slice() {
+        [one] => value_of(one),
+        _ => Err("expected one YAML scalar or [list]".into()),
+    }
+}
+
+// ----- node-name patterns -----
+
+/// Checks a params-file node key or `-p` node prefix: namespace tokens and node name must be
+/// valid ROS names, or the wildcards `*` (one token) and `**` (any number of tokens).
+pub fn validate_node_pattern(p: &str) -> Result<(), String> {
+    if p == "/**" || p == "/*" {
+        return Ok(());
+    }
+    let body = p.strip_prefix('/').unwrap_or(p);
+    if body.is_empty() || body.ends_with('/') || body.contains("//") {
+        return Err(format!("`{p}` is not a node name: empty part or repeated/trailing '/'"));
+    }
+    for tok in body.split('/') {
+        if tok == "*" || tok == "**" {
+            continue;
+        }
+        crate::names::validate_node_name(tok).map_err(|e| format!("`{p}`: {e}"))?;
+    }
+    Ok(())
+}
+
+/// Does a node key (`/**`, `talker`, `/rig2/talker`, `/**/talker`, `/*/talker`) select the
+/// node `fqn`? Same as rclcpp's regex (`/*` → one `/token`, `/**` → any number of them).
+pub fn node_pattern_matches(pattern: &str, fqn: &str) -> bool {
+    let pat: Vec<&str> = pattern.trim_start_matches('/').split('/').collect();
+    let name: Vec<&str> = fqn.trim_start_matches('/').split('/').collect();
+    fn go(p: &[&str], n: &[&str]) -> bool {
+        match p.split_first() {
+            None => n.is_empty(),
+            Some((&"**", rest)) => (0..=n.len()).any(|k| go(rest, &n[k..])),
+            Some((&"*", rest)) => !n.is_empty() && go(rest, &n[1..]),
+            Some((lit, rest)) => n.first() == Some(lit) && go(rest, &n[1..]),
+        }
+    }
+    go(&pat, &name)
+}
+
+// ----- params files -----
+
+/// One `NODE: ros__parameters:` section: the node key and its flattened parameters in order.
+pub type NodeSection = (String, Vec<(String, ParameterValue)>);
+
+/// Parses a params file's text; `source` names it in errors.
+pub fn parse_params_yaml(text: &str, source: &str) -> Result<Vec<NodeSection>, ParamError> {
+    let err = |line: usize, key: &str, why: String| ParamError::Yaml {
+        file: source.to_owned(),
+        line,
+        key: key.to_owned(),
+        why,
+    };
+    let docs = parse_tree(text).map_err(|(line, why)| err(line, "", format!("not valid YAML: {why}")))?;
+    let mut sections = Vec::new();
+    for doc in &docs {
+        match doc {
+            Node::Map { .. } => walk_node_level(doc, "", &mut sections, &err)?,
+            // An empty file is an empty document: nothing to apply.
+            Node::Scalar { text, quoted: false, .. } if text.is_empty() => {}
+            other => return Err(err(other.line(), "", "top level must be a map of node names".into())),
+        }
+    }
+    Ok(sections)
+}
+
+type ErrFn<'a> = dyn Fn(usize, &str, String) -> ParamError + 'a;
+
+fn key_text<'n>(k: &'n Node, err: &ErrFn, ctx: &str) -> Result<&'n str, ParamError> {
+    match k {
+        Node::Scalar { text, .. } if !text.is_empty() => Ok(text),
+        other => Err(err(other.line(), ctx, "keys must be non-empty scalars".into())),
+    }
+}
+
+fn walk_node_level(map: &Node, ns: &str, out: &mut Vec<NodeSection>, err: &ErrFn) -> Result<(), ParamError> {
+    let Node::Map { entries, .. } = map else { unreachable!() };
+    for (k, v) in entries {
+        let key = key_text(k, err, ns)?;
+        if key == "ros__parameters" {
+            if ns.is_empty() {
+                return Err(err(k.line(), key, "there is no node name before ros__parameters".into()));
+            }
+            validate_node_pattern(ns).map_err(|why| err(k.line(), ns, why))?;
+            let mut params = Vec::new();
+            match v {
+                Node::Map { .. } => flatten(v, "", &mut params, err)?,
+                Node::Scalar { text, quoted: false, .. } if text.is_empty() => {}
+                other => return Err(err(other.line(), ns, "ros__parameters must be a map".into())),
+            }
+            out.push((ns.to_owned(), params));
+        } else {
+            // Not yet at ros__parameters: the key is (part of) the node's name.
+            let path = if ns.is_empty() || ns.ends_with('/') { format!("{ns}{key}") } else { format!("{ns}/{key}") };
+            match v {
+                Node::Map { .. } => walk_node_level(v, &path, out, err)?,
+                other => {
+                    return Err(err(
+                        other.line(),
+                        &path,
+                        "expected a map holding ros__parameters (a value cannot come before ros__parameters)"
+                            .into(),
+                    ))
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn flatten(map: &Node, prefix: &str, out: &mut Vec<(String, ParameterValue)>, err: &ErrFn) -> Result<(), ParamError> {
+    let Node::Map { entries, .. } = map else { unreachable!() };
+    for (k, v) in entries {
+        let key = key_text(k, err, prefix)?;
+        let name = if prefix.is_empty() { key.to_owned() } else { format!("{prefix}.{key}") };
+        match v {
+            Node::Map { .. } => flatten(v, &name, out, err)?,
+            _ => {
+                let value = value_of(v).map_err(|why| err(v.line(), &name, why))?;
+                upsert(out, &name, value);
+            }
+        }
+    }
+    Ok(())
+}
+
+fn upsert(list: &mut Vec<(String, ParameterValue)>, name: &str, value: ParameterValue) {
+    match list.iter_mut().find(|(n, _)| n == name) {
+        Some(slot) => slot.1 = value,
+        None => list.push((name.to_owned(), value)),
+    }
+}
+
+/// Reads and parses one params file.
+pub fn load_params_file(path: &Path) -> Result<Vec<NodeSection>, ParamError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| ParamError::Read { file: file.clone(), why: e.to_string() })?;
+    parse_params_yaml(&text, &file)
+}
+
+/// The node's parameter overrides: params files in order, then `-p` (see module doc).
+/// `defaults` come first, so a node's declared defaults keep their order and are overridden.
+pub fn resolve_parameters(
+    args: &RosArgs,
+    node: &NodeIdentity,
+    defaults: &[(&str, ParameterValue)],
+) -> Result<Vec<(String, ParameterValue)>, ParamError> {
+    let fqn = node.fully_qualified_name();
+    let mut out: Vec<(String, ParameterValue)> = defaults.iter().map(|(n, v)| (n.to_string(), v.clone())).collect();
+    for path in &args.params_files {
+        for (key, params) in load_params_file(path)? {
+            if node_pattern_matches(&key, &fqn) {
+                for (n, v) in params {
+                    upsert(&mut out, &n, v);
+                }
+            }
+        }
+    }
+    for p in &args.params {
+        if p.node.as_deref().map_or(true, |pat| node_pattern_matches(pat, &fqn)) {
+            upsert(&mut out, &p.name, p.value.clone());
+        }
+    }
+    Ok(out)
+}
+
+/// Looks a parameter up by name.
+pub fn get<'a>(params: &'a [(String, ParameterValue)], name: &str) -> Option<&'a ParameterValue> {
+    params.iter().find(|(n, _)| n == name).map(|(_, v)| v)
+}
+
+fn describe(v: &ParameterValue) -> String {
+    match v {
+        ParameterValue::Boolean(b) => format!("bool {b}"),
+        ParameterValue::Integer(i) => format!("integer {i}"),
+        ParameterValue::Double(d) => format!("double {d}"),
+        ParameterValue::String(s) => format!("string {s:?}"),
+        other => kind_name(other).to_owned(),
+    }
+}
+
+/// A double; an integer is accepted too (`-p rate:=5` types as integer in rcl).
+pub fn as_f64(name: &str, v: &ParameterValue) -> Result<f64, ParamError> {
+    match v {
+        ParameterValue::Double(d) => Ok(*d),
+        ParameterValue::Integer(i) if i.unsigned_abs() <= (1u64 << 53) => Ok(*i as f64),
+        other => Err(ParamError::Type { name: name.into(), expected: "a double (e.g. 5.0)", got: describe(other) }),
+    }
+}
+
+pub fn as_i64(name: &str, v: &ParameterValue) -> Result<i64, ParamError> {
+    match v {
+        ParameterValue::Integer(i) => Ok(*i),
+        other => Err(ParamError::Type { name: name.into(), expected: "an integer", got: describe(other) }),
+    }
+}
+
+pub fn as_bool(name: &str, v: &ParameterValue) -> Result<bool, ParamError> {
+    match v {
+        ParameterValue::Boolean(b) => Ok(*b),
+        other => Err(ParamError::Type { name: name.into(), expected: "a bool (true/false)", got: describe(other) }),
+    }
+}
+
+pub fn as_string(name: &str, v: &ParameterValue) -> Result<String, ParamError> {
+    match v {
+        ParameterValue::String(s) => Ok(s.clone()),
+        other => Err(ParamError::Type { name: name.into(), expected: "a string", got: describe(other) }),
+    }
+}
+
+/// `get` + `as_f64`, failing with [`ParamError::Missing`] when absent.
+pub fn get_f64(params: &[(String, ParameterValue)], name: &str) -> Result<f64, ParamError> {
+    as_f64(name, get(params, name).ok_or_else(|| ParamError::Missing { name: name.into() })?)
+}
+
+/// JSON form of a value (for start-up reports); NaN/inf become strings since JSON has none.
+pub fn to_json(v: &ParameterValue) -> serde_json::Value {
+    use serde_json::Value as J;
+    let num = |d: f64| serde_json::Number::from_f64(d).map(J::Number).unwrap_or_else(|| J::String(d.to_string()));
+    match v {
+        ParameterValue::NotSet => J::Null,
+        ParameterValue::Boolean(b) => J::Bool(*b),
+        ParameterValue::Integer(i) => J::from(*i),
+        ParameterValue::Double(d) => num(*d),
+        ParameterValue::String(s) => J::String(s.clone()),
+        ParameterValue::ByteArray(b) => J::from(b.clone()),
+        ParameterValue::BooleanArray(b) => J::from(b.clone()),
+        ParameterValue::IntegerArray(a) => J::from(a.clone()),
+        ParameterValue::DoubleArray(a) => J::Array(a.iter().map(|d| num(*d)).collect()),
+        ParameterValue::StringArray(a) => J::from(a.clone()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ParameterValue::*;
+
+    #[test]
+    fn scalar_typing_like_rcl() {
+        let t = |s: &str| parse_yaml_value(s).unwrap();
+        assert_eq!(t("true"), Boolean(true));
+        assert_eq!(t("Yes"), Boolean(true));
+        assert_eq!(t("y"), Boolean(true));
+        assert_eq!(t("OFF"), Boolean(false));
+        assert_eq!(t("tRUE"), String("tRUE".into()));
+        assert_eq!(t("42"), Integer(42));
+        assert_eq!(t("-7"), Integer(-7));
+        assert_eq!(t("0x10"), Integer(16));
+        assert_eq!(t("010"), Integer(8));
+        assert_eq!(t("9223372036854775807"), Integer(i64::MAX));
+        assert_eq!(t("9223372036854775808"), Double(9223372036854775808.0));
+        assert_eq!(t("5.0"), Double(5.0));
+        assert_eq!(t("1e3"), Double(1000.0));
+        assert_eq!(t(".5"), Double(0.5));
+        assert_eq!(t("-.inf"), Double(f64::NEG_INFINITY));
+        assert!(matches!(t(".nan"), Double(d) if d.is_nan()));
+        assert_eq!(t("1e999"), String("1e999".into()));
+        assert_eq!(t("'true'"), String("true".into()));
+        assert_eq!(t("\"5\""), String("5".into()));
+        assert_eq!(t("!!str 5"), String("5".into()));
+        assert_eq!(t("null"), String("null".into()));
+        assert_eq!(t("hello world"), String("hello world".into()));
+        assert_eq!(t("''"), String(std::string::String::new()));
+        assert_eq!(t("[true, no]"), BooleanArray(vec![true, false]));
+        assert_eq!(t("[1, 0x2]"), IntegerArray(vec![1, 2]));
+        assert_eq!(t("[1.0, 2.5]"), DoubleArray(vec![1.0, 2.5]));
+        assert_eq!(t("[a, 'b']"), StringArray(vec!["a".into(), "b".into()]));
+        assert!(parse_yaml_value("[]").unwrap_err().contains("empty sequence"));
+        assert!(parse_yaml_value("[1, a]").unwrap_err().contains("same type"));
+        assert!(parse_yaml_value("[[1]]").unwrap_err().contains("scalars"));
+        assert!(parse_yaml_value("").is_err());
+        assert!(parse_yaml_value("[1,").unwrap_err().contains("not YAML"));
+    }
+
+    const FILE: &str = r#"
+/**:
+  ros__parameters:
+    rate: 10
+    mode: all
+talker:
+  ros__parameters:
+    only_root: true
+/rig2/talker:
+  ros__parameters:
+    gains:
+      kp: 1.5
+      inner: {ki: 2}
+    names: [a, b]
+/**/talker:
+  ros__parameters:
+    deep: 1
+/*/talker:
+  ros__parameters:
+    one_level: 1
+/*/*/talker:
+  ros__parameters:
+    two_levels: 1
+rig2:
+  listener:
+    ros__parameters:
+      nested_ns: yes
+/rig2/other:
+  ros__parameters:
+    rate: 99
+"#;
+
+    #[test]
+    fn file_forms_nesting_and_sections() {
+        let s = parse_params_yaml(FILE, "f.yaml").unwrap();
+        let keys: Vec<&str> = s.iter().map(|(k, _)| k.as_str()).collect();
+        assert_eq!(
+            keys,
+            ["/**", "talker", "/rig2/talker", "/**/talker", "/*/talker", "/*/*/talker", "rig2/listener", "/rig2/other"]
+        );
+        assert_eq!(
+            s[2].1,
+            vec![
+                ("gains.kp".to_string(), Double(1.5)),
+                ("gains.inner.ki".to_string(), Integer(2)),
+                ("names".to_string(), StringArray(vec!["a".into(), "b".into()])),
+            ]
+        );
+        assert_eq!(s[6].1, vec![("nested_ns".to_string(), Boolean(true))]);
+    }
+
+    #[test]
+    fn wildcard_matching() {
+        assert!(node_pattern_matches("/**", "/talker"));
+        assert!(node_pattern_matches("/**", "/a/b/talker"));
+        assert!(node_pattern_matches("talker", "/talker"));
+        assert!(!node_pattern_matches("talker", "/rig2/talker"));
+        assert!(node_pattern_matches("/rig2/talker", "/rig2/talker"));
+        assert!(!node_pattern_matches("/rig2/talker", "/rig3/talker"));
+        assert!(node_pattern_matches("/**/talker", "/talker"));
+        assert!(node_pattern_matches("/**/talker", "/a/b/talker"));
+        assert!(!node_pattern_matches("/**/talker", "/a/b/listener"));
+        assert!(node_pattern_matches("/*/talker", "/rig2/talker"));
+        assert!(!node_pattern_matches("/*/talker", "/talker"));
+        assert!(!node_pattern_matches("/*/talker", "/a/b/talker"));
+        assert!(node_pattern_matches("/rig2/*", "/rig2/x"));
+        assert!(node_pattern_matches("rig2/listener", "/rig2/listener"));
+    }
+
+    fn tmp_file(name: &str, text: &str) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("ros_node_kit_test_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    }
+
+    fn resolve(argv: &[&str]) -> Vec<(std::string::String, ParameterValue)> {
+        let (args, _) = RosArgs::parse(argv.iter().copied()).unwrap();
+        let id = NodeIdentity::new("talker", "/", &args).unwrap();
+        resolve_parameters(&args, &id, &[("rate", Double(1.0)), ("untouched", Integer(7))]).unwrap()
+    }
+
+    #[test]
+    fn precedence_and_selection() {
+        let f1 = tmp_file("p1.yaml", FILE);
+        let f2 = tmp_file("p2.yaml", "/rig2/talker:\n  ros__parameters:\n    rate: 20.0\n    mode: two\n");
+        let (f1, f2) = (f1.to_str().unwrap(), f2.to_str().unwrap());
+        let p = resolve(&["p", "--ros-args", "-r", "__ns:=/rig2", "--params-file", f1, "--params-file", f2]);
+        assert_eq!(get(&p, "untouched"), Some(&Integer(7)));
+        assert_eq!(get(&p, "rate"), Some(&Double(20.0)), "second file beats first");
+        assert_eq!(get(&p, "mode"), Some(&String("two".into())));
+        assert_eq!(get(&p, "gains.inner.ki"), Some(&Integer(2)));
+        assert_eq!(get(&p, "deep"), Some(&Integer(1)));
+        assert_eq!(get(&p, "one_level"), Some(&Integer(1)));
+        assert_eq!(get(&p, "two_levels"), None);
+        assert_eq!(get(&p, "only_root"), None, "bare `talker:` is the root namespace only");
+        assert_eq!(get(&p, "nested_ns"), None);
+        // -p beats every file; node-targeted -p only for matching nodes; later -p wins.
+        let p = resolve(&[
+            "p", "--ros-args", "-r", "__ns:=/rig2", "--params-file", f1, "-p", "rate:=5.0", "-p", "other:mode:=x",
+            "-p", "/**/talker:deep:=2", "-p", "deep:=3", "--params-file", f2,
+        ]);
+        assert_eq!(get(&p, "rate"), Some(&Double(5.0)));
+        assert_eq!(get(&p, "mode"), Some(&String("two".into())));
+        assert_eq!(get(&p, "deep"), Some(&Integer(3)));
+        // Root namespace: bare name matches, /*/talker does not.
+        let p = resolve(&["p", "--ros-args", "--params-file", f1]);
+        assert_eq!(get(&p, "only_root"), Some(&Boolean(true)));
+        assert_eq!(get(&p, "one_level"), None);
+        assert_eq!(get(&p, "rate"), Some(&Integer(10)));
+    }
+
+    #[test]
+    fn file_errors_name_file_key_and_why() {
+        let e = |t: &str| parse_params_yaml(t, "bad.yaml").unwrap_err().to_string();
+        let m = e("/**:\n  ros__parameters:\n    a: [1, 2.0]\n");
+        assert!(m.contains("bad.yaml") && m.contains("line 3") && m.contains("`a`") && m.contains("same type"), "{m}");
+        let m = e("/**:\n  ros__parameters:\n    g:\n      b: []\n");
+        assert!(m.contains("`g.b`") && m.contains("empty sequence"), "{m}");
+        let m = e("talker:\n  rate: 5\n");
+        assert!(m.contains("`talker/rate`") && m.contains("before ros__parameters"), "{m}");
+        let m = e("ros__parameters:\n  a: 1\n");
+        assert!(m.contains("no node name"), "{m}");
+        let m = e("/bad-name:\n  ros__parameters:\n    a: 1\n");
+        assert!(m.contains("`/bad-name`") && m.contains("not allowed"), "{m}");
+        let m = e("/**:\n  ros__parameters:\n    a: &x 1\n    b: *x\n");
+        assert!(m.contains("`b`") && m.contains("aliases"), "{m}");
+        let m = e("/**:\n  ros__parameters:\n    a:\n");
+        assert!(m.contains("`a`") && m.contains("no value"), "{m}");
+        let m = e("- 1\n- 2\n");
+        assert!(m.contains("top level must be a map"), "{m}");
+        let m = e("/**: [unclosed\n");
+        assert!(m.contains("not valid YAML"), "{m}");
+        let missing = load_params_file(Path::new("/nonexistent/x.yaml")).unwrap_err().to_string();
+        assert!(missing.contains("/nonexistent/x.yaml") && missing.contains("cannot read"), "{missing}");
+        assert!(parse_params_yaml("", "empty.yaml").unwrap().is_empty());
+    }
+
+    #[test]
+    fn typed_getters() {
+        assert_eq!(as_f64("rate", &Integer(5)).unwrap(), 5.0);
+        assert_eq!(as_f64("rate", &Double(2.5)).unwrap(), 2.5);
+        let e = as_f64("rate", &String("fast".into())).unwrap_err().to_string();
+        assert_eq!(e, "parameter `rate`: expected a double (e.g. 5.0), got string \"fast\"");
+        assert_eq!(as_i64("n", &Integer(3)).unwrap(), 3);
+        assert!(as_i64("n", &Double(3.0)).unwrap_err().to_string().contains("expected an integer, got double 3"));
+        assert!(as_bool("b", &Boolean(true)).unwrap());
+        assert!(as_bool("b", &Integer(1)).is_err());
+        assert_eq!(as_string("s", &String("x".into())).unwrap(), "x");
+        let p = vec![("rate".to_string(), Double(4.0))];
+        assert_eq!(get_f64(&p, "rate").unwrap(), 4.0);
+        assert!(get_f64(&p, "nope").unwrap_err().to_string().contains("`nope` is not set"));
+        assert_eq!(to_json(&DoubleArray(vec![1.0, f64::NAN])), serde_json::json!([1.0, "NaN"]));
+    }
+}
