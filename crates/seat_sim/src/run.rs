@@ -1,0 +1,301 @@
+//! One run: the plant stepped one control period at a time with F0 held.
+
+use mr_control::{ControlLaw, Controller, ControllerParams, Measured, RclfParams};
+use seat_config::{Gravity, ModelConfig};
+use seat_physics::{rk4_step, Excitation, FloorMotion, Plant, State, Suspension};
+
+use crate::history::History;
+use crate::measures::RunMeasures;
+
+/// Everything that defines a run besides the model parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSpec {
+    pub suspension: Suspension,
+    pub excitation: Excitation,
+    pub gravity: Gravity,
+    /// Simulated time, s (rounded to whole control periods).
+    pub duration: f64,
+    /// RK4 step, s.
+    pub time_step: f64,
+    /// Control period: F0 is held this long, s (a whole multiple of `time_step`).
+    pub control_period: f64,
+    /// The semi-active seat's law (ignored by the passive seats).
+    pub law: ControlLaw,
+}
+
+impl RunSpec {
+    /// The paper's crash: half-sine pulse of sink rate v0 and duration t_s (Eq. 8), gravity and
+    /// run length from `cfg.crash`, the RCLF law for the semi-active seat.
+    pub fn crash(cfg: &ModelConfig, suspension: Suspension, sink_rate: f64, duration: f64) -> Self {
+        RunSpec {
+            suspension,
+            excitation: Excitation::HalfSine { sink_rate, duration },
+            gravity: cfg.crash.gravity,
+            duration: cfg.crash.run_duration,
+            time_step: cfg.numerics.time_step,
+            control_period: cfg.controller.control_period,
+            law: ControlLaw::Rclf(rclf_params(cfg)),
+        }
+    }
+
+    /// Sinusoidal vibration z0 = A sin(2πft) from rest: settle, then `measure_cycles` cycles.
+    pub fn vibration(cfg: &ModelConfig, suspension: Suspension, frequency: f64) -> Self {
+        let v = &cfg.vibration;
+        let (settle, total) = vibration_window(cfg, frequency);
+        let _ = settle;
+        RunSpec {
+            suspension,
+            excitation: Excitation::Sinusoid { amplitude: v.amplitude, frequency },
+            gravity: v.gravity,
+            duration: total,
+            time_step: v.time_step,
+            control_period: cfg.controller.control_period.max(v.time_step),
+            law: ControlLaw::Rclf(rclf_params(cfg)),
+        }
+    }
+}
+
+/// (start of the measured steady state, end of the run) for a vibration run, s: the settle time
+/// rounded up to whole cycles (at least two), then `measure_cycles` whole cycles.
+pub(crate) fn vibration_window(cfg: &ModelConfig, frequency: f64) -> (f64, f64) {
+    let period = 1.0 / frequency;
+    let settle_cycles = (cfg.vibration.settle_time / period).ceil().max(2.0);
+    let settle = settle_cycles * period;
+    (settle, settle + cfg.vibration.measure_cycles as f64 * period)
+}
+
+/// The RCLF parameters of Eq. 30 from the model configuration (the one source of truth).
+pub fn rclf_params(cfg: &ModelConfig) -> RclfParams {
+    RclfParams {
+        k1: cfg.spring.k1,
+        c1: cfg.mr_damper.c1,
+        total_mass: cfg.total_mass(),
+        lambda1: cfg.mr_damper.lambda1,
+        lambda2: cfg.mr_damper.lambda2,
+        delta_gain: cfg.controller.delta_gain,
+    }
+}
+
+/// Controller parameters (law, F_max clip, lag τ) from the model configuration.
+pub fn controller_params(cfg: &ModelConfig, law: ControlLaw) -> ControllerParams {
+    ControllerParams { law, f_max: cfg.mr_damper.max_yield_force, tau: cfg.mr_damper.tau }
+}
+
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum RunError {
+    #[error("control_period {control_period} s must be a whole multiple (>= 1) of time_step {time_step} s")]
+    Period { control_period: f64, time_step: f64 },
+    #[error("duration {0} s must be positive and finite")]
+    Duration(f64),
+    #[error("yield force {0} N must be finite and >= 0")]
+    YieldForce(f64),
+    #[error("controller: {0}")]
+    Control(#[from] mr_control::ControlError),
+}
+
+/// What a controller sees at the start of control period `seq` (the SeatState message).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SeatSample {
+    pub seq: u64,
+    pub time: f64,
+    pub floor: FloorMotion,
+    /// z1 from the start position, m.
+    pub seat_position: f64,
+    pub seat_velocity: f64,
+    /// z̈1 with the F0 currently held (the previous command), m/s².
+    pub seat_acceleration: f64,
+}
+
+impl SeatSample {
+    /// The controller's input x = [z1, ż1], w = [z0, ż0].
+    pub fn measured(&self) -> Measured {
+        Measured {
+            seat_position: self.seat_position,
+            seat_velocity: self.seat_velocity,
+            floor_position: self.floor.position,
+            floor_velocity: self.floor.velocity,
+        }
+    }
+}
+
+/// A run in progress.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    spec: RunSpec,
+    plant: Plant,
+    y: State,
+    start: [f64; 5],
+    /// Index of the control period about to start.
+    k: u64,
+    periods: u64,
+    steps_per_period: u64,
+    f0: f64,
+    desired: f64,
+    history: History,
+}
+
+impl Simulation {
+    pub fn new(cfg: &ModelConfig, spec: RunSpec) -> Result<Self, RunError> {
+        let ratio = spec.control_period / spec.time_step;
+        if !(ratio.is_finite() && ratio.round() >= 1.0 && (ratio - ratio.round()).abs() < 1e-6) {
+            return Err(RunError::Period { control_period: spec.control_period, time_step: spec.time_step });
+        }
+        if !(spec.duration.is_finite() && spec.duration > 0.0) {
+            return Err(RunError::Duration(spec.duration));
+        }
+        let steps_per_period = ratio.round() as u64;
+        let period = steps_per_period as f64 * spec.time_step;
+        let periods = (spec.duration / period).round().max(1.0) as u64;
+        let plant = Plant::new(cfg, spec.suspension, spec.gravity);
+        let y = plant.initial_state(spec.excitation.initial_velocity());
+        let start = [y[0], y[1], y[2], y[3], y[4]];
+        let f0 = match spec.suspension {
+            Suspension::Hydraulic => 0.0,
+            Suspension::PassiveMr => cfg.mr_damper.passive_yield_force,
+            // u_pf(0) = 0 (Eq. 32) until the first command.
+            Suspension::SemiActive => 0.0,
+        };
+        let n = (periods * steps_per_period + 1) as usize;
+        Ok(Simulation { spec, plant, y, start, k: 0, periods, steps_per_period, f0, desired: f0, history: History::with_capacity(n) })
+    }
+
+    pub fn spec(&self) -> &RunSpec {
+        &self.spec
+    }
+
+    pub fn plant(&self) -> &Plant {
+        &self.plant
+    }
+
+    /// Number of control periods in the run.
+    pub fn periods(&self) -> u64 {
+        self.periods
+    }
+
+    pub fn is_finished(&self) -> bool {
+        self.k >= self.periods
+    }
+
+    /// Time at step index i (computed, not accumulated, so every run sees identical instants).
+    #[inline]
+    fn time_at(&self, step: u64) -> f64 {
+        step as f64 * self.spec.time_step
+    }
+
+    /// Time at the start of the next control period, s.
+    pub fn time(&self) -> f64 {
+        self.time_at(self.k * self.steps_per_period)
+    }
+
+    /// The yield-force magnitude the suspension applies when no controller is involved (passive
+    /// seats) — what `advance` should be given for them.
+    pub fn passive_yield_force(&self) -> f64 {
+        self.f0
+    }
+
+    /// The state a controller (or the SeatState topic) sees now.
+    pub fn seat_state(&self) -> SeatSample {
+        let t = self.time();
+        let floor = self.spec.excitation.at(t);
+        let a = self.plant.accelerations_from(&self.plant.forces(&floor, &self.y, self.f0));
+        SeatSample {
+            seq: self.k,
+            time: t,
+            floor,
+            seat_position: self.y[0] - self.start[0],
+            seat_velocity: self.y[5],
+            seat_acceleration: a[0],
+        }
+    }
+
+    fn record(&mut self, t: f64) {
+        let floor = self.spec.excitation.at(t);
+        let f = self.plant.forces(&floor, &self.y, self.f0);
+        let a = self.plant.accelerations_from(&f);
+        let h = &mut self.history;
+        h.time.push(t);
+        h.floor_position.push(floor.position);
+        h.floor_velocity.push(floor.velocity);
+        h.floor_acceleration.push(floor.acceleration);
+        for i in 0..5 {
+            h.position[i].push(self.y[i] - self.start[i]);
+            h.velocity[i].push(self.y[5 + i]);
+            h.acceleration[i].push(a[i]);
+        }
+        h.stroke.push(self.y[0] - floor.position);
+        h.yield_force_command.push(self.f0);
+        h.desired_force.push(self.desired);
+        h.damper_yield_force.push(f.yield_force);
+        h.end_stop_force.push(f.end_stop);
+        h.neck_compression.push(self.y[4] - self.y[2]);
+    }
+
+    /// Integrates one control period with F0 = `yield_force` held; `desired_force` is only
+    /// recorded (the unfiltered u_p, for Fig. 4f).
+    pub fn advance(&mut self, yield_force: f64, desired_force: f64) -> Result<(), RunError> {
+        if !(yield_force.is_finite() && yield_force >= 0.0) {
+            return Err(RunError::YieldForce(yield_force));
+        }
+        if self.is_finished() {
+            return Ok(());
+        }
+        self.f0 = yield_force;
+        self.desired = desired_force;
+        let first = self.k * self.steps_per_period;
+        for j in 0..self.steps_per_period {
+            let t = self.time_at(first + j);
+            self.record(t);
+            self.y = rk4_step(&self.plant, &self.spec.excitation, t, &self.y, self.spec.time_step, self.f0);
+        }
+        self.k += 1;
+        if self.is_finished() {
+            let t = self.time_at(self.k * self.steps_per_period);
+            self.record(t);
+        }
+        Ok(())
+    }
+
+    pub fn history(&self) -> &History {
+        &self.history
+    }
+
+    /// Ends the run and computes its measures.
+    pub fn finish(self, cfg: &ModelConfig) -> RunResult {
+        let measures = RunMeasures::from_history(cfg, &self.plant, &self.history);
+        RunResult { suspension: self.spec.suspension, spec: self.spec, history: self.history, measures }
+    }
+}
+
+/// A finished run.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    pub suspension: Suspension,
+    pub spec: RunSpec,
+    pub history: History,
+    pub measures: RunMeasures,
+}
+
+/// The offline closed loop: the controller samples the seat state at the start of every control
+/// period and its filtered command is held over the period (zero-order hold).
+pub fn offline_run(cfg: &ModelConfig, spec: RunSpec) -> Result<RunResult, RunError> {
+    let mut sim = Simulation::new(cfg, spec)?;
+    let mut controller = if sim.spec().suspension.is_controlled() {
+        Some(Controller::new(controller_params(cfg, sim.spec().law))?)
+    } else {
+        None
+    };
+    while !sim.is_finished() {
+        match controller.as_mut() {
+            Some(c) => {
+                let s = sim.seat_state();
+                let out = c.step(s.time, &s.measured())?;
+                sim.advance(out.yield_force, out.desired_force)?;
+            }
+            None => {
+                let f0 = sim.passive_yield_force();
+                sim.advance(f0, f0)?;
+            }
+        }
+    }
+    Ok(sim.finish(cfg))
+}
