@@ -10,6 +10,25 @@
 //! [`Thresholds::default`] values. Units are SI (forces in N, times in s, accelerations in m/s²),
 //! except that HIC takes accelerations in g ([`G`]). z is positive downward, so deceleration = -z̈;
 //! the peak measures use |deceleration| and do not depend on that sign.
+//!
+//! ```
+//! use injury::*;
+//! // A 30 ms half-sine of 50 g on the head, sampled every 10 µs.
+//! let t: Vec<f64> = (0..=3000).map(|k| k as f64 * 1e-5).collect();
+//! let a_g: Vec<f64> = t.iter().map(|&t| 50.0 * (std::f64::consts::PI * t / 0.03).sin()).collect();
+//! let h = hic15(&t, &a_g);
+//! assert!((h.value - 203.94).abs() < 0.01); // centred 15 ms window, average 0.9003·50 g
+//!
+//! let forces = SegmentForces {
+//!     pelvis: peak_force(27.2, &[0.0, 150.0, -90.0]), // kg × m/s² = 4080 N
+//!     upper_torso_compression: 3210.0,
+//!     upper_torso_tension: 900.0,
+//!     viscera: 870.0,
+//! };
+//! let rows = injury_table(&forces, h.value, &Thresholds::default());
+//! assert_eq!(rows[0].level, InjuryLevel::Moderate); // 4.08 kN >= 3.8 kN
+//! println!("{}", format_injury_tables(&[("semi-active MR", rows)]));
+//! ```
 
 mod crossing;
 mod hic;

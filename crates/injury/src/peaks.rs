@@ -31,18 +31,18 @@ pub struct SegmentForces {
 /// If `t` and `x` differ in length.
 pub fn peak_abs(t: &[f64], x: &[f64]) -> Peak {
     assert_eq!(t.len(), x.len(), "peak_abs: t and x differ in length");
-    let mut best = Peak { value: f64::NAN, time: f64::NAN };
+    let mut best: Option<Peak> = None;
     for (&ti, &xi) in t.iter().zip(x) {
         let v = xi.abs();
         if v.is_nan() {
             return Peak { value: f64::NAN, time: ti };
         }
-        // `!(v <= best)` rather than `v > best` so that the initial NaN is replaced.
-        if !(v <= best.value) {
-            best = Peak { value: v, time: ti };
+        // Strict `>` keeps the first occurrence on ties.
+        if best.map_or(true, |b| v > b.value) {
+            best = Some(Peak { value: v, time: ti });
         }
     }
-    best
+    best.unwrap_or(Peak { value: f64::NAN, time: f64::NAN })
 }
 
 /// max |x| over the samples, NaN if any sample is NaN, 0 for an empty iterator (no load).

@@ -108,8 +108,8 @@ pub fn format_injury_tables(columns: &[(&str, Vec<InjuryRow>)]) -> String {
             if c > 0 {
                 s.push_str("  ");
             }
-            s.push_str(cell);
-            s.extend(std::iter::repeat(' ').take(widths[c] - cell.chars().count()));
+            // `{:<w$}` pads by chars, so a non-ASCII column name still aligns.
+            s.push_str(&format!("{cell:<w$}", w = widths[c]));
         }
         out.push_str(s.trim_end());
         out.push('\n');

@@ -193,8 +193,8 @@ mod tests {
         th.hic15.moderate = f64::INFINITY;
         assert!(th.validate().unwrap_err().to_string().starts_with("thresholds.hic15.moderate = inf"));
 
-        let mut th = Thresholds::default();
-        th.viscera = Threshold::new(3000.0, 2500.0);
+        let mut th =
+            Thresholds { viscera: Threshold::new(3000.0, 2500.0), ..Thresholds::default() };
         let e = th.validate().unwrap_err().to_string();
         assert_eq!(
             e,

@@ -25,7 +25,7 @@ pub fn rms(x: &[f64]) -> f64 {
 
 /// Time-weighted rms over the samples with t >= `t_from`: sqrt(∫x² dt / (t_end - t_start)),
 /// ∫ by the trapezoid rule on x² (so non-uniform samples are weighted by their spacing).
-/// NaN if fewer than two samples qualify or they span zero time.
+/// NaN if fewer than two samples qualify or they span zero (or non-finite) time.
 ///
 /// # Panics
 /// If `t` and `x` differ in length.
@@ -37,7 +37,7 @@ pub fn rms_over(t: &[f64], x: &[f64], t_from: f64) -> f64 {
         return f64::NAN;
     }
     let span = t[t.len() - 1] - t[0];
-    if !(span > 0.0) {
+    if !span.is_finite() || span <= 0.0 {
         return f64::NAN;
     }
     let integral: f64 = t
