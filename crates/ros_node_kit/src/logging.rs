@@ -3,7 +3,7 @@
 //! Console logs go to stderr through tracing-subscriber (stdout stays free for a program's
 //! data). `--log-level LEVEL` sets the default; `--log-level LOGGER:=LEVEL` sets one logger,
 //! where the ROS logger name `rig2.talker` becomes the tracing target `rig2::talker`. Without
-//! `--log-level`, `RUST_LOG` is honoured, else `info`. `--disable-stdout-logs` installs no
+//! `--log-level`, `RUST_LOG` is honoured, else `info` (RustDDS at `warn`). `--disable-stdout-logs` installs no
 //! console output; `--disable-external-lib-logs` silences RustDDS (the "rmw" of this stack).
 //! Rosout is the node's own: `NodeOptions::enable_rosout(args.rosout_logs)` (see
 //! [`crate::node_options`]) and then [`rosout`] or ros2-client's `rosout!` macro.
@@ -35,7 +35,8 @@ pub fn filter_directives(args: &RosArgs, rust_log: Option<&str>) -> String {
     let mut parts: Vec<String> = match (args.log_level, rust_log) {
         (Some(l), _) => vec![tracing_level(l).to_owned()],
         (None, Some(r)) if !r.trim().is_empty() => vec![r.trim().to_owned()],
-        _ => vec!["info".to_owned()],
+        // RustDDS logs every match and locator change at INFO; keep the default console usable.
+        _ => vec!["info".to_owned(), "rustdds=warn".to_owned()],
     };
     if !args.external_lib_logs {
         parts.push("rustdds=off".to_owned());
@@ -57,6 +58,7 @@ pub fn init_logging(args: &RosArgs) -> Result<(), LoggingError> {
     tracing_subscriber::fmt()
         .with_env_filter(filter)
         .with_writer(std::io::stderr)
+        .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stderr()))
         .try_init()
         .map_err(|e| LoggingError::AlreadySet(e.to_string()))
 }
@@ -96,7 +98,7 @@ mod tests {
 
     #[test]
     fn directives() {
-        assert_eq!(d(&["p"], None), "info");
+        assert_eq!(d(&["p"], None), "info,rustdds=warn");
         assert_eq!(d(&["p"], Some("debug,x=trace")), "debug,x=trace");
         assert_eq!(d(&["p", "--ros-args", "--log-level", "WARN"], Some("debug")), "warn");
         assert_eq!(d(&["p", "--ros-args", "--log-level", "fatal"], None), "error");
