@@ -251,7 +251,7 @@ prim!(bool => Bool, i8 => Int8, u8 => UInt8, i16 => Int16, u16 => UInt16, i32 =>
       String => String);
 
 /// A ROS 2 message type of this crate.
-pub trait RosMsg: ros2_client::Message + Clone + 'static {
+pub trait RosMsg: ros2_client::Message + Clone + std::fmt::Debug + 'static {
   fn desc() -> &'static MsgDesc;
 
   /// ros2-client's name for the type, for `Node::create_topic`.
