@@ -36,13 +36,18 @@ pub fn filter_directives(args: &RosArgs, rust_log: Option<&str>) -> String {
         (Some(l), _) => vec![tracing_level(l).to_owned()],
         (None, Some(r)) if !r.trim().is_empty() => vec![r.trim().to_owned()],
         // RustDDS logs every match and locator change at INFO; keep the default console usable.
-        _ => vec!["info".to_owned(), "rustdds=warn".to_owned()],
+        _ if args.external_lib_logs => vec!["info".to_owned(), "rustdds=warn".to_owned()],
+        _ => vec!["info".to_owned()],
     };
     if !args.external_lib_logs {
         parts.push("rustdds=off".to_owned());
     }
     for (logger, level) in &args.logger_levels {
-        parts.push(format!("{}={}", logger.replace('.', "::"), tracing_level(*level)));
+        parts.push(format!(
+            "{}={}",
+            logger.replace('.', "::"),
+            tracing_level(*level)
+        ));
     }
     parts.join(",")
 }
@@ -53,8 +58,10 @@ pub fn init_logging(args: &RosArgs) -> Result<(), LoggingError> {
         return Ok(());
     }
     let directives = filter_directives(args, std::env::var("RUST_LOG").ok().as_deref());
-    let filter = EnvFilter::try_new(&directives)
-        .map_err(|e| LoggingError::Filter { directive: directives.clone(), why: e.to_string() })?;
+    let filter = EnvFilter::try_new(&directives).map_err(|e| LoggingError::Filter {
+        directive: directives.clone(),
+        why: e.to_string(),
+    })?;
     tracing_subscriber::fmt()
         .with_env_filter(filter)
         .with_writer(std::io::stderr)
@@ -100,14 +107,27 @@ mod tests {
     fn directives() {
         assert_eq!(d(&["p"], None), "info,rustdds=warn");
         assert_eq!(d(&["p"], Some("debug,x=trace")), "debug,x=trace");
-        assert_eq!(d(&["p", "--ros-args", "--log-level", "WARN"], Some("debug")), "warn");
-        assert_eq!(d(&["p", "--ros-args", "--log-level", "fatal"], None), "error");
         assert_eq!(
-            d(&["p", "--ros-args", "--log-level", "rig2.talker:=debug", "--disable-external-lib-logs"], None),
+            d(&["p", "--ros-args", "--log-level", "WARN"], Some("debug")),
+            "warn"
+        );
+        assert_eq!(
+            d(&["p", "--ros-args", "--log-level", "fatal"], None),
+            "error"
+        );
+        assert_eq!(
+            d(
+                &[
+                    "p",
+                    "--ros-args",
+                    "--log-level",
+                    "rig2.talker:=debug",
+                    "--disable-external-lib-logs"
+                ],
+                None
+            ),
             "info,rustdds=off,rig2::talker=debug"
         );
-        for s in [d(&["p", "--ros-args", "--log-level", "a.b:=error"], None)] {
-            EnvFilter::try_new(&s).unwrap();
-        }
+        EnvFilter::try_new(d(&["p", "--ros-args", "--log-level", "a.b:=error"], None)).unwrap();
     }
 }

@@ -33,7 +33,10 @@ pub struct ShutdownSignal {
 impl ShutdownSignal {
     /// Registers the handlers now (needs a running tokio runtime).
     pub fn install() -> std::io::Result<ShutdownSignal> {
-        Ok(ShutdownSignal { int: signal(SignalKind::interrupt())?, term: signal(SignalKind::terminate())? })
+        Ok(ShutdownSignal {
+            int: signal(SignalKind::interrupt())?,
+            term: signal(SignalKind::terminate())?,
+        })
     }
 
     /// Resolves on the next SIGINT or SIGTERM.
@@ -67,7 +70,10 @@ pub async fn close_node<E, R>(
     drop(node);
     if let Some(h) = spinner {
         // The spinner holds a Context clone; let it finish so the Context really goes away.
-        if tokio::time::timeout(Duration::from_secs(1), h).await.is_err() {
+        if tokio::time::timeout(Duration::from_secs(1), h)
+            .await
+            .is_err()
+        {
             tracing::warn!("spinner did not stop within 1 s");
         }
     }
