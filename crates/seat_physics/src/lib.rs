@@ -13,5 +13,5 @@ pub mod integrator;
 pub mod plant;
 
 pub use excitation::{Excitation, ExcitationError, FloorMotion, FloorTable};
-pub use integrator::rk4_step;
+pub use integrator::{rk4_step, rk4_step_with};
 pub use plant::{Forces, Plant, State, Suspension};

@@ -204,7 +204,13 @@ impl Plant {
         if f0 == 0.0 {
             return 0.0;
         }
-        f0 * ((stroke_rate + self.lambda1 * (stroke - self.rest_stroke)) * self.lambda2).tanh()
+        let x = (stroke_rate + self.lambda1 * (stroke - self.rest_stroke)) * self.lambda2;
+        // tanh(x) rounds to exactly ±1 in f64 for |x| > 19.1 (1 - tanh x < 2^-54): skip the call,
+        // which dominates the model's cost during a crash, without changing a bit of the result.
+        if x.abs() > 20.0 {
+            return f0.copysign(x);
+        }
+        f0 * x.tanh()
     }
 
     /// F_st of Eq. 13, odd in the stroke: acts at both ends beyond the free travel.
@@ -248,11 +254,17 @@ impl Plant {
         ]
     }
 
+    /// dy/dt from positions/velocities in y and the accelerations a.
+    #[inline]
+    pub fn derivative_from(y: &State, a: &[f64; 5]) -> State {
+        State::from([y[5], y[6], y[7], y[8], y[9], a[0], a[1], a[2], a[3], a[4]])
+    }
+
     /// dy/dt.
     #[inline]
     pub fn derivative(&self, floor: &FloorMotion, y: &State, f0: f64) -> State {
         let a = self.accelerations_from(&self.forces(floor, y, f0));
-        State::from([y[5], y[6], y[7], y[8], y[9], a[0], a[1], a[2], a[3], a[4]])
+        Self::derivative_from(y, &a)
     }
 
     /// The static equilibrium under weight with the floor at z0 = 0: absolute positions z1..z5.
@@ -353,6 +365,11 @@ mod tests {
         assert!((p.yield_force(1500.0, 0.0, -1.0) + 1500.0).abs() < 1e-6);
         // Hysteresis: at zero velocity the displacement term sets the sign.
         assert!(p.yield_force(1500.0, 0.001, 0.0) > 0.0);
+        // The saturated fast path is bit-identical to tanh.
+        for v in [0.2, 0.3, 0.31, 0.5, 3.0, -0.31, -7.0] {
+            let exact = 1500.0 * ((v + 7.5 * 0.0) * 65.0f64).tanh();
+            assert_eq!(p.yield_force(1500.0, 0.0, v).to_bits(), exact.to_bits(), "at {v} m/s");
+        }
     }
 
     #[test]

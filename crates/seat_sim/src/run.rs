@@ -2,7 +2,7 @@
 
 use mr_control::{ControlLaw, Controller, ControllerParams, Measured, RclfParams};
 use seat_config::{Gravity, ModelConfig};
-use seat_physics::{rk4_step, Excitation, FloorMotion, Plant, State, Suspension};
+use seat_physics::{rk4_step_with, Excitation, FloorMotion, Forces, Plant, State, Suspension};
 
 use crate::history::History;
 use crate::measures::RunMeasures;
@@ -21,6 +21,9 @@ pub struct RunSpec {
     pub control_period: f64,
     /// The semi-active seat's law (ignored by the passive seats).
     pub law: ControlLaw,
+    /// Samples before this time are not kept in the history, s (0: keep everything). The
+    /// measures then cover only the recorded part.
+    pub record_from: f64,
 }
 
 impl RunSpec {
@@ -35,6 +38,7 @@ impl RunSpec {
             time_step: cfg.numerics.time_step,
             control_period: cfg.controller.control_period,
             law: ControlLaw::Rclf(rclf_params(cfg)),
+            record_from: 0.0,
         }
     }
 
@@ -42,7 +46,6 @@ impl RunSpec {
     pub fn vibration(cfg: &ModelConfig, suspension: Suspension, frequency: f64) -> Self {
         let v = &cfg.vibration;
         let (settle, total) = vibration_window(cfg, frequency);
-        let _ = settle;
         RunSpec {
             suspension,
             excitation: Excitation::Sinusoid { amplitude: v.amplitude, frequency },
@@ -51,6 +54,9 @@ impl RunSpec {
             time_step: v.time_step,
             control_period: cfg.controller.control_period.max(v.time_step),
             law: ControlLaw::Rclf(rclf_params(cfg)),
+            // Only the steady state is measured; not storing the transient saves most of the
+            // memory traffic of a long low-frequency run.
+            record_from: settle - 0.5 * v.time_step,
         }
     }
 }
@@ -131,6 +137,8 @@ pub struct Simulation {
     steps_per_period: u64,
     f0: f64,
     desired: f64,
+    /// Samples before this time are not recorded (a vibration run's start transient).
+    record_from: f64,
     history: History,
 }
 
@@ -155,8 +163,10 @@ impl Simulation {
             // u_pf(0) = 0 (Eq. 32) until the first command.
             Suspension::SemiActive => 0.0,
         };
-        let n = (periods * steps_per_period + 1) as usize;
-        Ok(Simulation { spec, plant, y, start, k: 0, periods, steps_per_period, f0, desired: f0, history: History::with_capacity(n) })
+        let record_from = spec.record_from;
+        let recorded = ((spec.duration - record_from.max(0.0)) / spec.time_step).max(0.0);
+        let n = (recorded as usize).min((periods * steps_per_period) as usize) + 1;
+        Ok(Simulation { spec, plant, y, start, k: 0, periods, steps_per_period, f0, desired: f0, record_from, history: History::with_capacity(n) })
     }
 
     pub fn spec(&self) -> &RunSpec {
@@ -208,10 +218,18 @@ impl Simulation {
         }
     }
 
-    fn record(&mut self, t: f64) {
-        let floor = self.spec.excitation.at(t);
-        let f = self.plant.forces(&floor, &self.y, self.f0);
+    /// Forces and accelerations at (t, y) with the held F0; records them unless `t` is before
+    /// `record_from`. Returns the accelerations (the RK4 step's k1).
+    fn sample(&mut self, t: f64, floor: &FloorMotion) -> [f64; 5] {
+        let f = self.plant.forces(floor, &self.y, self.f0);
         let a = self.plant.accelerations_from(&f);
+        if t >= self.record_from {
+            self.record(t, floor, &f, &a);
+        }
+        a
+    }
+
+    fn record(&mut self, t: f64, floor: &FloorMotion, f: &Forces, a: &[f64; 5]) {
         let h = &mut self.history;
         h.time.push(t);
         h.floor_position.push(floor.position);
@@ -242,15 +260,20 @@ impl Simulation {
         self.f0 = yield_force;
         self.desired = desired_force;
         let first = self.k * self.steps_per_period;
+        let dt = self.spec.time_step;
+        let mut floor = self.spec.excitation.at(self.time_at(first));
         for j in 0..self.steps_per_period {
             let t = self.time_at(first + j);
-            self.record(t);
-            self.y = rk4_step(&self.plant, &self.spec.excitation, t, &self.y, self.spec.time_step, self.f0);
+            let a = self.sample(t, &floor);
+            let k1 = Plant::derivative_from(&self.y, &a);
+            let next = self.spec.excitation.at(self.time_at(first + j + 1));
+            self.y = rk4_step_with(&self.plant, &self.spec.excitation, t, &self.y, dt, self.f0, &k1, &next);
+            floor = next;
         }
         self.k += 1;
         if self.is_finished() {
             let t = self.time_at(self.k * self.steps_per_period);
-            self.record(t);
+            self.sample(t, &floor);
         }
         Ok(())
     }
@@ -262,7 +285,8 @@ impl Simulation {
     /// Ends the run and computes its measures.
     pub fn finish(self, cfg: &ModelConfig) -> RunResult {
         let measures = RunMeasures::from_history(cfg, &self.plant, &self.history);
-        RunResult { suspension: self.spec.suspension, spec: self.spec, history: self.history, measures }
+        let rest_stroke = self.plant.rest_stroke();
+        RunResult { suspension: self.spec.suspension, spec: self.spec, history: self.history, measures, rest_stroke }
     }
 }
 
@@ -273,6 +297,8 @@ pub struct RunResult {
     pub spec: RunSpec,
     pub history: History,
     pub measures: RunMeasures,
+    /// z1 - z0 at rest (non-zero under static gravity), m.
+    pub rest_stroke: f64,
 }
 
 /// The offline closed loop: the controller samples the seat state at the start of every control

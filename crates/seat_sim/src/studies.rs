@@ -147,7 +147,7 @@ pub fn vibration_point(cfg: &ModelConfig, s: Suspension, f: f64) -> Result<Vibra
     let floor = rms_over(&h.time, &h.floor_acceleration, settle - 1e-12);
     let tr = |i: usize| rms_over(&h.time, &h.acceleration[i], settle - 1e-12) / floor;
     let k0 = h.time.partition_point(|&t| t < settle - 1e-12);
-    let rest = h.stroke[0];
+    let rest = r.rest_stroke;
     Ok(VibrationRow {
         frequency_hz: f,
         transmissibility: Transmissibility { seat: tr(0), pelvis: tr(1), upper_torso: tr(2), viscera: tr(3), head: tr(4) },

@@ -1,0 +1,23 @@
+//! Times one crash run's parts (integration, measures) sequentially: a quick look.
+use seat_config::ModelConfig;
+use seat_sim::{offline_run, RunSpec, Suspension, RunMeasures, Simulation};
+fn main() {
+    let cfg = ModelConfig::default();
+    let n = 200;
+    for s in Suspension::ALL {
+        let t0 = std::time::Instant::now();
+        let mut last = None;
+        for _ in 0..n { last = Some(offline_run(&cfg, RunSpec::crash(&cfg, s, 6.71, 0.03)).unwrap()); }
+        let run = t0.elapsed() / n;
+        let r = last.unwrap();
+        let sim = Simulation::new(&cfg, RunSpec::crash(&cfg, s, 6.71, 0.03)).unwrap();
+        let t0 = std::time::Instant::now();
+        for _ in 0..n { std::hint::black_box(RunMeasures::from_history(&cfg, sim.plant(), &r.history)); }
+        let meas = t0.elapsed() / n;
+        let t0 = std::time::Instant::now();
+        let g: Vec<f64> = r.history.acceleration[4].iter().map(|a| a / 9.80665).collect();
+        for _ in 0..n { std::hint::black_box(injury::hic15(&r.history.time, &g)); }
+        let hic = t0.elapsed() / n;
+        println!("{}: run {:?} (of which measures {:?}, hic {:?}), {} samples", s.name(), run, meas, hic, r.history.len());
+    }
+}
