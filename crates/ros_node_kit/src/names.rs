@@ -452,6 +452,9 @@ mod tests {
         assert!(validate_node_name("9lives").is_err());
         assert!(validate_node_name("a.b").is_err());
         let id = ident(&[]);
+        // As in rcl: "{ns}/x" in the root namespace expands to "//x", which is then invalid.
+        let e = id.resolve_topic("{ns}/x").unwrap_err().to_string();
+        assert!(e.contains("`//x`") && e.contains("'//'"), "{e}");
         let e = id.resolve_topic("{bogus}/x").unwrap_err().to_string();
         assert!(e.contains("unknown substitution {bogus}"), "{e}");
     }
