@@ -1,1 +1,189 @@
-fn main() {}
+//! `seat-testbed`: the command-line face of the crew-seat simulation (Choi & Wereley 2005).
+//!
+//! Subcommands run the paper's three studies on the pure engine (`seat_sim`):
+//! `shock` (Fig. 4, one crash per suspension), `sweep` (Fig. 5, sink rates 6.1-12.2 m/s and the
+//! rates at which injury thresholds are first crossed), `vibration` (Fig. 3, transmissibility)
+//! and `figures` (all three as PNG + CSV + JSON). Each prints a table by default or JSON with
+//! `--format json` (schema in README.md); `--out DIR` also writes CSV files, the study's JSON and
+//! its PNG figure. `config` / `--dump-config` prints the effective model configuration as TOML.
+//!
+//! Exit codes: 0 success, 2 bad command line or configuration (the message names the flag or
+//! key and the allowed range), 1 a run or an output file failed.
+
+mod cli;
+mod output;
+mod plots;
+mod progress;
+mod report;
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{CommandFactory, Parser};
+use injury::Thresholds;
+use seat_config::ModelConfig;
+
+use cli::{check_range, Cli, Command, Format};
+
+/// A failure and the exit code it maps to.
+enum Failure {
+    /// Bad input: exit 2, like clap's own usage errors.
+    Usage(String),
+    /// A run, a plot or a file write failed: exit 1.
+    Run(String),
+}
+
+fn run_err<E: std::fmt::Display>(what: &str) -> impl FnOnce(E) -> Failure + '_ {
+    move |e| Failure::Run(format!("{what}: {e}"))
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Usage(msg)) => {
+            eprintln!("seat-testbed: error: {msg}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Run(msg)) => {
+            eprintln!("seat-testbed: error: {msg}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<(), Failure> {
+    let cfg = match &cli.common.config {
+        Some(path) => ModelConfig::from_toml_file(path).map_err(|e| Failure::Usage(format!("--config: {e}")))?,
+        None => ModelConfig::default(),
+    };
+    if cli.dump_config || matches!(cli.command, Some(Command::Config)) {
+        print!("{}", cfg.to_toml_string());
+        return Ok(());
+    }
+    let Some(command) = cli.command else {
+        let _ = Cli::command().print_help();
+        return Err(Failure::Usage("no subcommand given (shock, sweep, vibration, figures, config)".into()));
+    };
+    let th = Thresholds::default();
+    let format = cli.common.format;
+    let out = cli.common.out.as_deref();
+    if let Some(dir) = out {
+        std::fs::create_dir_all(dir).map_err(|e| Failure::Run(format!("--out {}: {e}", dir.display())))?;
+    }
+    match command {
+        Command::Shock(a) => {
+            let v0 = a.v0.unwrap_or(cfg.crash.sink_rate);
+            let ts = a.ts.unwrap_or(cfg.crash.duration);
+            check_crash(&cfg, v0, ts)?;
+            let r = report::shock(&cfg, v0, ts, &a.suspension.list(), &th).map_err(run_err("shock run"))?;
+            emit(format, || output::table::shock(&r), &r);
+            if let Some(dir) = out {
+                write_shock(&r, dir)?;
+            }
+        }
+        Command::Sweep(a) => {
+            check_range(a.from, a.to, Some(a.step), "m/s").map_err(Failure::Usage)?;
+            let ts = a.ts.unwrap_or(cfg.crash.duration);
+            check_crash(&cfg, a.from, ts)?;
+            let r = report::sweep(&cfg, a.from, a.to, a.step, ts, &a.suspension.list(), &th).map_err(run_err("sweep run"))?;
+            emit(format, || output::table::sweep(&r, a.table_step), &r);
+            if let Some(dir) = out {
+                write_sweep(&r, dir)?;
+            }
+        }
+        Command::Vibration(a) => {
+            check_range(a.from, a.to, None, "Hz").map_err(Failure::Usage)?;
+            let r = report::vibration(&cfg, a.from, a.to, a.points, &a.suspension.list()).map_err(run_err("vibration run"))?;
+            emit(format, || output::table::vibration(&r), &r);
+            if let Some(dir) = out {
+                write_vibration(&r, dir)?;
+            }
+        }
+        Command::Figures(a) => {
+            let Some(dir) = out else {
+                return Err(Failure::Usage("figures needs --out DIR (where the PNG, CSV and JSON files go)".into()));
+            };
+            let v0 = a.v0.unwrap_or(cfg.crash.sink_rate);
+            let ts = a.ts.unwrap_or(cfg.crash.duration);
+            check_crash(&cfg, v0, ts)?;
+            let all = seat_sim::Suspension::ALL;
+            let shock = report::shock(&cfg, v0, ts, &all, &th).map_err(run_err("shock run"))?;
+            let mut files = write_shock(&shock, dir)?;
+            let sweep = report::sweep(&cfg, 6.1, 12.2, a.step, ts, &all, &th).map_err(run_err("sweep run"))?;
+            files.extend(write_sweep(&sweep, dir)?);
+            let vib = report::vibration(&cfg, 0.5, 20.0, a.points, &all).map_err(run_err("vibration run"))?;
+            files.extend(write_vibration(&vib, dir)?);
+            match format {
+                Format::Json => {
+                    let list: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
+                    print!("{}", output::json::to_string(&serde_json::json!({ "study": "figures", "files": list })));
+                }
+                Format::Table => {
+                    println!("Wrote {} files into {}:", files.len(), dir.display());
+                    for f in &files {
+                        println!("  {}", f.display());
+                    }
+                }
+            }
+        }
+        Command::Config => unreachable!("handled above"),
+    }
+    Ok(())
+}
+
+/// Re-checks v0 and t_s when they come from the config file (clap checked the flags), and that
+/// the pulse fits in the simulated run (else the measures would see half a pulse).
+fn check_crash(cfg: &ModelConfig, v0: f64, ts: f64) -> Result<(), Failure> {
+    if !(v0.is_finite() && v0 > 0.0 && v0 <= 100.0) {
+        return Err(Failure::Usage(format!("--v0 (or crash.sink_rate) = {v0} m/s is out of range: allowed finite, in (0, 100] m/s")));
+    }
+    if !(ts.is_finite() && ts > 0.0 && ts < cfg.crash.run_duration) {
+        return Err(Failure::Usage(format!(
+            "--ts (or crash.duration) = {ts} s is out of range: allowed finite, in (0, crash.run_duration = {} s)",
+            cfg.crash.run_duration
+        )));
+    }
+    Ok(())
+}
+
+fn emit<T: serde::Serialize>(format: Format, table: impl FnOnce() -> String, value: &T) {
+    match format {
+        Format::Table => print!("{}", table()),
+        Format::Json => print!("{}", output::json::to_string(value)),
+    }
+}
+
+fn write_json<T: serde::Serialize>(value: &T, path: &Path) -> Result<(), Failure> {
+    std::fs::write(path, output::json::to_string(value)).map_err(|e| Failure::Run(format!("{}: {e}", path.display())))
+}
+
+fn write_shock(r: &report::ShockReport, dir: &Path) -> Result<Vec<PathBuf>, Failure> {
+    let mut files = output::csv::shock(r, dir).map_err(run_err("writing shock CSV"))?;
+    let json = dir.join("shock.json");
+    write_json(r, &json)?;
+    let png = dir.join("fig4_shock_response.png");
+    plots::fig4(r, &png).map_err(run_err("plotting Fig. 4"))?;
+    files.extend([json, png]);
+    Ok(files)
+}
+
+fn write_sweep(r: &report::SweepReport, dir: &Path) -> Result<Vec<PathBuf>, Failure> {
+    let csv = dir.join("sweep.csv");
+    output::csv::sweep(r, &csv).map_err(run_err("writing sweep CSV"))?;
+    let json = dir.join("sweep.json");
+    write_json(r, &json)?;
+    let png = dir.join("fig5_sink_rate.png");
+    plots::fig5(r, &png).map_err(run_err("plotting Fig. 5"))?;
+    Ok(vec![csv, json, png])
+}
+
+fn write_vibration(r: &report::VibrationReport, dir: &Path) -> Result<Vec<PathBuf>, Failure> {
+    let csv = dir.join("vibration.csv");
+    output::csv::vibration(r, &csv).map_err(run_err("writing vibration CSV"))?;
+    let json = dir.join("vibration.json");
+    write_json(r, &json)?;
+    let png = dir.join("fig3_transmissibility.png");
+    plots::fig3(r, &png).map_err(run_err("plotting Fig. 3"))?;
+    Ok(vec![csv, json, png])
+}

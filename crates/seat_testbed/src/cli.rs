@@ -1,0 +1,207 @@
+//! Command-line surface (clap derive). Every numeric flag is range-checked by its value parser,
+//! so a bad value is refused by clap with the flag's name and the allowed range (exit code 2);
+//! checks that involve two flags (`--from` <= `--to`) live in [`check_range`].
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use seat_sim::Suspension;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "seat-testbed",
+    version,
+    about = "Crash and vibration studies of an MR-damped helicopter crew seat (Choi & Wereley 2005)",
+    after_help = "Units: SI in JSON/CSV except the documented forces_kN and decel_g fields; tables and plots show ms, kN and g."
+)]
+pub struct Cli {
+    #[command(flatten)]
+    pub common: Common,
+    /// Print the effective model configuration (defaults + --config) as TOML and exit.
+    #[arg(long, global = true)]
+    pub dump_config: bool,
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// Flags every study accepts, before or after the subcommand.
+#[derive(Debug, Args)]
+pub struct Common {
+    /// TOML file overriding any subset of the model parameters (unknown keys are refused).
+    #[arg(long, global = true, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Output on stdout: a readable table, or JSON for machines.
+    #[arg(long, global = true, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// Also write CSV, JSON and the study's PNG figure into this directory (created if missing).
+    #[arg(long, global = true, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    Table,
+    Json,
+}
+
+/// Which suspensions to run; names are `Suspension::name()`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SuspensionArg {
+    Hydraulic,
+    PassiveMr,
+    SemiActive,
+    All,
+}
+
+impl SuspensionArg {
+    pub fn list(self) -> Vec<Suspension> {
+        match self {
+            SuspensionArg::Hydraulic => vec![Suspension::Hydraulic],
+            SuspensionArg::PassiveMr => vec![Suspension::PassiveMr],
+            SuspensionArg::SemiActive => vec![Suspension::SemiActive],
+            SuspensionArg::All => Suspension::ALL.to_vec(),
+        }
+    }
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Fig. 4: one crash per suspension (injury table, peak decelerations, stroke, HIC15).
+    Shock(ShockArgs),
+    /// Fig. 5: peak forces and HIC15 over a range of sink rates, and where thresholds are crossed.
+    Sweep(SweepArgs),
+    /// Fig. 3: steady-state transmissibility per segment over a range of frequencies.
+    Vibration(VibrationArgs),
+    /// All three studies as the paper's Figs. 3, 4 and 5 (PNG, CSV and JSON into --out DIR).
+    Figures(FiguresArgs),
+    /// Print the effective model configuration as TOML (same as --dump-config).
+    Config,
+}
+
+#[derive(Debug, Args)]
+pub struct ShockArgs {
+    /// Initial sink rate v0, m/s, in (0, 100] [default: crash.sink_rate of the config, 6.71]
+    #[arg(long, value_name = "M_S", value_parser = parse_sink_rate)]
+    pub v0: Option<f64>,
+    /// Half-sine pulse duration t_s, s, > 0 [default: crash.duration of the config, 0.030]
+    #[arg(long, value_name = "S", value_parser = parse_duration)]
+    pub ts: Option<f64>,
+    #[arg(long, value_enum, default_value_t = SuspensionArg::All)]
+    pub suspension: SuspensionArg,
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// First sink rate, m/s, in (0, 100]
+    #[arg(long, value_name = "M_S", default_value_t = 6.1, value_parser = parse_sink_rate)]
+    pub from: f64,
+    /// Last sink rate, m/s, in (0, 100], >= --from
+    #[arg(long, value_name = "M_S", default_value_t = 12.2, value_parser = parse_sink_rate)]
+    pub to: f64,
+    /// Sink-rate step, m/s, > 0
+    #[arg(long, value_name = "M_S", default_value_t = 0.1, value_parser = parse_step)]
+    pub step: f64,
+    /// Half-sine pulse duration t_s, s, > 0 [default: crash.duration of the config]
+    #[arg(long, value_name = "S", value_parser = parse_duration)]
+    pub ts: Option<f64>,
+    #[arg(long, value_enum, default_value_t = SuspensionArg::All)]
+    pub suspension: SuspensionArg,
+    /// Table mode only: print a row every this many m/s (JSON and CSV always hold every rate)
+    #[arg(long, value_name = "M_S", default_value_t = 0.5, value_parser = parse_step)]
+    pub table_step: f64,
+}
+
+#[derive(Debug, Args)]
+pub struct VibrationArgs {
+    /// Lowest frequency, Hz, > 0
+    #[arg(long, value_name = "HZ", default_value_t = 0.5, value_parser = parse_frequency)]
+    pub from: f64,
+    /// Highest frequency, Hz, > 0, >= --from
+    #[arg(long, value_name = "HZ", default_value_t = 20.0, value_parser = parse_frequency)]
+    pub to: f64,
+    /// Number of frequencies, log-spaced, >= 2
+    #[arg(long, value_name = "N", default_value_t = 40, value_parser = parse_points)]
+    pub points: usize,
+    #[arg(long, value_enum, default_value_t = SuspensionArg::All)]
+    pub suspension: SuspensionArg,
+}
+
+#[derive(Debug, Args)]
+pub struct FiguresArgs {
+    /// Sink rate of Fig. 4, m/s, in (0, 100] [default: crash.sink_rate of the config]
+    #[arg(long, value_name = "M_S", value_parser = parse_sink_rate)]
+    pub v0: Option<f64>,
+    /// Half-sine pulse duration t_s of Figs. 4 and 5, s, > 0 [default: crash.duration]
+    #[arg(long, value_name = "S", value_parser = parse_duration)]
+    pub ts: Option<f64>,
+    /// Sink-rate step of Fig. 5 (6.1..12.2 m/s), m/s, > 0
+    #[arg(long, value_name = "M_S", default_value_t = 0.1, value_parser = parse_step)]
+    pub step: f64,
+    /// Number of frequencies of Fig. 3 (0.5..20 Hz), >= 2
+    #[arg(long, value_name = "N", default_value_t = 40, value_parser = parse_points)]
+    pub points: usize,
+}
+
+fn parse_f64(s: &str) -> Result<f64, String> {
+    s.trim().parse::<f64>().map_err(|_| format!("`{s}` is not a number"))
+}
+
+fn parse_sink_rate(s: &str) -> Result<f64, String> {
+    let v = parse_f64(s)?;
+    if v.is_finite() && v > 0.0 && v <= 100.0 {
+        Ok(v)
+    } else {
+        Err(format!("{v} m/s is out of range: allowed finite, in (0, 100] m/s"))
+    }
+}
+
+fn parse_duration(s: &str) -> Result<f64, String> {
+    let v = parse_f64(s)?;
+    // An upper bound keeps a typo (30 instead of 0.030) from silently simulating nothing useful.
+    if v.is_finite() && v > 0.0 && v <= 1.0 {
+        Ok(v)
+    } else {
+        Err(format!("{v} s is out of range: allowed finite, in (0, 1] s"))
+    }
+}
+
+fn parse_step(s: &str) -> Result<f64, String> {
+    let v = parse_f64(s)?;
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("{v} is out of range: allowed finite, > 0"))
+    }
+}
+
+fn parse_frequency(s: &str) -> Result<f64, String> {
+    let v = parse_f64(s)?;
+    if v.is_finite() && v > 0.0 && v <= 1000.0 {
+        Ok(v)
+    } else {
+        Err(format!("{v} Hz is out of range: allowed finite, in (0, 1000] Hz"))
+    }
+}
+
+fn parse_points(s: &str) -> Result<usize, String> {
+    let n: usize = s.trim().parse().map_err(|_| format!("`{s}` is not a whole number"))?;
+    if (2..=10_000).contains(&n) {
+        Ok(n)
+    } else {
+        Err(format!("{n} is out of range: allowed 2..=10000"))
+    }
+}
+
+/// `--from` <= `--to`, and not so many points that a typo runs for hours.
+pub fn check_range(from: f64, to: f64, step: Option<f64>, unit: &str) -> Result<(), String> {
+    if from > to {
+        return Err(format!("--from {from} {unit} must be <= --to {to} {unit}"));
+    }
+    if let Some(step) = step {
+        let n = (to - from) / step;
+        if n > 10_000.0 {
+            return Err(format!("--step {step} {unit} gives {n:.0} runs from --from {from} to --to {to}: allowed at most 10000"));
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,333 @@
+//! PNG versions of the paper's Figs. 3, 4 and 5 (plotters, bitmap backend). Text is drawn with
+//! the DejaVu Sans shipped in `assets/` through ab_glyph, so a machine without fontconfig or any
+//! system font still renders labels. Line styles follow the paper's caption of Fig. 3: semi-active
+//! thick solid, passive MR thin solid, hydraulic dashed (colours added for screens).
+
+use std::path::Path;
+use std::sync::Once;
+
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+use seat_config::G;
+use seat_sim::Suspension;
+
+use crate::report::{ShockReport, SweepReport, VibrationReport};
+
+static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+const FAMILY: &str = "sans-serif";
+
+fn init_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        // The embedded TTF is known-good; if ab_glyph ever refused it, text would just be missing.
+        let _ = plotters::style::register_font(FAMILY, FontStyle::Normal, FONT);
+        let _ = plotters::style::register_font(FAMILY, FontStyle::Bold, FONT);
+    });
+}
+
+pub type PlotError = String;
+
+fn err<E: std::fmt::Display>(e: E) -> PlotError {
+    e.to_string()
+}
+
+/// Colour, width and dash of each suspension's curve.
+fn look(s: Suspension) -> (RGBColor, u32, bool) {
+    match s {
+        Suspension::SemiActive => (RGBColor(0, 0, 0), 3, false),
+        Suspension::PassiveMr => (RGBColor(200, 30, 30), 1, false),
+        Suspension::Hydraulic => (RGBColor(30, 90, 210), 2, true),
+    }
+}
+
+fn label(s: Suspension) -> &'static str {
+    match s {
+        Suspension::SemiActive => "semi-active MR",
+        Suspension::PassiveMr => "passive MR",
+        Suspension::Hydraulic => "passive hydraulic",
+    }
+}
+
+/// Draws one curve with the suspension's look and a legend entry.
+macro_rules! curve {
+    ($chart:expr, $pts:expr, $color:expr, $width:expr, $dashed:expr, $label:expr) => {{
+        let style: ShapeStyle = $color.stroke_width($width);
+        if $dashed {
+            $chart
+                .draw_series(DashedLineSeries::new($pts, 9, 6, style))
+                .map_err(err)?
+                .label($label)
+                .legend(move |(x, y)| DashedPathElement::new(vec![(x, y), (x + 28, y)], 7, 4, style));
+        } else {
+            $chart
+                .draw_series(LineSeries::new($pts, style))
+                .map_err(err)?
+                .label($label)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 28, y)], style));
+        }
+    }};
+}
+
+macro_rules! legend {
+    ($chart:expr, $pos:expr) => {
+        $chart
+            .configure_series_labels()
+            .position($pos)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.5))
+            .label_font((FAMILY, 15))
+            .draw()
+            .map_err(err)?
+    };
+}
+
+fn nice_max(v: f64) -> f64 {
+    if !(v.is_finite() && v > 0.0) {
+        return 1.0;
+    }
+    v * 1.08
+}
+
+/// Fig. 3: transmissibility of pelvis, upper torso, viscera and head vs frequency (log x).
+pub fn fig3(r: &VibrationReport, path: &Path) -> Result<(), PlotError> {
+    init_font();
+    let root = BitMapBackend::new(path, (1400, 1000)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let root = root
+        .titled("Fig. 3  Vibration transmissibility (rms segment / rms floor acceleration), z0 = 25.4 mm sin 2πft", (FAMILY, 22))
+        .map_err(err)?;
+    let panels = root.split_evenly((2, 2));
+    let segs = [(1usize, "a) Pelvis"), (2, "b) Upper torso"), (3, "c) Viscera"), (4, "d) Head")];
+    let (f_lo, f_hi) = (
+        r.frequencies_hz.first().copied().unwrap_or(0.5),
+        r.frequencies_hz.last().copied().unwrap_or(20.0).max(r.frequencies_hz.first().copied().unwrap_or(0.5) * 1.01),
+    );
+    for (area, (seg, title)) in panels.iter().zip(segs) {
+        let ymax = r
+            .suspensions
+            .iter()
+            .flat_map(|(_, e)| e.rows.iter().map(move |row| row.transmissibility.as_array()[seg]))
+            .fold(0.0, f64::max);
+        let mut chart = ChartBuilder::on(area)
+            .caption(title, (FAMILY, 20))
+            .margin(12)
+            .x_label_area_size(42)
+            .y_label_area_size(58)
+            .build_cartesian_2d((f_lo..f_hi).log_scale(), 0.0..nice_max(ymax))
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("frequency (Hz)")
+            .y_desc("transmissibility (-)")
+            .x_label_formatter(&|x| if *x >= 1.0 { format!("{x:.0}") } else { format!("{x:.1}") })
+            .label_style((FAMILY, 15))
+            .axis_desc_style((FAMILY, 16))
+            .light_line_style(BLACK.mix(0.06))
+            .draw()
+            .map_err(err)?;
+        for s in [Suspension::Hydraulic, Suspension::PassiveMr, Suspension::SemiActive] {
+            let Some(e) = r.suspensions.get(s) else { continue };
+            let pts: Vec<(f64, f64)> = e.rows.iter().map(|row| (row.frequency_hz, row.transmissibility.as_array()[seg])).collect();
+            let (c, w, d) = look(s);
+            curve!(chart, pts, c, w, d, label(s));
+        }
+        legend!(chart, SeriesLabelPosition::UpperRight);
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// Fig. 4: decelerations of seat, pelvis, upper torso, viscera, head vs time, and the
+/// semi-active seat's applied yield force F0 and desired force.
+pub fn fig4(r: &ShockReport, path: &Path) -> Result<(), PlotError> {
+    init_font();
+    let root = BitMapBackend::new(path, (1400, 1500)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let title = format!(
+        "Fig. 4  Shock response, sink rate {} m/s, half-sine t_s = {:.0} ms (deceleration = -z̈, g)",
+        r.sink_rate,
+        r.shock_duration * 1e3
+    );
+    let root = root.titled(&title, (FAMILY, 22)).map_err(err)?;
+    let panels = root.split_evenly((3, 2));
+    let titles = ["a) Seat", "b) Pelvis", "c) Upper torso", "d) Viscera", "e) Head"];
+    let t_end_ms = r.runs.iter().map(|run| run.history.time.last().copied().unwrap_or(0.15)).fold(0.0, f64::max) * 1e3;
+    let t_end_ms = if t_end_ms > 0.0 { t_end_ms.min(150.0).max(1.0) } else { 150.0 };
+    for (i, title) in titles.iter().enumerate() {
+        let (mut lo, mut hi) = (0.0f64, 0.0f64);
+        for run in &r.runs {
+            for a in &run.history.acceleration[i] {
+                lo = lo.min(-a / G);
+                hi = hi.max(-a / G);
+            }
+        }
+        let pad = 0.06 * (hi - lo).max(1.0);
+        let mut chart = ChartBuilder::on(&panels[i])
+            .caption(*title, (FAMILY, 20))
+            .margin(12)
+            .x_label_area_size(42)
+            .y_label_area_size(58)
+            .build_cartesian_2d(0.0..t_end_ms, (lo - pad)..(hi + pad))
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("time (ms)")
+            .y_desc("deceleration (g)")
+            .label_style((FAMILY, 15))
+            .axis_desc_style((FAMILY, 16))
+            .light_line_style(BLACK.mix(0.06))
+            .draw()
+            .map_err(err)?;
+        for s in [Suspension::Hydraulic, Suspension::PassiveMr, Suspension::SemiActive] {
+            let Some(run) = r.runs.iter().find(|run| run.suspension == s) else { continue };
+            let h = &run.history;
+            let pts: Vec<(f64, f64)> = h
+                .time
+                .iter()
+                .zip(&h.acceleration[i])
+                .filter(|(t, _)| **t * 1e3 <= t_end_ms + 1e-9)
+                .map(|(t, a)| (t * 1e3, -a / G))
+                .collect();
+            let (c, w, d) = look(s);
+            curve!(chart, pts, c, w, d, label(s));
+        }
+        legend!(chart, SeriesLabelPosition::UpperRight);
+    }
+    // f) the semi-active seat's yield force.
+    let mut chart = ChartBuilder::on(&panels[5])
+        .caption("f) Semi-active MR: yield force", (FAMILY, 20))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(58)
+        .build_cartesian_2d(0.0..t_end_ms, 0.0..1.75)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("time (ms)")
+        .y_desc("force (kN)")
+        .label_style((FAMILY, 15))
+        .axis_desc_style((FAMILY, 16))
+        .light_line_style(BLACK.mix(0.06))
+        .draw()
+        .map_err(err)?;
+    if let Some(run) = r.runs.iter().find(|run| run.suspension == Suspension::SemiActive) {
+        let h = &run.history;
+        let keep = |t: &f64| *t * 1e3 <= t_end_ms + 1e-9;
+        let applied: Vec<(f64, f64)> =
+            h.time.iter().zip(&h.yield_force_command).filter(|(t, _)| keep(t)).map(|(t, f)| (t * 1e3, f / 1e3)).collect();
+        let desired: Vec<(f64, f64)> =
+            h.time.iter().zip(&h.desired_force).filter(|(t, _)| keep(t)).map(|(t, f)| (t * 1e3, f / 1e3)).collect();
+        curve!(chart, desired, RGBColor(230, 120, 0), 2, true, "desired force u_p");
+        curve!(chart, applied, RGBColor(0, 0, 0), 2, false, "applied yield force F0 = u_pf");
+        legend!(chart, SeriesLabelPosition::UpperRight);
+    } else {
+        panels[5]
+            .draw(&Text::new("semi-active seat not run", (200, 200), (FAMILY, 18)))
+            .map_err(err)?;
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// Fig. 5: peak forces and HIC15 vs sink rate, with the moderate and severe thresholds.
+pub fn fig5(r: &SweepReport, path: &Path) -> Result<(), PlotError> {
+    init_font();
+    let root = BitMapBackend::new(path, (1400, 1500)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let title = format!(
+        "Fig. 5  Injury measures vs sink rate (half-sine t_s = {:.0} ms); dashed orange: moderate, dashed red: severe threshold",
+        r.shock_duration * 1e3
+    );
+    let root = root.titled(&title, (FAMILY, 20)).map_err(err)?;
+    let panels = root.split_evenly((3, 2));
+    let th = r.thresholds;
+    type Pick = fn(&seat_sim::studies::SweepRow) -> f64;
+    let measures: [(&str, &str, Pick, f64, f64); 5] = [
+        ("a) Pelvis force", "force (kN)", |x| x.forces_kn.pelvis, th.pelvis.moderate / 1e3, th.pelvis.severe / 1e3),
+        (
+            "b) Upper torso compression (cervical)",
+            "force (kN)",
+            |x| x.forces_kn.upper_torso_compression,
+            th.upper_torso_compression.moderate / 1e3,
+            th.upper_torso_compression.severe / 1e3,
+        ),
+        (
+            "c) Upper torso tension (cervical)",
+            "force (kN)",
+            |x| x.forces_kn.upper_torso_tension,
+            th.upper_torso_tension.moderate / 1e3,
+            th.upper_torso_tension.severe / 1e3,
+        ),
+        ("d) Viscera force", "force (kN)", |x| x.forces_kn.viscera, th.viscera.moderate / 1e3, th.viscera.severe / 1e3),
+        ("e) HIC15", "HIC15 (-)", |x| x.hic15, th.hic15.moderate, th.hic15.severe),
+    ];
+    let (x_lo, x_hi) = (r.from, if r.to > r.from { r.to } else { r.from + 0.1 });
+    for (area, (title, ydesc, pick, moderate, severe)) in panels.iter().zip(measures) {
+        let data_max = r.suspensions.iter().flat_map(|(_, e)| e.rows.iter().map(pick)).fold(0.0, f64::max);
+        let ymax = nice_max(data_max.max(severe));
+        let mut chart = ChartBuilder::on(area)
+            .caption(title, (FAMILY, 20))
+            .margin(12)
+            .x_label_area_size(42)
+            .y_label_area_size(62)
+            .build_cartesian_2d(x_lo..x_hi, 0.0..ymax)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("sink rate (m/s)")
+            .y_desc(ydesc)
+            .label_style((FAMILY, 15))
+            .axis_desc_style((FAMILY, 16))
+            .light_line_style(BLACK.mix(0.06))
+            .draw()
+            .map_err(err)?;
+        for (level, value, color) in [("moderate", moderate, RGBColor(240, 150, 0)), ("severe", severe, RGBColor(210, 0, 0))] {
+            chart
+                .draw_series(DashedLineSeries::new(vec![(x_lo, value), (x_hi, value)], 12, 5, color.stroke_width(2)))
+                .map_err(err)?;
+            let text = if ydesc.starts_with("force") { format!("{level} {value:.1} kN") } else { format!("{level} {value:.0}") };
+            chart
+                .draw_series(std::iter::once(Text::new(text, (x_lo + 0.02 * (x_hi - x_lo), value + 0.015 * ymax), (FAMILY, 14).into_font().color(&color))))
+                .map_err(err)?;
+        }
+        for s in [Suspension::Hydraulic, Suspension::PassiveMr, Suspension::SemiActive] {
+            let Some(e) = r.suspensions.get(s) else { continue };
+            let pts: Vec<(f64, f64)> = e.rows.iter().map(|row| (row.sink_rate, pick(row))).collect();
+            let (c, w, d) = look(s);
+            curve!(chart, pts, c, w, d, label(s));
+        }
+        legend!(chart, SeriesLabelPosition::UpperLeft);
+    }
+    // Sixth panel: the crossings the text compares with the paper.
+    let area = &panels[5];
+    let mut y = 40;
+    area.draw(&Text::new("Moderate-threshold crossings (m/s)", (30, y), (FAMILY, 19))).map_err(err)?;
+    y += 34;
+    for p in crate::report::PAPER_CROSSINGS.iter().filter(|p| p.level == "moderate") {
+        let ours: Vec<String> = r
+            .suspensions
+            .iter()
+            .map(|(s, e)| {
+                let v = crate::report::crossing_of(&e.crossings, p.measure, p.level);
+                format!("{} {}", short(*s), v.map_or("-".to_string(), |v| format!("{v:.2}")))
+            })
+            .collect();
+        let paper = match (p.mr, p.hydraulic) {
+            (Some(m), Some(h)) => format!("paper: MR {m:.1}, hydr. {h:.1}"),
+            _ => "paper: never".to_string(),
+        };
+        area.draw(&Text::new(p.measure.replace('_', " "), (30, y), (FAMILY, 16))).map_err(err)?;
+        area.draw(&Text::new(format!("  {}   ({paper})", ours.join(", ")), (30, y + 20), (FAMILY, 15))).map_err(err)?;
+        y += 50;
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+fn short(s: Suspension) -> &'static str {
+    match s {
+        Suspension::SemiActive => "SA",
+        Suspension::PassiveMr => "PMR",
+        Suspension::Hydraulic => "hydr.",
+    }
+}
