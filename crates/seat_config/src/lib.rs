@@ -7,6 +7,7 @@
 //! Coordinates follow the paper: every displacement is positive downward (the direction of the
 //! initial sink velocity); SI units throughout.
 
+mod flat;
 mod model;
 mod validate;
 

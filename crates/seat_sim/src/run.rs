@@ -301,6 +301,16 @@ pub struct RunResult {
     pub rest_stroke: f64,
 }
 
+/// A time as a ROS 2 header stamp carries it (whole nanoseconds, as builtin_interfaces/Time
+/// {sec, nanosec}) and as a receiver reads it back in seconds. The controller is always given
+/// stamp times, offline too, so that the DDS node pair reproduces the offline run bit for bit.
+pub fn stamp_seconds(t: f64) -> f64 {
+    let nanos = (t * 1e9).round() as i64;
+    let sec = nanos.div_euclid(1_000_000_000) as i32;
+    let nanosec = nanos.rem_euclid(1_000_000_000) as u32;
+    sec as f64 + nanosec as f64 * 1e-9
+}
+
 /// The offline closed loop: the controller samples the seat state at the start of every control
 /// period and its filtered command is held over the period (zero-order hold).
 pub fn offline_run(cfg: &ModelConfig, spec: RunSpec) -> Result<RunResult, RunError> {
@@ -314,7 +324,7 @@ pub fn offline_run(cfg: &ModelConfig, spec: RunSpec) -> Result<RunResult, RunErr
         match controller.as_mut() {
             Some(c) => {
                 let s = sim.seat_state();
-                let out = c.step(s.time, &s.measured())?;
+                let out = c.step(stamp_seconds(s.time), &s.measured())?;
                 sim.advance(out.yield_force, out.desired_force)?;
             }
             None => {
