@@ -79,6 +79,8 @@ pub enum Command {
 }
 
 #[derive(Debug, Args)]
+// Lets `--ts -0.01` reach the range check (and its message) instead of reading as a flag.
+#[command(allow_negative_numbers = true)]
 pub struct ShockArgs {
     /// Initial sink rate v0, m/s, in (0, 100] [default: crash.sink_rate of the config, 6.71]
     #[arg(long, value_name = "M_S", value_parser = parse_sink_rate)]
@@ -91,6 +93,8 @@ pub struct ShockArgs {
 }
 
 #[derive(Debug, Args)]
+// Lets `--ts -0.01` reach the range check (and its message) instead of reading as a flag.
+#[command(allow_negative_numbers = true)]
 pub struct SweepArgs {
     /// First sink rate, m/s, in (0, 100]
     #[arg(long, value_name = "M_S", default_value_t = 6.1, value_parser = parse_sink_rate)]
@@ -112,6 +116,8 @@ pub struct SweepArgs {
 }
 
 #[derive(Debug, Args)]
+// Lets `--ts -0.01` reach the range check (and its message) instead of reading as a flag.
+#[command(allow_negative_numbers = true)]
 pub struct VibrationArgs {
     /// Lowest frequency, Hz, > 0
     #[arg(long, value_name = "HZ", default_value_t = 0.5, value_parser = parse_frequency)]
@@ -127,6 +133,8 @@ pub struct VibrationArgs {
 }
 
 #[derive(Debug, Args)]
+// Lets `--ts -0.01` reach the range check (and its message) instead of reading as a flag.
+#[command(allow_negative_numbers = true)]
 pub struct FiguresArgs {
     /// Sink rate of Fig. 4, m/s, in (0, 100] [default: crash.sink_rate of the config]
     #[arg(long, value_name = "M_S", value_parser = parse_sink_rate)]

@@ -113,13 +113,19 @@ pub fn fig3(r: &VibrationReport, path: &Path) -> Result<(), PlotError> {
             .margin(12)
             .x_label_area_size(42)
             .y_label_area_size(58)
-            .build_cartesian_2d((f_lo..f_hi).log_scale(), 0.0..nice_max(ymax))
+            .build_cartesian_2d(
+                (f_lo..f_hi).log_scale().with_key_points(
+                    [0.2, 0.5, 1.0, 2.0, 3.0, 5.0, 10.0, 20.0, 50.0].into_iter().filter(|f| *f >= f_lo && *f <= f_hi).collect::<Vec<f64>>(),
+                ),
+                0.0..nice_max(ymax),
+            )
             .map_err(err)?;
         chart
             .configure_mesh()
             .x_desc("frequency (Hz)")
             .y_desc("transmissibility (-)")
             .x_label_formatter(&|x| if *x >= 1.0 { format!("{x:.0}") } else { format!("{x:.1}") })
+            .y_label_formatter(&|y| format!("{y:.1}"))
             .label_style((FAMILY, 15))
             .axis_desc_style((FAMILY, 16))
             .light_line_style(BLACK.mix(0.06))
@@ -144,7 +150,7 @@ pub fn fig4(r: &ShockReport, path: &Path) -> Result<(), PlotError> {
     let root = BitMapBackend::new(path, (1400, 1500)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let title = format!(
-        "Fig. 4  Shock response, sink rate {} m/s, half-sine t_s = {:.0} ms (deceleration = -z̈, g)",
+        "Fig. 4  Shock response, sink rate {} m/s, half-sine t_s = {:.0} ms (deceleration = -acceleration, in g)",
         r.sink_rate,
         r.shock_duration * 1e3
     );
@@ -173,6 +179,8 @@ pub fn fig4(r: &ShockReport, path: &Path) -> Result<(), PlotError> {
             .configure_mesh()
             .x_desc("time (ms)")
             .y_desc("deceleration (g)")
+            .x_label_formatter(&|x| format!("{x:.0}"))
+            .y_label_formatter(&|y| format!("{y:.0}"))
             .label_style((FAMILY, 15))
             .axis_desc_style((FAMILY, 16))
             .light_line_style(BLACK.mix(0.06))
@@ -191,7 +199,8 @@ pub fn fig4(r: &ShockReport, path: &Path) -> Result<(), PlotError> {
             let (c, w, d) = look(s);
             curve!(chart, pts, c, w, d, label(s));
         }
-        legend!(chart, SeriesLabelPosition::UpperRight);
+        // The body curves start flat at 0 for the first ~20 ms: the upper left is free there.
+        legend!(chart, if i == 0 { SeriesLabelPosition::UpperRight } else { SeriesLabelPosition::UpperLeft });
     }
     // f) the semi-active seat's yield force.
     let mut chart = ChartBuilder::on(&panels[5])
@@ -205,6 +214,7 @@ pub fn fig4(r: &ShockReport, path: &Path) -> Result<(), PlotError> {
         .configure_mesh()
         .x_desc("time (ms)")
         .y_desc("force (kN)")
+        .x_label_formatter(&|x| format!("{x:.0}"))
         .label_style((FAMILY, 15))
         .axis_desc_style((FAMILY, 16))
         .light_line_style(BLACK.mix(0.06))
@@ -276,6 +286,8 @@ pub fn fig5(r: &SweepReport, path: &Path) -> Result<(), PlotError> {
             .configure_mesh()
             .x_desc("sink rate (m/s)")
             .y_desc(ydesc)
+            .x_label_formatter(&|x| format!("{x:.1}"))
+            .y_label_formatter(&|y| if *y >= 100.0 { format!("{y:.0}") } else { format!("{y:.1}") })
             .label_style((FAMILY, 15))
             .axis_desc_style((FAMILY, 16))
             .light_line_style(BLACK.mix(0.06))
@@ -287,7 +299,7 @@ pub fn fig5(r: &SweepReport, path: &Path) -> Result<(), PlotError> {
                 .map_err(err)?;
             let text = if ydesc.starts_with("force") { format!("{level} {value:.1} kN") } else { format!("{level} {value:.0}") };
             chart
-                .draw_series(std::iter::once(Text::new(text, (x_lo + 0.02 * (x_hi - x_lo), value + 0.015 * ymax), (FAMILY, 14).into_font().color(&color))))
+                .draw_series(std::iter::once(Text::new(text, (x_lo + 0.62 * (x_hi - x_lo), value + 0.055 * ymax), (FAMILY, 14).into_font().color(&color))))
                 .map_err(err)?;
         }
         for s in [Suspension::Hydraulic, Suspension::PassiveMr, Suspension::SemiActive] {

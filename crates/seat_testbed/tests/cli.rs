@@ -1,0 +1,182 @@
+//! End-to-end checks of the built `seat-testbed` binary: JSON schema, input validation (exit
+//! code and a message naming the flag or key), CSV headers and the PNG figures.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_seat-testbed"))
+}
+
+fn run(args: &[&str]) -> Output {
+    bin().args(args).output().expect("binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn tmpdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("seat-testbed-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn finite(v: &serde_json::Value, path: &str) -> f64 {
+    let x = v.pointer(path).unwrap_or_else(|| panic!("missing {path}")).as_f64().unwrap_or_else(|| panic!("{path} is not a number"));
+    assert!(x.is_finite(), "{path} = {x}");
+    x
+}
+
+#[test]
+fn shock_json_has_every_documented_key() {
+    let o = run(&["shock", "--v0", "6.71", "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("stdout is JSON");
+    assert_eq!(v["study"], "shock");
+    assert_eq!(finite(&v, "/sink_rate"), 6.71);
+    assert_eq!(finite(&v, "/shock_duration"), 0.03);
+    for s in ["hydraulic", "passive-mr", "semi-active"] {
+        for seg in ["seat", "pelvis", "upper_torso", "viscera", "head"] {
+            assert!(finite(&v, &format!("/suspensions/{s}/peaks/{seg}/decel_g")) > 0.0);
+            let t = finite(&v, &format!("/suspensions/{s}/peaks/{seg}/time_s"));
+            assert!((0.0..=0.15 + 1e-9).contains(&t), "{s} {seg} at {t}");
+        }
+        for f in ["pelvis", "upper_torso_compression", "upper_torso_tension", "viscera"] {
+            assert!(finite(&v, &format!("/suspensions/{s}/forces_kN/{f}")) >= 0.0);
+        }
+        assert!(finite(&v, &format!("/suspensions/{s}/hic15")) >= 0.0);
+        assert!(finite(&v, &format!("/suspensions/{s}/max_stroke_m")) > 0.0);
+        let rows = v.pointer(&format!("/suspensions/{s}/injury")).and_then(|x| x.as_array()).expect("injury rows");
+        assert_eq!(rows.len(), 5);
+    }
+    // The paper's 6.71 m/s case: every peak in a plausible band (pelvis a few kN, HIC15 << 700).
+    let pelvis = finite(&v, "/suspensions/semi-active/forces_kN/pelvis");
+    assert!((1.0..3.8).contains(&pelvis), "pelvis {pelvis} kN");
+}
+
+#[test]
+fn one_suspension_and_table_mode() {
+    let o = run(&["shock", "--suspension", "passive-mr"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = String::from_utf8(o.stdout).unwrap();
+    assert!(s.contains("passive-mr") && !s.contains("hydraulic"), "{s}");
+    assert!(s.contains("HIC15") && s.contains("max stroke (mm)"), "{s}");
+}
+
+#[test]
+fn bad_values_name_the_flag() {
+    for (args, needle) in [
+        (vec!["shock", "--v0", "nan"], "--v0"),
+        (vec!["shock", "--v0", "0"], "--v0"),
+        (vec!["shock", "--v0", "101"], "(0, 100]"),
+        (vec!["shock", "--ts", "-0.01"], "--ts"),
+        (vec!["shock", "--suspension", "foo"], "--suspension"),
+        (vec!["sweep", "--from", "9", "--to", "7"], "--from"),
+        (vec!["sweep", "--step", "0"], "--step"),
+        (vec!["vibration", "--points", "1"], "--points"),
+        (vec!["vibration", "--from", "-1"], "--from"),
+        (vec!["--format", "xml", "shock"], "--format"),
+    ] {
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
+    }
+}
+
+#[test]
+fn config_errors_name_the_key() {
+    let d = tmpdir("config");
+    let bad_key = d.join("bad_key.toml");
+    std::fs::write(&bad_key, "[seat]\nmas = 14.0\n").unwrap();
+    let o = run(&["shock", "--config", bad_key.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("mas"), "{}", stderr(&o));
+
+    let bad_value = d.join("bad_value.toml");
+    std::fs::write(&bad_value, "[seat]\nmass = -1.0\n").unwrap();
+    let o = run(&["shock", "--config", bad_value.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("seat.mass"), "{}", stderr(&o));
+
+    let o = run(&["shock", "--config", d.join("missing.toml").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("missing.toml"), "{}", stderr(&o));
+
+    // A valid override shows up in the dumped config.
+    let good = d.join("good.toml");
+    std::fs::write(&good, "[seat]\nmass = 14.0\n").unwrap();
+    let o = run(&["config", "--config", good.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(text.contains("mass = 14.0"), "{text}");
+    let o = run(&["--dump-config"]);
+    assert!(o.status.success());
+    assert!(String::from_utf8(o.stdout).unwrap().contains("[mr_damper]"));
+}
+
+#[test]
+fn out_dir_gets_csv_with_documented_headers() {
+    let d = tmpdir("out");
+    let o = run(&["shock", "--suspension", "semi-active", "--out", d.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(d.join("shock_semi-active.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next().unwrap(), seat_sim::History::CSV_HEADER);
+    let first: Vec<f64> = lines.next().unwrap().split(',').map(|x| x.parse().unwrap()).collect();
+    assert_eq!(first.len(), seat_sim::History::CSV_HEADER.split(',').count());
+    assert_eq!(first[0], 0.0);
+
+    let o = run(&["sweep", "--from", "6.5", "--to", "7.0", "--step", "0.25", "--out", d.to_str().unwrap(), "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for s in ["hydraulic", "passive-mr", "semi-active"] {
+        let rows = v.pointer(&format!("/suspensions/{s}/rows")).and_then(|r| r.as_array()).unwrap();
+        assert_eq!(rows.len(), 3);
+        for (i, r) in rows.iter().enumerate() {
+            assert!((finite(r, "/sink_rate") - (6.5 + 0.25 * i as f64)).abs() < 1e-9);
+            finite(r, "/forces_kN/pelvis");
+            finite(r, "/forces_kN/upper_torso_compression");
+            finite(r, "/forces_kN/upper_torso_tension");
+            finite(r, "/forces_kN/viscera");
+            finite(r, "/hic15");
+        }
+        assert!(v.pointer(&format!("/suspensions/{s}/crossings/pelvis")).is_some());
+    }
+    let csv = std::fs::read_to_string(d.join("sweep.csv")).unwrap();
+    assert!(csv.starts_with("suspension,sink_rate_m_s,pelvis_force_n,"), "{csv}");
+    assert_eq!(csv.lines().count(), 1 + 9);
+}
+
+#[test]
+fn vibration_json_rows() {
+    let o = run(&["vibration", "--from", "2", "--to", "8", "--points", "3", "--suspension", "hydraulic", "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rows = v.pointer("/suspensions/hydraulic/rows").and_then(|r| r.as_array()).unwrap();
+    assert_eq!(rows.len(), 3);
+    assert!((finite(&rows[1], "/frequency_hz") - 4.0).abs() < 1e-9);
+    for seg in ["seat", "pelvis", "upper_torso", "viscera", "head"] {
+        assert!(finite(&rows[1], &format!("/transmissibility/{seg}")) > 0.0);
+    }
+}
+
+#[test]
+fn figures_writes_three_pngs() {
+    let d = tmpdir("figures");
+    // Fewer points than the defaults keep the test quick; the figure code is the same.
+    let o = run(&["figures", "--out", d.to_str().unwrap(), "--step", "0.5", "--points", "6"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in ["fig3_transmissibility.png", "fig4_shock_response.png", "fig5_sink_rate.png"] {
+        let bytes = std::fs::read(d.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert!(bytes.len() > 10_000, "{f}: {} bytes", bytes.len());
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{f}");
+    }
+    for f in ["sweep.csv", "vibration.csv", "shock_hydraulic.csv", "shock.json", "sweep.json", "vibration.json"] {
+        assert!(d.join(f).is_file(), "{f}");
+    }
+    let o = run(&["figures"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--out"));
+}
