@@ -1,0 +1,153 @@
+//! What seat_plant_node and mr_controller_node share, kept out of both binaries so each stays a
+//! thin shell: the model configuration exposed as ROS parameters (`model.<section>.<key>`, the
+//! paper's Table 1 as their defaults, a `model_config_file` TOML in between), topic creation
+//! with the QoS of [`seat_msgs::qos`], and header stamps.
+
+use ros2_client::{MessageTypeName, Node, ParameterValue};
+use rustdds::Topic;
+use ros_node_kit::NodeIdentity;
+use seat_config::ModelConfig;
+use seat_msgs::builtin_interfaces::Time;
+use seat_msgs::std_msgs::Header;
+use serde_json::Value;
+
+/// Prefix of the model parameters.
+pub const MODEL_PREFIX: &str = "model.";
+/// The frame every seat_msgs header names: the seat's floor mount.
+pub const FRAME_ID: &str = "seat_base";
+
+#[derive(Debug, thiserror::Error)]
+pub enum NodeError {
+    #[error("{0}")]
+    Config(#[from] seat_config::ConfigError),
+    #[error("parameter `{name}`: {why}")]
+    Param { name: String, why: String },
+    #[error("{0}")]
+    Kit(String),
+}
+
+/// A JSON leaf of the flattened config as a ROS parameter value.
+pub fn json_to_param(v: &Value) -> ParameterValue {
+    match v {
+        Value::Bool(b) => ParameterValue::Boolean(*b),
+        Value::Number(n) if n.is_i64() || n.is_u64() => ParameterValue::Integer(n.as_i64().unwrap_or(i64::MAX)),
+        Value::Number(n) => ParameterValue::Double(n.as_f64().unwrap_or(f64::NAN)),
+        Value::String(s) => ParameterValue::String(s.clone()),
+        Value::Array(a) => ParameterValue::DoubleArray(a.iter().map(|x| x.as_f64().unwrap_or(f64::NAN)).collect()),
+        Value::Null | Value::Object(_) => ParameterValue::NotSet,
+    }
+}
+
+/// The model parameters (`model.*`) of `cfg`, optionally only the keys in `only`.
+pub fn model_parameters(cfg: &ModelConfig, only: Option<&[&str]>) -> Vec<(String, ParameterValue)> {
+    cfg.flatten()
+        .into_iter()
+        .filter(|(k, _)| only.is_none_or(|keys| keys.contains(&k.as_str())))
+        .map(|(k, v)| (format!("{MODEL_PREFIX}{k}"), json_to_param(&v)))
+        .collect()
+}
+
+/// Loads the base config: Table 1, or the TOML file named by `model_config_file` ("" = none).
+pub fn base_config(model_config_file: &str) -> Result<ModelConfig, NodeError> {
+    if model_config_file.is_empty() {
+        Ok(ModelConfig::default())
+    } else {
+        Ok(ModelConfig::from_toml_file(std::path::Path::new(model_config_file))?)
+    }
+}
+
+/// `base` with every `model.*` parameter applied, validated (errors name the parameter).
+pub fn config_from_parameters(base: &ModelConfig, params: &[(String, ParameterValue)]) -> Result<ModelConfig, NodeError> {
+    let entries: Vec<(String, Value)> = params
+        .iter()
+        .filter_map(|(k, v)| k.strip_prefix(MODEL_PREFIX).map(|key| (key.to_string(), ros_node_kit::params::to_json(v))))
+        .collect();
+    base.with_overrides(&entries).map_err(|e| NodeError::Param { name: "model.*".into(), why: e.to_string() })
+}
+
+/// Every declared parameter's current value, read back from the node (after `ros2 param set`).
+pub fn current_parameters(node: &Node, names: &[String]) -> Vec<(String, ParameterValue)> {
+    names.iter().filter_map(|n| node.get_parameter(n).map(|v| (n.clone(), v))).collect()
+}
+
+/// Reads a string parameter.
+pub fn param_string(params: &[(String, ParameterValue)], name: &str) -> Result<String, NodeError> {
+    match ros_node_kit::params::get(params, name) {
+        Some(v) => ros_node_kit::as_string(name, v).map_err(|e| NodeError::Kit(e.to_string())),
+        None => Err(NodeError::Param { name: name.into(), why: "not declared".into() }),
+    }
+}
+
+/// Reads a number parameter and checks it lies in `range` (inclusive), naming both on error.
+pub fn param_f64(params: &[(String, ParameterValue)], name: &str, ok: impl Fn(f64) -> bool, allowed: &str) -> Result<f64, NodeError> {
+    let v = ros_node_kit::params::get_f64(params, name).map_err(|e| NodeError::Kit(e.to_string()))?;
+    if v.is_finite() && ok(v) {
+        Ok(v)
+    } else {
+        Err(NodeError::Param { name: name.into(), why: format!("{v} is out of range: allowed {allowed}") })
+    }
+}
+
+/// Reads a bool parameter.
+pub fn param_bool(params: &[(String, ParameterValue)], name: &str) -> Result<bool, NodeError> {
+    match ros_node_kit::params::get(params, name) {
+        Some(v) => ros_node_kit::as_bool(name, v).map_err(|e| NodeError::Kit(e.to_string())),
+        None => Err(NodeError::Param { name: name.into(), why: "not declared".into() }),
+    }
+}
+
+/// Creates the topic `name` (relative names resolved and remapped for this node) of seat_msgs
+/// type `type_name`, with the QoS of [`seat_msgs::qos::for_topic`]. Returns the topic and its
+/// resolved name.
+pub fn create_topic(node: &Node, id: &NodeIdentity, name: &str, package: &str, type_name: &str) -> Result<(Topic, String), NodeError> {
+    let qos = seat_msgs::qos::for_topic(name).ok_or_else(|| NodeError::Kit(format!("no QoS for topic {name}")))?;
+    let resolved = id.resolve_topic(name).map_err(|e| NodeError::Kit(e.to_string()))?;
+    let ros_name = ros_node_kit::to_ros2_name(&resolved).map_err(|e| NodeError::Kit(e.to_string()))?;
+    let topic = node
+        .create_topic(&ros_name, MessageTypeName::new(package, type_name), &qos)
+        .map_err(|e| NodeError::Kit(format!("create topic {resolved}: {e:?}")))?;
+    Ok((topic, resolved))
+}
+
+/// A seat_msgs header at time `t` (s).
+pub fn header(t: f64) -> Header {
+    Header { stamp: Time::from_secs_f64(t), frame_id: FRAME_ID.into() }
+}
+
+/// Seconds of a header stamp.
+pub fn stamp_seconds(h: &Header) -> f64 {
+    h.stamp.as_secs_f64()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stamps_match_the_offline_quantisation() {
+        // The offline engine hands the controller seat_sim-style stamp times; the nodes get them
+        // from the header. They must be the same f64 for lockstep == offline, bit for bit.
+        for k in 0..20000u64 {
+            let t = k as f64 * 1e-4;
+            let q = {
+                let nanos = (t * 1e9).round() as i64;
+                (nanos.div_euclid(1_000_000_000) as i32) as f64 + (nanos.rem_euclid(1_000_000_000) as u32) as f64 * 1e-9
+            };
+            assert_eq!(stamp_seconds(&header(t)).to_bits(), q.to_bits(), "at {t}");
+        }
+    }
+
+    #[test]
+    fn model_parameters_round_trip() {
+        let cfg = ModelConfig::default();
+        let p = model_parameters(&cfg, None);
+        assert!(p.iter().any(|(k, v)| k == "model.pelvis.mass" && *v == ParameterValue::Double(29.0)));
+        assert!(p.iter().any(|(k, v)| k == "model.vibration.measure_cycles" && matches!(v, ParameterValue::Integer(_))));
+        assert_eq!(config_from_parameters(&cfg, &p).unwrap(), cfg);
+        let bad = vec![("model.head.mass".to_string(), ParameterValue::Double(-1.0))];
+        let e = config_from_parameters(&cfg, &bad).unwrap_err().to_string();
+        assert!(e.contains("head.mass"), "{e}");
+        let only = model_parameters(&cfg, Some(&["spring.k1"]));
+        assert_eq!(only, vec![("model.spring.k1".to_string(), ParameterValue::Double(22600.0))]);
+    }
+}
