@@ -12,235 +12,236 @@ use sha2::{Digest, Sha256};
 /// new field of any primitive type needs no change here).
 #[derive(Clone, Copy, Debug)]
 pub enum FieldType {
-  Bool,
-  Byte,
-  Char,
-  Int8,
-  UInt8,
-  Int16,
-  UInt16,
-  Int32,
-  UInt32,
-  Int64,
-  UInt64,
-  Float32,
-  Float64,
-  /// Unbounded UTF-8 string.
-  String,
-  /// A nested message: its descriptor.
-  Nested(fn() -> &'static MsgDesc),
+    Bool,
+    Byte,
+    Char,
+    Int8,
+    UInt8,
+    Int16,
+    UInt16,
+    Int32,
+    UInt32,
+    Int64,
+    UInt64,
+    Float32,
+    Float64,
+    /// Unbounded UTF-8 string.
+    String,
+    /// A nested message: its descriptor.
+    Nested(fn() -> &'static MsgDesc),
 }
 
 impl PartialEq for FieldType {
-  fn eq(&self, other: &Self) -> bool {
-    match (self, other) {
-      // Compare nested types by name: fn pointers are not reliably comparable.
-      (FieldType::Nested(a), FieldType::Nested(b)) => a().full_name() == b().full_name(),
-      (a, b) => std::mem::discriminant(a) == std::mem::discriminant(b),
+    fn eq(&self, other: &Self) -> bool {
+        match (self, other) {
+            // Compare nested types by name: fn pointers are not reliably comparable.
+            (FieldType::Nested(a), FieldType::Nested(b)) => a().full_name() == b().full_name(),
+            (a, b) => std::mem::discriminant(a) == std::mem::discriminant(b),
+        }
     }
-  }
 }
 
 impl FieldType {
-  /// The type as written in a .msg file (nested types fully qualified as `pkg/Type`).
-  pub fn msg_name(&self) -> String {
-    match self {
-      FieldType::Bool => "bool".into(),
-      FieldType::Byte => "byte".into(),
-      FieldType::Char => "char".into(),
-      FieldType::Int8 => "int8".into(),
-      FieldType::UInt8 => "uint8".into(),
-      FieldType::Int16 => "int16".into(),
-      FieldType::UInt16 => "uint16".into(),
-      FieldType::Int32 => "int32".into(),
-      FieldType::UInt32 => "uint32".into(),
-      FieldType::Int64 => "int64".into(),
-      FieldType::UInt64 => "uint64".into(),
-      FieldType::Float32 => "float32".into(),
-      FieldType::Float64 => "float64".into(),
-      FieldType::String => "string".into(),
-      FieldType::Nested(d) => format!("{}/{}", d().package, d().name),
+    /// The type as written in a .msg file (nested types fully qualified as `pkg/Type`).
+    pub fn msg_name(&self) -> String {
+        match self {
+            FieldType::Bool => "bool".into(),
+            FieldType::Byte => "byte".into(),
+            FieldType::Char => "char".into(),
+            FieldType::Int8 => "int8".into(),
+            FieldType::UInt8 => "uint8".into(),
+            FieldType::Int16 => "int16".into(),
+            FieldType::UInt16 => "uint16".into(),
+            FieldType::Int32 => "int32".into(),
+            FieldType::UInt32 => "uint32".into(),
+            FieldType::Int64 => "int64".into(),
+            FieldType::UInt64 => "uint64".into(),
+            FieldType::Float32 => "float32".into(),
+            FieldType::Float64 => "float64".into(),
+            FieldType::String => "string".into(),
+            FieldType::Nested(d) => format!("{}/{}", d().package, d().name),
+        }
     }
-  }
 
-  /// The type as `rosidl translate --to idl` writes it (`double`, `std_msgs::msg::Header`).
-  pub fn idl_name(&self) -> String {
-    match self {
-      FieldType::Bool => "boolean".into(),
-      FieldType::Byte => "octet".into(),
-      FieldType::Char => "uint8".into(),
-      FieldType::Float32 => "float".into(),
-      FieldType::Float64 => "double".into(),
-      FieldType::Nested(d) => format!("{}::msg::{}", d().package, d().name),
-      other => other.msg_name(),
+    /// The type as `rosidl translate --to idl` writes it (`double`, `std_msgs::msg::Header`).
+    pub fn idl_name(&self) -> String {
+        match self {
+            FieldType::Bool => "boolean".into(),
+            FieldType::Byte => "octet".into(),
+            FieldType::Char => "uint8".into(),
+            FieldType::Float32 => "float".into(),
+            FieldType::Float64 => "double".into(),
+            FieldType::Nested(d) => format!("{}::msg::{}", d().package, d().name),
+            other => other.msg_name(),
+        }
     }
-  }
 
-  /// `type_id` of type_description_interfaces/msg/FieldType (REP-2011).
-  pub fn type_id(&self) -> u8 {
-    match self {
-      FieldType::Nested(_) => 1,
-      FieldType::Int8 => 2,
-      FieldType::UInt8 => 3,
-      FieldType::Int16 => 4,
-      FieldType::UInt16 => 5,
-      FieldType::Int32 => 6,
-      FieldType::UInt32 => 7,
-      FieldType::Int64 => 8,
-      FieldType::UInt64 => 9,
-      FieldType::Float32 => 10,
-      FieldType::Float64 => 11,
-      FieldType::Char => 13,
-      FieldType::Bool => 15,
-      FieldType::Byte => 16,
-      FieldType::String => 17,
+    /// `type_id` of type_description_interfaces/msg/FieldType (REP-2011).
+    pub fn type_id(&self) -> u8 {
+        match self {
+            FieldType::Nested(_) => 1,
+            FieldType::Int8 => 2,
+            FieldType::UInt8 => 3,
+            FieldType::Int16 => 4,
+            FieldType::UInt16 => 5,
+            FieldType::Int32 => 6,
+            FieldType::UInt32 => 7,
+            FieldType::Int64 => 8,
+            FieldType::UInt64 => 9,
+            FieldType::Float32 => 10,
+            FieldType::Float64 => 11,
+            // rosidl maps .msg `char` to IDL uint8, and hashes the IDL type.
+            FieldType::Char => 3,
+            FieldType::Bool => 15,
+            FieldType::Byte => 16,
+            FieldType::String => 17,
+        }
     }
-  }
 }
 
 /// One field of a message, in .msg order.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FieldDesc {
-  pub name: &'static str,
-  pub ty: FieldType,
+    pub name: &'static str,
+    pub ty: FieldType,
 }
 
 /// One constant of a message (`uint8 LEVEL_SEVERE = 2`); `value` is the Rust literal.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ConstDesc {
-  pub name: &'static str,
-  pub ty: FieldType,
-  pub value: &'static str,
+    pub name: &'static str,
+    pub ty: FieldType,
+    pub value: &'static str,
 }
 
 /// Everything known about one message type.
 #[derive(Debug)]
 pub struct MsgDesc {
-  /// ROS package, e.g. `seat_msgs`.
-  pub package: &'static str,
-  /// Type name, e.g. `SeatState`.
-  pub name: &'static str,
-  pub fields: &'static [FieldDesc],
-  pub constants: &'static [ConstDesc],
-  /// The .msg file text (for seat_msgs: the file itself, embedded at compile time).
-  pub definition: &'static str,
+    /// ROS package, e.g. `seat_msgs`.
+    pub package: &'static str,
+    /// Type name, e.g. `SeatState`.
+    pub name: &'static str,
+    pub fields: &'static [FieldDesc],
+    pub constants: &'static [ConstDesc],
+    /// The .msg file text (for seat_msgs: the file itself, embedded at compile time).
+    pub definition: &'static str,
 }
 
 impl MsgDesc {
-  /// `seat_msgs/msg/SeatState`: the name ROS 2 tools, rosbag2 and MCAP schemas use.
-  pub fn full_name(&self) -> String {
-    format!("{}/msg/{}", self.package, self.name)
-  }
+    /// `seat_msgs/msg/SeatState`: the name ROS 2 tools, rosbag2 and MCAP schemas use.
+    pub fn full_name(&self) -> String {
+        format!("{}/msg/{}", self.package, self.name)
+    }
 
-  /// `seat_msgs::msg::dds_::SeatState_`: the DDS type name on the wire.
-  pub fn dds_type_name(&self) -> String {
-    format!("{}::msg::dds_::{}_", self.package, self.name)
-  }
+    /// `seat_msgs::msg::dds_::SeatState_`: the DDS type name on the wire.
+    pub fn dds_type_name(&self) -> String {
+        format!("{}::msg::dds_::{}_", self.package, self.name)
+    }
 
-  /// Every message type this one refers to, directly or not, depth first, each once.
-  pub fn dependencies(&self) -> Vec<&'static MsgDesc> {
-    fn walk(d: &MsgDesc, out: &mut Vec<&'static MsgDesc>) {
-      for f in d.fields {
-        if let FieldType::Nested(sub) = f.ty {
-          let sub = sub();
-          if !out.iter().any(|o| o.full_name() == sub.full_name()) {
-            out.push(sub);
-            walk(sub, out);
-          }
+    /// Every message type this one refers to, directly or not, depth first, each once.
+    pub fn dependencies(&self) -> Vec<&'static MsgDesc> {
+        fn walk(d: &MsgDesc, out: &mut Vec<&'static MsgDesc>) {
+            for f in d.fields {
+                if let FieldType::Nested(sub) = f.ty {
+                    let sub = sub();
+                    if !out.iter().any(|o| o.full_name() == sub.full_name()) {
+                        out.push(sub);
+                        walk(sub, out);
+                    }
+                }
+            }
         }
-      }
+        let mut out = Vec::new();
+        walk(self, &mut out);
+        out
     }
-    let mut out = Vec::new();
-    walk(self, &mut out);
-    out
-  }
 
-  /// The `ros2msg` schema text as rosbag2 stores it in MCAP: this type's .msg text, then for each
-  /// dependency a line of 80 `=`, a line `MSG: pkg/msg/Type` and its .msg text.
-  pub fn ros2msg_schema(&self) -> String {
-    let mut s = self.definition.trim_end_matches('\n').to_string();
-    for d in self.dependencies() {
-      s.push('\n');
-      s.push_str(&"=".repeat(80));
-      s.push_str("\nMSG: ");
-      s.push_str(&d.full_name());
-      s.push('\n');
-      s.push_str(d.definition.trim_end_matches('\n'));
+    /// The `ros2msg` schema text as rosbag2 stores it in MCAP: this type's .msg text, then for each
+    /// dependency a line of 80 `=`, a line `MSG: pkg/msg/Type` and its .msg text.
+    pub fn ros2msg_schema(&self) -> String {
+        let mut s = self.definition.trim_end_matches('\n').to_string();
+        for d in self.dependencies() {
+            s.push('\n');
+            s.push_str(&"=".repeat(80));
+            s.push_str("\nMSG: ");
+            s.push_str(&d.full_name());
+            s.push('\n');
+            s.push_str(d.definition.trim_end_matches('\n'));
+        }
+        s.push('\n');
+        s
     }
-    s.push('\n');
-    s
-  }
 
-  /// The JSON that REP-2011 hashes: the type description and its referenced types (sorted by
-  /// name), without default values, serialised like Python's
-  /// `json.dumps(..., separators=(', ', ': '), ensure_ascii=True)` in rosidl_generator_type_description.
-  pub fn type_description_json(&self) -> String {
-    fn one(d: &MsgDesc) -> String {
-      let fields: Vec<String> = d
-        .fields
-        .iter()
-        .map(|f| {
-          let nested = match f.ty {
-            FieldType::Nested(sub) => sub().full_name(),
-            _ => String::new(),
-          };
-          format!(
+    /// The JSON that REP-2011 hashes: the type description and its referenced types (sorted by
+    /// name), without default values, serialised like Python's
+    /// `json.dumps(..., separators=(', ', ': '), ensure_ascii=True)` in rosidl_generator_type_description.
+    pub fn type_description_json(&self) -> String {
+        fn one(d: &MsgDesc) -> String {
+            let fields: Vec<String> = d
+                .fields
+                .iter()
+                .map(|f| {
+                    let nested = match f.ty {
+                        FieldType::Nested(sub) => sub().full_name(),
+                        _ => String::new(),
+                    };
+                    format!(
             "{{\"name\": {}, \"type\": {{\"type_id\": {}, \"capacity\": 0, \"string_capacity\": 0, \
              \"nested_type_name\": {}}}}}",
             json_str(f.name),
             f.ty.type_id(),
             json_str(&nested)
           )
-        })
-        .collect();
-      format!(
-        "{{\"type_name\": {}, \"fields\": [{}]}}",
-        json_str(&d.full_name()),
-        fields.join(", ")
-      )
+                })
+                .collect();
+            format!(
+                "{{\"type_name\": {}, \"fields\": [{}]}}",
+                json_str(&d.full_name()),
+                fields.join(", ")
+            )
+        }
+        let mut refs = self.dependencies();
+        refs.sort_by_key(|d| d.full_name());
+        let refs: Vec<String> = refs.into_iter().map(one).collect();
+        format!(
+            "{{\"type_description\": {}, \"referenced_type_descriptions\": [{}]}}",
+            one(self),
+            refs.join(", ")
+        )
     }
-    let mut refs = self.dependencies();
-    refs.sort_by_key(|d| d.full_name());
-    let refs: Vec<String> = refs.into_iter().map(one).collect();
-    format!(
-      "{{\"type_description\": {}, \"referenced_type_descriptions\": [{}]}}",
-      one(self),
-      refs.join(", ")
-    )
-  }
 
-  /// REP-2011 type hash `RIHS01_<sha256 hex>`, as Jazzy's rosidl computes it from the .msg.
-  pub fn type_hash(&self) -> String {
-    let digest = Sha256::digest(self.type_description_json().as_bytes());
-    let hex: String = digest.iter().map(|b| format!("{b:02x}")).collect();
-    format!("RIHS01_{hex}")
-  }
+    /// REP-2011 type hash `RIHS01_<sha256 hex>`, as Jazzy's rosidl computes it from the .msg.
+    pub fn type_hash(&self) -> String {
+        let digest = Sha256::digest(self.type_description_json().as_bytes());
+        let hex: String = digest.iter().map(|b| format!("{b:02x}")).collect();
+        format!("RIHS01_{hex}")
+    }
 }
 
 /// A JSON string literal with Python's ensure_ascii escaping (names here are ASCII anyway).
 fn json_str(s: &str) -> String {
-  let mut o = String::from("\"");
-  for c in s.chars() {
-    match c {
-      '"' => o.push_str("\\\""),
-      '\\' => o.push_str("\\\\"),
-      c if (c as u32) < 0x20 || (c as u32) > 0x7e => {
-        let mut buf = [0u16; 2];
-        for u in c.encode_utf16(&mut buf) {
-          o.push_str(&format!("\\u{:04x}", u));
+    let mut o = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => o.push_str("\\\""),
+            '\\' => o.push_str("\\\\"),
+            c if (c as u32) < 0x20 || (c as u32) > 0x7e => {
+                let mut buf = [0u16; 2];
+                for u in c.encode_utf16(&mut buf) {
+                    o.push_str(&format!("\\u{:04x}", u));
+                }
+            }
+            c => o.push(c),
         }
-      }
-      c => o.push(c),
     }
-  }
-  o.push('"');
-  o
+    o.push('"');
+    o
 }
 
 /// A Rust type usable as a message field; implemented for the primitives here and for every
 /// message type by `ros_message!`.
 pub trait RosFieldType {
-  const TYPE: FieldType;
+    const TYPE: FieldType;
 }
 
 macro_rules! prim {
@@ -252,11 +253,11 @@ prim!(bool => Bool, i8 => Int8, u8 => UInt8, i16 => Int16, u16 => UInt16, i32 =>
 
 /// A ROS 2 message type of this crate.
 pub trait RosMsg: ros2_client::Message + Clone + std::fmt::Debug + 'static {
-  fn desc() -> &'static MsgDesc;
+    fn desc() -> &'static MsgDesc;
 
-  /// ros2-client's name for the type, for `Node::create_topic`.
-  fn type_name() -> ros2_client::MessageTypeName {
-    let d = Self::desc();
-    ros2_client::MessageTypeName::new(d.package, d.name)
-  }
+    /// ros2-client's name for the type, for `Node::create_topic`.
+    fn type_name() -> ros2_client::MessageTypeName {
+        let d = Self::desc();
+        ros2_client::MessageTypeName::new(d.package, d.name)
+    }
 }

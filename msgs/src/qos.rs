@@ -17,13 +17,13 @@ use ros2_client::qos::{Durability, History, Liveliness, Reliability, WhenFull};
 use ros2_client::QosProfile;
 
 const BASE: QosProfile = QosProfile {
-  reliability: Reliability::BestEffort,
-  durability: Durability::Volatile,
-  history: History::KeepLast { depth: 1 },
-  deadline: None,
-  lifespan: None,
-  liveliness: Liveliness::Automatic,
-  liveliness_lease: None,
+    reliability: Reliability::BestEffort,
+    durability: Durability::Volatile,
+    history: History::KeepLast { depth: 1 },
+    deadline: None,
+    lifespan: None,
+    liveliness: Liveliness::Automatic,
+    liveliness_lease: None,
 };
 
 /// REP 2003 sensor data: best effort, volatile, keep last 5.
@@ -37,65 +37,77 @@ pub const BODY_ACCELERATIONS: QosProfile = SENSOR_DATA;
 /// `seat/yield_force_command`: reliable, volatile, keep last 1. `publish` waits at most 1 ms for
 /// send-buffer space (at 1 kHz a longer wait would stall the loop it serves).
 pub const YIELD_FORCE_COMMAND: QosProfile =
-  BASE.reliability_reliable(WhenFull::Wait(Duration::from_millis(1)));
+    BASE.reliability_reliable(WhenFull::Wait(Duration::from_millis(1)));
 
 /// `seat/injury_assessment`: reliable, transient local ("latched"), keep last 1.
 pub const INJURY_ASSESSMENT: QosProfile = BASE
-  .reliability_reliable(WhenFull::Wait(Duration::from_millis(100)))
-  .durability(Durability::TransientLocal);
+    .reliability_reliable(WhenFull::Wait(Duration::from_millis(100)))
+    .durability(Durability::TransientLocal);
 
 /// `/clock`: rclcpp's ClockQoS (best effort, volatile, keep last 1).
 pub const CLOCK: QosProfile = BASE;
 
 /// The profile for a topic name of [`crate::topics`]; `None` for other names.
 pub fn for_topic(name: &str) -> Option<QosProfile> {
-  use crate::topics as t;
-  match name {
-    t::SEAT_STATE => Some(SEAT_STATE),
-    t::BODY_ACCELERATIONS => Some(BODY_ACCELERATIONS),
-    t::YIELD_FORCE_COMMAND => Some(YIELD_FORCE_COMMAND),
-    t::INJURY_ASSESSMENT => Some(INJURY_ASSESSMENT),
-    t::CLOCK => Some(CLOCK),
-    _ => None,
-  }
+    use crate::topics as t;
+    match name {
+        t::SEAT_STATE => Some(SEAT_STATE),
+        t::BODY_ACCELERATIONS => Some(BODY_ACCELERATIONS),
+        t::YIELD_FORCE_COMMAND => Some(YIELD_FORCE_COMMAND),
+        t::INJURY_ASSESSMENT => Some(INJURY_ASSESSMENT),
+        t::CLOCK => Some(CLOCK),
+        _ => None,
+    }
 }
 
 /// The same profile as RustDDS `QosPolicies`, for code that creates DDS entities directly.
 pub fn policies(p: &QosProfile) -> rustdds::QosPolicies {
-  rustdds::QosPolicies::from(p)
+    rustdds::QosPolicies::from(p)
 }
 
 #[cfg(test)]
 mod tests {
-  use super::*;
-  use rustdds::policy;
+    use super::*;
+    use rustdds::policy;
 
-  #[test]
-  fn profiles_convert_to_the_dds_policies_documented_above() {
-    let s = policies(&SEAT_STATE);
-    assert_eq!(s.reliability(), Some(policy::Reliability::BestEffort));
-    assert_eq!(s.history(), Some(policy::History::KeepLast { depth: 5 }));
-    assert_eq!(s.durability(), Some(policy::Durability::Volatile));
+    #[test]
+    fn profiles_convert_to_the_dds_policies_documented_above() {
+        let s = policies(&SEAT_STATE);
+        assert_eq!(s.reliability(), Some(policy::Reliability::BestEffort));
+        assert_eq!(s.history(), Some(policy::History::KeepLast { depth: 5 }));
+        assert_eq!(s.durability(), Some(policy::Durability::Volatile));
 
-    let c = policies(&YIELD_FORCE_COMMAND);
-    assert!(matches!(c.reliability(), Some(policy::Reliability::Reliable { .. })));
-    assert_eq!(c.history(), Some(policy::History::KeepLast { depth: 1 }));
+        let c = policies(&YIELD_FORCE_COMMAND);
+        assert!(matches!(
+            c.reliability(),
+            Some(policy::Reliability::Reliable { .. })
+        ));
+        assert_eq!(c.history(), Some(policy::History::KeepLast { depth: 1 }));
 
-    let i = policies(&INJURY_ASSESSMENT);
-    assert_eq!(i.durability(), Some(policy::Durability::TransientLocal));
-    assert!(matches!(i.reliability(), Some(policy::Reliability::Reliable { .. })));
+        let i = policies(&INJURY_ASSESSMENT);
+        assert_eq!(i.durability(), Some(policy::Durability::TransientLocal));
+        assert!(matches!(
+            i.reliability(),
+            Some(policy::Reliability::Reliable { .. })
+        ));
 
-    let k = policies(&CLOCK);
-    assert_eq!(k.reliability(), Some(policy::Reliability::BestEffort));
-    assert_eq!(k.history(), Some(policy::History::KeepLast { depth: 1 }));
-  }
-
-  #[test]
-  fn every_topic_has_a_profile() {
-    use crate::topics as t;
-    for n in [t::SEAT_STATE, t::BODY_ACCELERATIONS, t::YIELD_FORCE_COMMAND, t::INJURY_ASSESSMENT, t::CLOCK] {
-      assert!(for_topic(n).is_some(), "{n}");
+        let k = policies(&CLOCK);
+        assert_eq!(k.reliability(), Some(policy::Reliability::BestEffort));
+        assert_eq!(k.history(), Some(policy::History::KeepLast { depth: 1 }));
     }
-    assert!(for_topic("seat/unknown").is_none());
-  }
+
+    #[test]
+    fn every_topic_has_a_profile() {
+        use crate::topics as t;
+        for n in [
+            t::SEAT_STATE,
+            t::BODY_ACCELERATIONS,
+            t::YIELD_FORCE_COMMAND,
+            t::INJURY_ASSESSMENT,
+            t::CLOCK,
+        ] {
+            assert!(for_topic(n).is_some(), "{n}");
+        }
+        assert!(for_topic("seat/unknown").is_none());
+    }
 }

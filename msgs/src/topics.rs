@@ -17,46 +17,61 @@ pub const CLOCK: &str = "/clock";
 /// with this, not with the relative name: ros2-client 0.12.1 maps a relative name in the root
 /// namespace to `rt//seat/state` (double slash), which no ROS 2 peer matches.
 pub fn resolve(ns: &str, name: &str) -> ros2_client::Name {
-  let full = if name.starts_with('/') {
-    name.to_string()
-  } else if ns == "/" || ns.is_empty() {
-    format!("/{name}")
-  } else {
-    format!("{}/{name}", ns.trim_end_matches('/'))
-  };
-  ros2_client::Name::parse(&full).expect("valid topic name")
+    let full = if name.starts_with('/') {
+        name.to_string()
+    } else if ns == "/" || ns.is_empty() {
+        format!("/{name}")
+    } else {
+        format!("{}/{name}", ns.trim_end_matches('/'))
+    };
+    ros2_client::Name::parse(&full).expect("valid topic name")
 }
 
 /// The DDS topic name that [`resolve`]`(ns, name)` gets on the wire (ros2-client's own mapping).
 pub fn dds_topic_name(ns: &str, name: &str) -> String {
-  let ns = ns.trim_end_matches('/');
-  let node = ros2_client::NodeName::new(if ns.is_empty() { "/" } else { ns }, "any_node")
-    .expect("valid namespace");
-  resolve(ns, name).to_dds_name("rt", &node, "")
+    let ns = ns.trim_end_matches('/');
+    let node = ros2_client::NodeName::new(if ns.is_empty() { "/" } else { ns }, "any_node")
+        .expect("valid namespace");
+    resolve(ns, name).to_dds_name("rt", &node, "")
 }
 
 #[cfg(test)]
 mod tests {
-  use super::*;
+    use super::*;
 
-  #[test]
-  fn wire_names_follow_ros2_mapping() {
-    assert_eq!(dds_topic_name("/", SEAT_STATE), "rt/seat/state");
-    assert_eq!(dds_topic_name("/", BODY_ACCELERATIONS), "rt/seat/body_accelerations");
-    assert_eq!(dds_topic_name("/", YIELD_FORCE_COMMAND), "rt/seat/yield_force_command");
-    assert_eq!(dds_topic_name("/", INJURY_ASSESSMENT), "rt/seat/injury_assessment");
-    assert_eq!(dds_topic_name("/lab1", YIELD_FORCE_COMMAND), "rt/lab1/seat/yield_force_command");
-    assert_eq!(dds_topic_name("/lab1/rig2/", SEAT_STATE), "rt/lab1/rig2/seat/state");
-    // /clock is absolute: a namespace does not move it.
-    assert_eq!(dds_topic_name("/lab1", CLOCK), "rt/clock");
-  }
+    #[test]
+    fn wire_names_follow_ros2_mapping() {
+        assert_eq!(dds_topic_name("/", SEAT_STATE), "rt/seat/state");
+        assert_eq!(
+            dds_topic_name("/", BODY_ACCELERATIONS),
+            "rt/seat/body_accelerations"
+        );
+        assert_eq!(
+            dds_topic_name("/", YIELD_FORCE_COMMAND),
+            "rt/seat/yield_force_command"
+        );
+        assert_eq!(
+            dds_topic_name("/", INJURY_ASSESSMENT),
+            "rt/seat/injury_assessment"
+        );
+        assert_eq!(
+            dds_topic_name("/lab1", YIELD_FORCE_COMMAND),
+            "rt/lab1/seat/yield_force_command"
+        );
+        assert_eq!(
+            dds_topic_name("/lab1/rig2/", SEAT_STATE),
+            "rt/lab1/rig2/seat/state"
+        );
+        // /clock is absolute: a namespace does not move it.
+        assert_eq!(dds_topic_name("/lab1", CLOCK), "rt/clock");
+    }
 
-  #[test]
-  fn ros2_client_maps_relative_names_in_root_namespace_with_a_double_slash() {
-    // Why `resolve` exists. If this starts failing, ros2-client got fixed, and `resolve` is
-    // merely redundant.
-    let root = ros2_client::NodeName::new("/", "n").unwrap();
-    let rel = ros2_client::Name::parse(SEAT_STATE).unwrap();
-    assert_eq!(rel.to_dds_name("rt", &root, ""), "rt//seat/state");
-  }
+    #[test]
+    fn ros2_client_maps_relative_names_in_root_namespace_with_a_double_slash() {
+        // Why `resolve` exists. If this starts failing, ros2-client got fixed, and `resolve` is
+        // merely redundant.
+        let root = ros2_client::NodeName::new("/", "n").unwrap();
+        let rel = ros2_client::Name::parse(SEAT_STATE).unwrap();
+        assert_eq!(rel.to_dds_name("rt", &root, ""), "rt//seat/state");
+    }
 }

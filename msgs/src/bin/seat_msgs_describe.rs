@@ -7,35 +7,35 @@ use seat_msgs::desc::FieldType;
 use serde_json::json;
 
 fn main() {
-  let types = seat_msgs::all_types();
-  if std::env::args().any(|a| a == "--hashes") {
-    println!("pub const TYPE_HASHES: &[(&str, &str)] = &[");
-    for d in &types {
-      println!("  (\"{}\", \"{}\"),", d.full_name(), d.type_hash());
+    let types = seat_msgs::all_types();
+    if std::env::args().any(|a| a == "--hashes") {
+        println!("pub const TYPE_HASHES: &[(&str, &str)] = &[");
+        for d in &types {
+            println!("  (\"{}\", \"{}\"),", d.full_name(), d.type_hash());
+        }
+        println!("];");
+        return;
     }
-    println!("];");
-    return;
-  }
-  let out: Vec<_> = types
-    .iter()
-    .map(|d| {
-      json!({
-        "name": d.full_name(),
-        "dds_type_name": d.dds_type_name(),
-        "fields": d.fields.iter().map(|f| json!({
-          "name": f.name,
-          "msg_type": f.ty.msg_name(),
-          "idl_type": f.ty.idl_name(),
-          "nested": matches!(f.ty, FieldType::Nested(_)),
-        })).collect::<Vec<_>>(),
-        "constants": d.constants.iter().map(|c| json!({
-          "name": c.name, "msg_type": c.ty.msg_name(), "value": c.value,
-        })).collect::<Vec<_>>(),
-        "type_hash": d.type_hash(),
-        "type_description_json": d.type_description_json(),
-        "ros2msg_schema": d.ros2msg_schema(),
-      })
-    })
-    .collect();
-  println!("{}", serde_json::to_string_pretty(&out).unwrap());
+    let out: Vec<_> = types
+        .iter()
+        .map(|d| {
+            json!({
+              "name": d.full_name(),
+              "dds_type_name": d.dds_type_name(),
+              "fields": d.fields.iter().map(|f| json!({
+                "name": f.name,
+                "msg_type": f.ty.msg_name(),
+                "idl_type": f.ty.idl_name(),
+                "nested": matches!(f.ty, FieldType::Nested(_)),
+              })).collect::<Vec<_>>(),
+              "constants": d.constants.iter().map(|c| json!({
+                "name": c.name, "msg_type": c.ty.msg_name(), "value": c.value,
+              })).collect::<Vec<_>>(),
+              "type_hash": d.type_hash(),
+              "type_description_json": d.type_description_json(),
+              "ros2msg_schema": d.ros2msg_schema(),
+            })
+        })
+        .collect();
+    println!("{}", serde_json::to_string_pretty(&out).unwrap());
 }
