@@ -1,1 +1,207 @@
-fn main() {}
+//! mr_controller_node: subscribes `seat/state`, answers each SeatState on
+//! `seat/yield_force_command` (echoing its seq as `state_seq`) with the semi-active MR law of
+//! Choi & Wereley (2005): Sontag-formula RCLF (Eqs. 22-30), clipped to [0, F_max], through the
+//! first-order lag τ (Eq. 32). It knows nothing about whether its input is simulated: a rig's
+//! sensor bridge publishing SeatState drives it the same way as seat_plant_node.
+//!
+//! ```text
+//! mr_controller_node [--ros-args -r __ns:=/rig2 -p law:=constant -p constant_force:=1200.0]
+//! ```
+//! Parameters: `law` (rclf | constant | off), `constant_force` (N), `model_config_file`
+//! (TOML), `use_sim_time`, and the law's model parameters `model.*` (K1, C1, the five masses,
+//! λ1, λ2, F_max, τ, δ; defaults: Table 1). Changes apply from the next run (seq 0).
+
+mod responder;
+
+use std::error::Error;
+use std::process::ExitCode;
+use std::sync::{Arc, Mutex};
+
+use mr_control::{ControlLaw, ControllerParams};
+use ros2_client::ParameterValue;
+use ros_node_kit::{close_node, init_logging, make_context, node_options, resolve_parameters, rosout, DdsEnv, LogLevel, NodeIdentity, RosArgs, ShutdownSignal};
+use seat_config::ModelConfig;
+use seat_msgs::msg::{SeatState, YieldForceCommand};
+use seat_msgs::rosgraph_msgs::Clock;
+use seat_msgs::topics;
+
+use responder::{Responder, Response};
+
+/// The model keys the law reads (Eq. 30 and the clip/lag); only these are parameters here.
+const LAW_KEYS: [&str; 12] = [
+    "spring.k1",
+    "mr_damper.c1",
+    "mr_damper.lambda1",
+    "mr_damper.lambda2",
+    "mr_damper.max_yield_force",
+    "mr_damper.tau",
+    "controller.delta_gain",
+    "seat.mass",
+    "pelvis.mass",
+    "upper_torso.mass",
+    "viscera.mass",
+    "head.mass",
+];
+
+type Params = Vec<(String, ParameterValue)>;
+
+fn defaults(cfg: &ModelConfig, file: &str) -> Params {
+    let mut d: Params = vec![
+        ("law".into(), ParameterValue::String("rclf".into())),
+        ("constant_force".into(), ParameterValue::Double(cfg.mr_damper.passive_yield_force)),
+        ("model_config_file".into(), ParameterValue::String(file.into())),
+        ("use_sim_time".into(), ParameterValue::Boolean(false)),
+    ];
+    d.extend(seat_node::model_parameters(cfg, Some(&LAW_KEYS)));
+    d
+}
+
+/// The controller's parameters from the node's parameters; errors name the parameter.
+fn controller_params(base: &ModelConfig, p: &Params) -> Result<ControllerParams, String> {
+    let cfg = seat_node::config_from_parameters(base, p).map_err(|e| e.to_string())?;
+    let law = match seat_node::param_string(p, "law").map_err(|e| e.to_string())?.as_str() {
+        "rclf" => ControlLaw::Rclf(seat_sim_params(&cfg)),
+        "constant" => {
+            let f = seat_node::param_f64(p, "constant_force", |f| (0.0..=cfg.mr_damper.max_yield_force).contains(&f), "[0, model.mr_damper.max_yield_force] N").map_err(|e| e.to_string())?;
+            ControlLaw::Constant(f)
+        }
+        "off" => ControlLaw::Off,
+        other => return Err(format!("parameter `law` = `{other}`: allowed rclf, constant, off")),
+    };
+    let params = ControllerParams { law, f_max: cfg.mr_damper.max_yield_force, tau: cfg.mr_damper.tau };
+    params.validate().map_err(|e| e.to_string())?;
+    Ok(params)
+}
+
+/// Eq. 30's parameters from the model (the same mapping the offline engine uses).
+fn seat_sim_params(cfg: &ModelConfig) -> mr_control::RclfParams {
+    mr_control::RclfParams {
+        k1: cfg.spring.k1,
+        c1: cfg.mr_damper.c1,
+        total_mass: cfg.total_mass(),
+        lambda1: cfg.mr_damper.lambda1,
+        lambda2: cfg.mr_damper.lambda2,
+        delta_gain: cfg.controller.delta_gain,
+    }
+}
+
+#[tokio::main(flavor = "current_thread")]
+async fn main() -> ExitCode {
+    match run().await {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("mr_controller_node: error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+async fn run() -> Result<(), Box<dyn Error>> {
+    let mut stop = ShutdownSignal::install()?;
+    let (ros, rest) = RosArgs::from_env()?;
+    #[derive(clap::Parser)]
+    #[command(about = "ROS 2 node: the MR seat's semi-active yield-force controller")]
+    struct Cli {}
+    let _cli = <Cli as clap::Parser>::parse_from(rest);
+    init_logging(&ros)?;
+    let dds = DdsEnv::from_env()?;
+    let id = NodeIdentity::new("mr_controller_node", "/", &ros)?;
+
+    // Parameters: Table 1 < model_config_file < params files and -p.
+    let table1 = ModelConfig::default();
+    let first = resolve_parameters(&ros, &id, &as_refs(&defaults(&table1, "")))?;
+    let file = seat_node::param_string(&first, "model_config_file")?;
+    let base = seat_node::base_config(&file)?;
+    let params = resolve_parameters(&ros, &id, &as_refs(&defaults(&base, &file)))?;
+    let mut responder = Responder::new(controller_params(&base, &params).map_err(|e| e.to_string())?)?;
+    let use_sim_time = seat_node::param_bool(&params, "use_sim_time")?;
+
+    // Parameter services: a change is validated against the whole set, then applied at the
+    // next run.
+    let store = Arc::new(Mutex::new(params.clone()));
+    let dirty = Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let (vstore, vbase) = (store.clone(), base.clone());
+    let (sstore, sdirty) = (store.clone(), dirty.clone());
+    let options = node_options(&ros, &params)
+        .parameter_validator(Box::new(move |name, value| {
+            if name == "model_config_file" || name == "use_sim_time" {
+                return Err(format!("`{name}` is read at start-up only; restart the node to change it"));
+            }
+            let mut p = vstore.lock().unwrap().clone();
+            match p.iter_mut().find(|(n, _)| n == name) {
+                Some(slot) => slot.1 = value.clone(),
+                None => return Err(format!("unknown parameter `{name}`")),
+            }
+            controller_params(&vbase, &p).map(|_| ())
+        }))
+        .parameter_set_action(Box::new(move |name, value| {
+            if let Some(slot) = sstore.lock().unwrap().iter_mut().find(|(n, _)| n == name) {
+                slot.1 = value.clone();
+            }
+            sdirty.store(true, std::sync::atomic::Ordering::SeqCst);
+            Ok(())
+        }));
+
+    let context = make_context(&dds)?;
+    let mut node = context.new_node(id.node_name()?, options)?;
+    let spinner = tokio::spawn(node.spinner()?.spin());
+    let (state_topic, state_name) = seat_node::create_topic(&node, &id, topics::SEAT_STATE, "seat_msgs", "SeatState")?;
+    let (cmd_topic, cmd_name) = seat_node::create_topic(&node, &id, topics::YIELD_FORCE_COMMAND, "seat_msgs", "YieldForceCommand")?;
+    let (clock_topic, _) = seat_node::create_topic(&node, &id, topics::CLOCK, "rosgraph_msgs", "Clock")?;
+    let states = node.create_subscription::<SeatState>(&state_topic, None)?;
+    let commands = node.create_publisher::<YieldForceCommand>(&cmd_topic, None)?;
+    let clock = node.create_subscription::<Clock>(&clock_topic, None)?;
+    rosout(&node, LogLevel::Info, &format!("{} up: {state_name} -> {cmd_name}, law {:?}", id.fully_qualified_name(), responder_law(&store)));
+    println!("{}", serde_json::json!({"event": "start", "node": id.fully_qualified_name(), "state_topic": state_name, "command_topic": cmd_name, "domain_id": dds.domain_id, "localhost_only": dds.localhost_only}));
+
+    let mut sim_now: Option<f64> = None;
+    let mut rejected_logged = 0u64;
+    let signal = loop {
+        tokio::select! {
+            s = stop.recv() => break s,
+            c = clock.async_take(), if use_sim_time => {
+                if let Ok((c, _)) = c { sim_now = Some(c.clock.as_secs_f64()); }
+            }
+            r = states.async_take() => {
+                let Ok((state, _info)) = r else { continue };
+                if dirty.swap(false, std::sync::atomic::Ordering::SeqCst) {
+                    let p = store.lock().unwrap().clone();
+                    match controller_params(&base, &p) {
+                        Ok(cp) => { let _ = responder.set_params(cp); rosout(&node, LogLevel::Info, "parameters changed: effective from the next run"); }
+                        Err(e) => rosout(&node, LogLevel::Warn, &format!("parameters not applied: {e}")),
+                    }
+                }
+                match responder.on_state(&state) {
+                    Response::Command { state_seq, desired_force, yield_force } | Response::Repeat { state_seq, desired_force, yield_force } => {
+                        // The command's stamp: sim time from /clock under use_sim_time, else
+                        // the state's own stamp (the instant the command answers).
+                        let stamp = if use_sim_time { sim_now.unwrap_or(seat_node::stamp_seconds(&state.header)) } else { seat_node::stamp_seconds(&state.header) };
+                        let cmd = YieldForceCommand { header: seat_node::header(stamp), state_seq, desired_force, yield_force };
+                        if let Err(e) = commands.async_publish(cmd).await {
+                            rosout(&node, LogLevel::Warn, &format!("publish failed: {e:?}"));
+                        }
+                    }
+                    Response::Reject(why) => {
+                        // Count all, log the first few and then every 1000th (a 1 kHz stream of
+                        // bad states must not flood /rosout).
+                        rejected_logged += 1;
+                        if rejected_logged <= 5 || rejected_logged % 1000 == 0 {
+                            rosout(&node, LogLevel::Warn, &format!("rejected: {why}"));
+                        }
+                    }
+                }
+            }
+        }
+    };
+    println!("{}", serde_json::json!({"event": "exit", "signal": format!("{signal:?}"), "counters": responder.counters}));
+    close_node((states, commands, clock), node, Some(spinner), context).await;
+    Ok(())
+}
+
+fn as_refs(p: &Params) -> Vec<(&str, ParameterValue)> {
+    p.iter().map(|(k, v)| (k.as_str(), v.clone())).collect()
+}
+
+fn responder_law(store: &Arc<Mutex<Params>>) -> String {
+    seat_node::param_string(&store.lock().unwrap(), "law").unwrap_or_default()
+}
