@@ -158,7 +158,7 @@ pub fn fig4(r: &ShockReport, path: &Path) -> Result<(), PlotError> {
     let panels = root.split_evenly((3, 2));
     let titles = ["a) Seat", "b) Pelvis", "c) Upper torso", "d) Viscera", "e) Head"];
     let t_end_ms = r.runs.iter().map(|run| run.history.time.last().copied().unwrap_or(0.15)).fold(0.0, f64::max) * 1e3;
-    let t_end_ms = if t_end_ms > 0.0 { t_end_ms.min(150.0).max(1.0) } else { 150.0 };
+    let t_end_ms = if t_end_ms > 0.0 { t_end_ms.clamp(1.0, 150.0) } else { 150.0 };
     for (i, title) in titles.iter().enumerate() {
         let (mut lo, mut hi) = (0.0f64, 0.0f64);
         for run in &r.runs {
