@@ -124,6 +124,10 @@ async fn run() -> Result<(), Box<dyn Error>> {
     let (sstore, sdirty) = (store.clone(), dirty.clone());
     let options = node_options(&ros, &params)
         .parameter_validator(Box::new(move |name, value| {
+            if vstore.lock().unwrap().iter().any(|(n, v)| n == name && v == value) {
+                // Declaration at node creation, or a no-op set.
+                return Ok(());
+            }
             if name == "model_config_file" || name == "use_sim_time" {
                 return Err(format!("`{name}` is read at start-up only; restart the node to change it"));
             }
@@ -136,15 +140,17 @@ async fn run() -> Result<(), Box<dyn Error>> {
         }))
         .parameter_set_action(Box::new(move |name, value| {
             if let Some(slot) = sstore.lock().unwrap().iter_mut().find(|(n, _)| n == name) {
-                slot.1 = value.clone();
+                if slot.1 != *value {
+                    slot.1 = value.clone();
+                    sdirty.store(true, std::sync::atomic::Ordering::SeqCst);
+                }
             }
-            sdirty.store(true, std::sync::atomic::Ordering::SeqCst);
             Ok(())
         }));
 
     let context = make_context(&dds)?;
     let mut node = context.new_node(id.node_name()?, options)?;
-    let spinner = tokio::spawn(node.spinner()?.spin());
+    let spinner = ros_node_kit::spawn_spinner(node.spinner()?);
     let (state_topic, state_name) = seat_node::create_topic(&node, &id, topics::SEAT_STATE, "seat_msgs", "SeatState")?;
     let (cmd_topic, cmd_name) = seat_node::create_topic(&node, &id, topics::YIELD_FORCE_COMMAND, "seat_msgs", "YieldForceCommand")?;
     let (clock_topic, _) = seat_node::create_topic(&node, &id, topics::CLOCK, "rosgraph_msgs", "Clock")?;

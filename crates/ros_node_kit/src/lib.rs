@@ -15,7 +15,7 @@ pub use env::{make_context, ContextError, DdsEnv, DiscoveryRange, EnvError};
 pub use logging::{init_logging, rosout};
 pub use names::{to_ros2_name, NameError, NodeIdentity};
 pub use params::{as_bool, as_f64, as_i64, as_string, resolve_parameters, ParamError};
-pub use shutdown::{close_node, shutdown_signal, ShutdownSignal, Signal};
+pub use shutdown::{close_node, shutdown_signal, spawn_spinner, ShutdownSignal, Signal};
 
 /// `NodeOptions` with rosout as `--enable/--disable-rosout-logs` says and every parameter in
 /// `params` declared (so `ros2 param get` sees them and their types are fixed).

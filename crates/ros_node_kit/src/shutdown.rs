@@ -80,3 +80,20 @@ pub async fn close_node<E, R>(
     tokio::time::sleep(DRAIN).await;
     drop(context);
 }
+
+/// Runs a node's spinner (parameter services, graph and /rosout bookkeeping) on a thread of
+/// its own instead of on the caller's runtime: the spinner does blocking DDS work during
+/// discovery, which otherwise stalls a current-thread control loop for tens of milliseconds
+/// (measured: 30-60 ms stalls in a 1500-period lockstep run, every run). The handle works
+/// with [`close_node`].
+pub fn spawn_spinner(
+    spinner: ros2_client::Spinner,
+) -> tokio::task::JoinHandle<Result<(), String>> {
+    tokio::task::spawn_blocking(move || {
+        let rt = tokio::runtime::Builder::new_current_thread()
+            .enable_all()
+            .build()
+            .map_err(|e| e.to_string())?;
+        rt.block_on(spinner.spin()).map_err(|e| format!("{e:?}"))
+    })
+}

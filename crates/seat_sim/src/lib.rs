@@ -11,6 +11,6 @@ mod run;
 pub mod studies;
 
 pub use history::History;
-pub use measures::{EndStopHit, RunMeasures, SegmentPeaks, ForcesKn, SEGMENTS};
+pub use measures::{DecelPeak, EndStopHit, ForcesKn, RunMeasures, SegmentPeaks, SEGMENTS};
 pub use run::{controller_params, offline_run, rclf_params, stamp_seconds, RunError, RunResult, RunSpec, SeatSample, Simulation};
 pub use seat_physics::Suspension;

@@ -203,11 +203,17 @@ impl Simulation {
         self.f0
     }
 
+    /// z̈1..z̈5 now, with the F0 currently held (the BodyAccelerations topic).
+    pub fn accelerations(&self) -> [f64; 5] {
+        let floor = self.spec.excitation.at(self.time());
+        self.plant.accelerations_from(&self.plant.forces(&floor, &self.y, self.f0))
+    }
+
     /// The state a controller (or the SeatState topic) sees now.
     pub fn seat_state(&self) -> SeatSample {
         let t = self.time();
         let floor = self.spec.excitation.at(t);
-        let a = self.plant.accelerations_from(&self.plant.forces(&floor, &self.y, self.f0));
+        let a = self.accelerations();
         SeatSample {
             seq: self.k,
             time: t,
