@@ -23,8 +23,17 @@ pub struct Counters {
     pub fallback_activations: u64,
     /// Control periods integrated with the fallback force.
     pub fallback_periods: u64,
-    /// Real time only: control ticks that started late by more than one period.
+    /// Real time only: control ticks that started late by more than half a period.
     pub overruns: u64,
+}
+
+/// When the fail-safe acted, in sim time (s): for the report and the fallback-latency test.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct FallbackTimes {
+    /// Sim time of the state answered by the last valid command before the first fallback.
+    pub last_valid_before_fallback_s: Option<f64>,
+    /// Sim time at which the first fallback period started.
+    pub first_fallback_s: Option<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq)]

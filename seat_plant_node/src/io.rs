@@ -57,11 +57,6 @@ impl Io {
         let s = sim.seat_state();
         let a = sim.accelerations();
         let header = seat_node::header(s.time);
-        if self.publish_clock {
-            let c = Clock { clock: header.stamp.clone() };
-            self.record(&self.names.clock.clone(), &c, s.time);
-            let _ = self.clock.publish(c);
-        }
         let state = SeatState {
             header: header.clone(),
             seq: s.seq,
@@ -81,10 +76,16 @@ impl Io {
             viscera_acceleration: a[3],
             head_acceleration: a[4],
         };
+        // The state first: it is the latency-critical one (the controller answers it).
+        let _ = self.state.publish(state.clone());
+        if self.publish_clock {
+            let c = Clock { clock: state.header.stamp.clone() };
+            let _ = self.clock.publish(c.clone());
+            self.record(&self.names.clock.clone(), &c, s.time);
+        }
+        let _ = self.body.publish(body.clone());
         self.record(&self.names.state.clone(), &state, s.time);
         self.record(&self.names.body.clone(), &body, s.time);
-        let _ = self.state.publish(state.clone());
-        let _ = self.body.publish(body);
         state
     }
 

@@ -9,7 +9,7 @@ use ros_node_kit::{rosout, LogLevel};
 use seat_msgs::msg::SeatState;
 use seat_sim::Simulation;
 
-use crate::gate::{CommandGate, Offer};
+use crate::gate::{CommandGate, FallbackTimes, Offer};
 use crate::io::Io;
 use crate::settings::RunSettings;
 
@@ -19,6 +19,7 @@ pub struct Outcome {
     pub gate: CommandGate,
     /// Stopped early by SIGINT/SIGTERM.
     pub interrupted: bool,
+    pub fallback_times: FallbackTimes,
 }
 
 fn apply_offer(node: &Node, gate: &mut CommandGate, offer: &Offer) -> Option<(f64, f64)> {
@@ -40,8 +41,12 @@ fn apply_offer(node: &Node, gate: &mut CommandGate, offer: &Offer) -> Option<(f6
     }
 }
 
-fn fall_back(node: &Node, gate: &mut CommandGate, timeout: f64, t: f64) -> f64 {
+fn fall_back(node: &Node, gate: &mut CommandGate, timeout: f64, t: f64, times: &mut FallbackTimes, last_valid: Option<f64>) -> f64 {
     if gate.enter_fallback() {
+        if times.first_fallback_s.is_none() {
+            times.first_fallback_s = Some(t);
+            times.last_valid_before_fallback_s = last_valid;
+        }
         rosout(
             node,
             LogLevel::Warn,
@@ -67,28 +72,33 @@ pub async fn lockstep(node: &Node, io: &mut Io, s: &RunSettings, stop: &AtomicBo
     // Re-send a state whose answer is overdue (best-effort samples can be lost): the controller
     // repeats its answer to a repeated state without stepping its lag twice.
     let resend = Duration::from_millis(5).min(timeout / 2);
+    let mut times = FallbackTimes::default();
+    let mut last_valid: Option<f64> = None;
     let mut interrupted = false;
     while !sim.is_finished() {
         if stop.load(Ordering::SeqCst) {
             interrupted = true;
             break;
         }
-        let t_pub = Instant::now();
         let state = io.publish_sample(&sim);
         gate.counters.states_published += 1;
-        let pub_dt = t_pub.elapsed();
+        let t = state_time(&state);
         let (f0, desired) = if controlled {
-            let wait = if gate.in_fallback() { Duration::from_millis(1) } else { timeout };
-            let t_wait = Instant::now();
-            let answer = wait_for_answer(node, io, &mut gate, &state, wait, resend).await;
-            if t_wait.elapsed() > Duration::from_millis(3) || pub_dt > Duration::from_millis(3) {
-                tracing::debug!("state {}: publish took {:?}, answer took {:?}", state.seq, pub_dt, t_wait.elapsed());
-            }
+            let answer = if gate.in_fallback() {
+                // On fallback: do not wait (a dead controller must not stall the run), but take
+                // any valid answer that has come in; it ends the fallback.
+                drain_answers(node, io, &mut gate, &state)
+            } else {
+                wait_for_answer(node, io, &mut gate, &state, timeout, resend).await
+            };
             match answer {
-                Some(fd) => fd,
+                Some(fd) => {
+                    last_valid = Some(t);
+                    fd
+                }
                 None => {
                     gate.counters.commands_missing += 1;
-                    let f = fall_back(node, &mut gate, s.lockstep_timeout, state_time(&state));
+                    let f = fall_back(node, &mut gate, s.lockstep_timeout, t, &mut times, last_valid);
                     (f, f)
                 }
             }
@@ -98,7 +108,21 @@ pub async fn lockstep(node: &Node, io: &mut Io, s: &RunSettings, stop: &AtomicBo
         };
         sim.advance(f0, desired)?;
     }
-    Ok(Outcome { sim, gate, interrupted })
+    Ok(Outcome { sim, gate, interrupted, fallback_times: times })
+}
+
+/// Takes every command already received, without waiting; the newest valid one wins.
+fn drain_answers(node: &Node, io: &mut Io, gate: &mut CommandGate, state: &SeatState) -> Option<(f64, f64)> {
+    let mut newest = None;
+    while let Ok(Some((cmd, _))) = io.commands.take() {
+        let topic = io.names.commands.clone();
+        io.record(&topic, &cmd, state_time(state));
+        let offer = gate.offer(&cmd, state.seq);
+        if let Some(fd) = apply_offer(node, gate, &offer) {
+            newest = Some(fd);
+        }
+    }
+    newest
 }
 
 fn state_time(s: &SeatState) -> f64 {
@@ -138,67 +162,88 @@ async fn wait_for_answer(node: &Node, io: &mut Io, gate: &mut CommandGate, state
 /// Real time: a wall-clock loop at the control period, physics substepped inside; applies the
 /// newest valid command (zero-order hold), counts late and missing commands, falls back when
 /// none has been valid for `command_timeout`.
+///
+/// The loop sleeps with the OS timer (tens of µs of slack) rather than tokio's, whose 1 ms
+/// granularity makes a 1 kHz loop jitter by a whole period; it yields to the runtime once per
+/// period so the shutdown signal is still seen. Commands are taken without blocking.
 pub async fn realtime(node: &Node, io: &mut Io, s: &RunSettings, stop: &AtomicBool) -> Result<Outcome, seat_sim::RunError> {
     let mut sim = Simulation::new(&s.cfg, s.spec.clone())?;
     let mut gate = CommandGate::new(s.cfg.mr_damper.max_yield_force, s.fallback_yield_force);
     let controlled = s.suspension.is_controlled();
     let period = Duration::from_secs_f64(s.spec.control_period);
     let timeout = Duration::from_secs_f64(s.command_timeout);
-    let mut tick = tokio::time::interval(period);
-    // Keep the average rate: a late tick is followed by quick ones (counted as overruns).
-    tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Burst);
-    tick.tick().await;
+    let mut times = FallbackTimes::default();
     let mut held = sim.passive_yield_force();
     let mut desired = held;
-    let mut last_valid = Instant::now();
+    let mut last_valid_wall = Instant::now();
+    let mut last_valid: Option<f64> = None;
     let mut state = io.publish_sample(&sim);
     gate.counters.states_published += 1;
     let mut answered = false;
     let mut interrupted = false;
+    let start = Instant::now();
+    let mut published_at = Instant::now();
+    let mut rtts: Vec<f64> = Vec::new();
+    let mut k: u32 = 0;
     while !sim.is_finished() {
         if stop.load(Ordering::SeqCst) {
             interrupted = true;
             break;
         }
-        tokio::select! {
-            scheduled = tick.tick() => {
-                if scheduled.elapsed() > period {
-                    gate.counters.overruns += 1;
-                }
-                let f0 = if controlled {
-                    if !answered {
-                        gate.counters.commands_missing += 1;
-                    }
-                    if last_valid.elapsed() > timeout {
-                        fall_back(node, &mut gate, s.command_timeout, state_time(&state))
-                    } else {
-                        held
-                    }
-                } else {
-                    held
-                };
-                sim.advance(f0, if gate.in_fallback() { f0 } else { desired })?;
-                if !sim.is_finished() {
-                    state = io.publish_sample(&sim);
-                    gate.counters.states_published += 1;
-                }
-                answered = false;
-            }
-            r = io.commands.async_take(), if controlled => {
-                let Ok((cmd, _)) = r else { continue };
+        // Wait for tick k + 1, taking commands as they come.
+        k += 1;
+        let tick = start + period * k;
+        loop {
+            while let Ok(Some((cmd, _))) = io.commands.take() {
                 let topic = io.names.commands.clone();
                 io.record(&topic, &cmd, state_time(&state));
                 let offer = gate.offer(&cmd, state.seq);
                 if matches!(offer, Offer::Current { .. }) {
                     answered = true;
+                    rtts.push(published_at.elapsed().as_secs_f64());
                 }
                 if let Some((y, d)) = apply_offer(node, &mut gate, &offer) {
                     held = y;
                     desired = d;
-                    last_valid = Instant::now();
+                    last_valid_wall = Instant::now();
+                    last_valid = Some(state_time(&state));
                 }
             }
+            let now = Instant::now();
+            if now >= tick {
+                if now - tick > period / 2 {
+                    gate.counters.overruns += 1;
+                }
+                break;
+            }
+            // Poll commands every 50 µs (a 1 kHz answer arrives ~0.15-0.3 ms after its state).
+            std::thread::sleep((tick - now).min(Duration::from_micros(50)));
         }
+        let f0 = if controlled {
+            if !answered {
+                gate.counters.commands_missing += 1;
+            }
+            if last_valid_wall.elapsed() > timeout {
+                fall_back(node, &mut gate, s.command_timeout, state_time(&state), &mut times, last_valid)
+            } else {
+                held
+            }
+        } else {
+            held
+        };
+        sim.advance(f0, if gate.in_fallback() { f0 } else { desired })?;
+        if !sim.is_finished() {
+            state = io.publish_sample(&sim);
+            published_at = Instant::now();
+            gate.counters.states_published += 1;
+        }
+        answered = false;
+        tokio::task::yield_now().await;
     }
-    Ok(Outcome { sim, gate, interrupted })
+    if !rtts.is_empty() {
+        rtts.sort_by(f64::total_cmp);
+        let q = |p: f64| rtts[((rtts.len() - 1) as f64 * p) as usize] * 1e6;
+        tracing::info!("real-time state->command round trip: median {:.0} us, p90 {:.0} us, max {:.0} us over {} answers", q(0.5), q(0.9), q(1.0), rtts.len());
+    }
+    Ok(Outcome { sim, gate, interrupted, fallback_times: times })
 }
