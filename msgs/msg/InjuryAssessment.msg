@@ -3,7 +3,8 @@
 
 # stamp: simulation time at the end of the run, frame_id: "seat_base".
 std_msgs/Header header
-# Suspension of the run: "passive_hydraulic", "passive_mr" or "semi_active_mr".
+# Suspension of the run: "hydraulic", "passive-mr" or "semi-active" (the names the CLI and the
+# plant's `suspension` parameter use).
 string suspension
 # v0: sink rate at impact [m/s], positive downward.
 float64 sink_rate

@@ -279,7 +279,7 @@ pub mod msg {
       /// Injury assessment of a finished crash run (latched on `seat/injury_assessment`).
       pub struct InjuryAssessment in "seat_msgs", definition = seat_msg_file!("InjuryAssessment.msg"), {
         pub header: Header,
-        /// "passive_hydraulic" | "passive_mr" | "semi_active_mr"
+        /// "hydraulic" | "passive-mr" | "semi-active"
         pub suspension: String,
         /// v0 [m/s]
         pub sink_rate: f64,
