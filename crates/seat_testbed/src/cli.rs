@@ -74,8 +74,19 @@ pub enum Command {
     Vibration(VibrationArgs),
     /// All three studies as the paper's Figs. 3, 4 and 5 (PNG, CSV and JSON into --out DIR).
     Figures(FiguresArgs),
+    /// The shock tables of node-pair runs: reads DIR/<suspension>_report.json written by
+    /// seat_plant_node (output_dir) and prints the same tables as `shock`; --out DIR2 also
+    /// writes shock.json and Fig. 4 from the recorded DIR/<suspension>.csv.
+    Report(ReportArgs),
     /// Print the effective model configuration as TOML (same as --dump-config).
     Config,
+}
+
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// Directory holding the plant's <suspension>_report.json (and <suspension>.csv) files
+    #[arg(value_name = "DIR")]
+    pub dir: PathBuf,
 }
 
 #[derive(Debug, Args)]

@@ -3,7 +3,8 @@
 //! Subcommands run the paper's three studies on the pure engine (`seat_sim`):
 //! `shock` (Fig. 4, one crash per suspension), `sweep` (Fig. 5, sink rates 6.1-12.2 m/s and the
 //! rates at which injury thresholds are first crossed), `vibration` (Fig. 3, transmissibility)
-//! and `figures` (all three as PNG + CSV + JSON). Each prints a table by default or JSON with
+//! and `figures` (all three as PNG + CSV + JSON); `report DIR` prints the `shock` tables of
+//! node-pair runs from the reports `seat_plant_node` wrote into DIR. Each prints a table by default or JSON with
 //! `--format json` (schema in README.md); `--out DIR` also writes CSV files, the study's JSON and
 //! its PNG figure. `config` / `--dump-config` prints the effective model configuration as TOML.
 //!
@@ -12,6 +13,7 @@
 
 mod cli;
 mod output;
+mod plant_reports;
 mod plots;
 mod progress;
 mod report;
@@ -63,7 +65,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
     }
     let Some(command) = cli.command else {
         let _ = Cli::command().print_help();
-        return Err(Failure::Usage("no subcommand given (shock, sweep, vibration, figures, config)".into()));
+        return Err(Failure::Usage("no subcommand given (shock, sweep, vibration, figures, report, config)".into()));
     };
     let th = Thresholds::default();
     let format = cli.common.format;
@@ -124,6 +126,17 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     for f in &files {
                         println!("  {}", f.display());
                     }
+                }
+            }
+        }
+        Command::Report(a) => {
+            let pr = plant_reports::read(&cfg, &a.dir, &th, out.is_some()).map_err(Failure::Usage)?;
+            emit(format, || output::table::shock(&pr.shock) + &plant_reports::runs_table(&pr.runs), &pr.shock);
+            if let Some(dir) = out {
+                let json = dir.join("shock.json");
+                write_json(&pr.shock, &json)?;
+                if !pr.shock.runs.is_empty() {
+                    plots::fig4(&pr.shock, &dir.join("fig4_shock_response.png")).map_err(run_err("plotting Fig. 4"))?;
                 }
             }
         }
