@@ -288,6 +288,9 @@ impl Default for Vibration {
             gravity: Gravity::Static,
             settle_time: 3.0,
             measure_cycles: 4,
+            // 0.1 ms, as the control period: 0.2 ms would do for the passive seats (< 0.1%
+            // change) but moves the semi-active seat's transmissibility by 1.2% (5 Hz), because
+            // the near-bang-bang law then switches on a coarser grid.
             time_step: 1e-4,
         }
     }

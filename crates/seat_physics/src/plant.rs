@@ -75,12 +75,15 @@ pub struct Plant {
     k2c: f64,
     c2c: f64,
     k2_coef: f64,
-    zeta2: f64,
+    /// C2 / (z2 - z1) = 2ζ2·sqrt(M2·k2_coef): Eq. 11 with Eq. 9's K2 needs no square root.
+    c2_per_q: f64,
     k3_soft: f64,
     k3_stiff: [f64; 3],
     k3_threshold: f64,
     k3_reading: K3Reading,
     zeta3: f64,
+    /// C3 on the soft branch of Eq. 10 (the branch every crash run stays on), precomputed.
+    c3_soft: f64,
     k4: f64,
     c4: f64,
     k5: f64,
@@ -111,12 +114,13 @@ impl Plant {
             k2c: cfg.cushion.k2c,
             c2c: cfg.cushion.c2c,
             k2_coef: cfg.pelvis.k2_coefficient,
-            zeta2: cfg.pelvis.zeta,
+            c2_per_q: 2.0 * cfg.pelvis.zeta * (mass[1] * cfg.pelvis.k2_coefficient).sqrt(),
             k3_soft: cfg.upper_torso.k3_soft,
             k3_stiff: cfg.upper_torso.k3_stiff,
             k3_threshold: cfg.upper_torso.k3_threshold,
             k3_reading: cfg.upper_torso.k3_reading,
             zeta3: cfg.upper_torso.zeta,
+            c3_soft: 2.0 * cfg.upper_torso.zeta * (mass[2] * cfg.upper_torso.k3_soft).sqrt(),
             k4: cfg.viscera.k4,
             // Eq. 11 with the constant K4, K5.
             c4: 2.0 * cfg.viscera.zeta * (mass[3] * cfg.viscera.k4).sqrt(),
@@ -159,7 +163,7 @@ impl Plant {
         if k2 == 0.0 {
             return 0.0;
         }
-        let c2 = 2.0 * self.zeta2 * (self.mass[1] * k2).sqrt();
+        let c2 = self.c2_per_q * q;
         let k2t = k2 * self.k2c / (k2 + self.k2c);
         let c2t = if c2 + self.c2c > 0.0 { c2 * self.c2c / (c2 + self.c2c) } else { 0.0 };
         k2t * q + c2t * qdot
@@ -194,7 +198,7 @@ impl Plant {
                 }
             }
         };
-        let c3 = 2.0 * self.zeta3 * (self.mass[2] * k3).sqrt();
+        let c3 = if k3 == self.k3_soft { self.c3_soft } else { 2.0 * self.zeta3 * (self.mass[2] * k3).sqrt() };
         spring + c3 * ddot
     }
 

@@ -20,4 +20,19 @@ fn main() {
         let hic = t0.elapsed() / n;
         println!("{}: run {:?} (of which measures {:?}, hic {:?}), {} samples", s.name(), run, meas, hic, r.history.len());
     }
+    let mut seq = Vec::new();
+    let mut par = Vec::new();
+    for _ in 0..51 {
+        let t0 = std::time::Instant::now();
+        for s in Suspension::ALL { std::hint::black_box(offline_run(&cfg, RunSpec::crash(&cfg, s, 6.71, 0.03)).unwrap()); }
+        seq.push(t0.elapsed().as_secs_f64() * 1e3);
+        let t0 = std::time::Instant::now();
+        std::hint::black_box(seat_sim::studies::shock(&cfg, 6.71, 0.03, &Suspension::ALL).unwrap());
+        par.push(t0.elapsed().as_secs_f64() * 1e3);
+    }
+    seq.sort_by(f64::total_cmp); par.sort_by(f64::total_cmp);
+    println!("three crash runs: sequential median {:.3} ms, rayon median {:.3} ms", seq[25], par[25]);
 }
+
+#[allow(dead_code)]
+fn unused() {}

@@ -209,6 +209,20 @@ impl Simulation {
         self.plant.accelerations_from(&self.plant.forces(&floor, &self.y, self.f0))
     }
 
+    /// The controller's input now (x = [z1, ż1], w = [z0, ż0]) and the time: what
+    /// [`Simulation::seat_state`] gives, without computing the accelerations.
+    pub fn controller_input(&self) -> (f64, Measured) {
+        let t = self.time();
+        let floor = self.spec.excitation.at(t);
+        let m = Measured {
+            seat_position: self.y[0] - self.start[0],
+            seat_velocity: self.y[5],
+            floor_position: floor.position,
+            floor_velocity: floor.velocity,
+        };
+        (t, m)
+    }
+
     /// The state a controller (or the SeatState topic) sees now.
     pub fn seat_state(&self) -> SeatSample {
         let t = self.time();
@@ -329,8 +343,8 @@ pub fn offline_run(cfg: &ModelConfig, spec: RunSpec) -> Result<RunResult, RunErr
     while !sim.is_finished() {
         match controller.as_mut() {
             Some(c) => {
-                let s = sim.seat_state();
-                let out = c.step(stamp_seconds(s.time), &s.measured())?;
+                let (t, m) = sim.controller_input();
+                let out = c.step(stamp_seconds(t), &m)?;
                 sim.advance(out.yield_force, out.desired_force)?;
             }
             None => {
