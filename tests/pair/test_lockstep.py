@@ -1,0 +1,54 @@
+"""(a) a lockstep run through DDS equals the offline engine; (b) it is bit-for-bit reproducible."""
+import pytest
+
+from pairlib import SUSPENSIONS, check_counter_identities, compare_measures, offline_shock, p, run_plant
+
+V0 = 6.71
+
+
+@pytest.mark.parametrize("suspension", SUSPENSIONS)
+def test_lockstep_equals_offline(launch, suspension, tmp_path):
+    controlled = suspension == "semi-active"
+    plant, rep = run_plant(launch, *p(suspension=suspension, sink_rate=V0, output_dir=tmp_path),
+                           controller=[] if controlled else None)
+    assert rep["mode"] == "lockstep" and rep["control_period"] == 1e-4 and rep["suspension"] == suspension
+    assert rep["interrupted"] is False and rep["sim_time_s"] == pytest.approx(0.15, abs=1e-12)
+
+    bad, n = compare_measures(rep, offline_shock(V0, suspension), rel=1e-9)
+    assert n >= 40, f"compared only {n} values"
+    assert not bad, f"{suspension}: {len(bad)} of {n} measures differ from seat-testbed shock:\n" + "\n".join(bad)
+
+    c = rep["counters"]
+    assert c["states_published"] == 1500, c
+    assert c["commands_missing"] == 0 and c["fallback_activations"] == 0, c
+    assert rep["fallback_active_at_end"] is False
+    check_counter_identities(c, fallback=False, controlled=controlled)
+    if controlled:
+        assert c["commands_received"] >= 1500 and c["commands_rejected"] == 0, c
+        ctrl = plant.controller["counters"]
+        assert ctrl["runs_started"] == 1 and ctrl["commands_sent"] == 1500, ctrl
+    else:
+        # A passive seat needs no controller: nothing received, and it did not wait for one
+        # (startup_timeout is 10 s by default; a 0.15 s lockstep run takes well under 1 s).
+        assert c["commands_received"] == 0, c
+        assert plant.elapsed() < 5.0, f"passive run took {plant.elapsed():.1f} s: did it wait for a controller?"
+    for f in (f"{suspension}.csv", f"{suspension}.mcap", f"{suspension}_report.json"):
+        assert (tmp_path / f).stat().st_size > 0, f
+
+
+def test_lockstep_is_bit_for_bit_reproducible(launch, tmp_path):
+    # One controller serves both runs (it restarts its lag at each run's seq 0).
+    ctrl = launch("controller")
+    ctrl.wait_event("start", 15)
+    csvs = []
+    for i in range(2):
+        out = tmp_path / f"run{i}"
+        plant = launch("plant", *p(output_dir=out, exit_after_run=True))
+        assert plant.wait(30) == 0, plant.stderr_tail()
+        rep = plant.wait_event("report", 1)
+        assert rep["counters"]["commands_missing"] == 0, rep["counters"]
+        csvs.append((out / "semi-active.csv").read_bytes())
+    ctrl.stop()
+    assert ctrl.wait_event("exit", 1)["counters"]["runs_started"] == 2
+    assert len(csvs[0]) > 100_000 and csvs[0].count(b"\n") == 1502  # header + 1501 samples
+    assert csvs[0] == csvs[1], "two lockstep semi-active runs wrote different CSVs"
