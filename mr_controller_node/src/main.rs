@@ -60,7 +60,7 @@ fn defaults(cfg: &ModelConfig, file: &str) -> Params {
 fn controller_params(base: &ModelConfig, p: &Params) -> Result<ControllerParams, String> {
     let cfg = seat_node::config_from_parameters(base, p).map_err(|e| e.to_string())?;
     let law = match seat_node::param_string(p, "law").map_err(|e| e.to_string())?.as_str() {
-        "rclf" => ControlLaw::Rclf(seat_sim_params(&cfg)),
+        "rclf" => ControlLaw::Rclf(mr_control::RclfParams::from_model(&cfg)),
         "constant" => {
             let f = seat_node::param_f64(p, "constant_force", |f| (0.0..=cfg.mr_damper.max_yield_force).contains(&f), "[0, model.mr_damper.max_yield_force] N").map_err(|e| e.to_string())?;
             ControlLaw::Constant(f)
@@ -68,21 +68,9 @@ fn controller_params(base: &ModelConfig, p: &Params) -> Result<ControllerParams,
         "off" => ControlLaw::Off,
         other => return Err(format!("parameter `law` = `{other}`: allowed rclf, constant, off")),
     };
-    let params = ControllerParams { law, f_max: cfg.mr_damper.max_yield_force, tau: cfg.mr_damper.tau };
+    let params = ControllerParams::from_model(&cfg, law);
     params.validate().map_err(|e| e.to_string())?;
     Ok(params)
-}
-
-/// Eq. 30's parameters from the model (the same mapping the offline engine uses).
-fn seat_sim_params(cfg: &ModelConfig) -> mr_control::RclfParams {
-    mr_control::RclfParams {
-        k1: cfg.spring.k1,
-        c1: cfg.mr_damper.c1,
-        total_mass: cfg.total_mass(),
-        lambda1: cfg.mr_damper.lambda1,
-        lambda2: cfg.mr_damper.lambda2,
-        delta_gain: cfg.controller.delta_gain,
-    }
 }
 
 #[tokio::main(flavor = "current_thread")]

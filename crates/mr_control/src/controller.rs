@@ -74,12 +74,16 @@ pub struct ControllerParams {
 }
 
 impl Default for ControllerParams {
+    /// RCLF with the paper's values (F_max = 1.5 kN, τ = 10 ms), from the configuration defaults.
     fn default() -> Self {
-        Self {
-            law: ControlLaw::default(),
-            f_max: 1500.0,
-            tau: 0.01,
-        }
+        Self::from_model(&seat_config::ModelConfig::default(), ControlLaw::default())
+    }
+}
+
+impl ControllerParams {
+    /// `law` with the clip F_max and the lag τ of the model configuration's MR damper.
+    pub fn from_model(cfg: &seat_config::ModelConfig, law: ControlLaw) -> Self {
+        Self { law, f_max: cfg.mr_damper.max_yield_force, tau: cfg.mr_damper.tau }
     }
 }
 

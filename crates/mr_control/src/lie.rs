@@ -36,14 +36,23 @@ pub struct RclfParams {
 }
 
 impl Default for RclfParams {
+    /// The paper's values (Table 1 and Eq. 30), read from the model configuration's defaults.
     fn default() -> Self {
+        Self::from_model(&seat_config::ModelConfig::default())
+    }
+}
+
+impl RclfParams {
+    /// Eq. 30's parameters from a model configuration: K1 of the coil spring, C1 of the MR
+    /// damper, M = M1 + ... + M5, λ1, λ2, and δ of Δ1 = Δ2 = δ(|x1| + |x2|).
+    pub fn from_model(cfg: &seat_config::ModelConfig) -> Self {
         Self {
-            k1: 22_600.0,
-            c1: 750.0,
-            total_mass: 76.6,
-            lambda1: 7.5,
-            lambda2: 65.0,
-            delta_gain: 3.0,
+            k1: cfg.spring.k1,
+            c1: cfg.mr_damper.c1,
+            total_mass: cfg.total_mass(),
+            lambda1: cfg.mr_damper.lambda1,
+            lambda2: cfg.mr_damper.lambda2,
+            delta_gain: cfg.controller.delta_gain,
         }
     }
 }

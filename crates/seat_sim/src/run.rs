@@ -72,19 +72,12 @@ pub(crate) fn vibration_window(cfg: &ModelConfig, frequency: f64) -> (f64, f64) 
 
 /// The RCLF parameters of Eq. 30 from the model configuration (the one source of truth).
 pub fn rclf_params(cfg: &ModelConfig) -> RclfParams {
-    RclfParams {
-        k1: cfg.spring.k1,
-        c1: cfg.mr_damper.c1,
-        total_mass: cfg.total_mass(),
-        lambda1: cfg.mr_damper.lambda1,
-        lambda2: cfg.mr_damper.lambda2,
-        delta_gain: cfg.controller.delta_gain,
-    }
+    RclfParams::from_model(cfg)
 }
 
 /// Controller parameters (law, F_max clip, lag τ) from the model configuration.
 pub fn controller_params(cfg: &ModelConfig, law: ControlLaw) -> ControllerParams {
-    ControllerParams { law, f_max: cfg.mr_damper.max_yield_force, tau: cfg.mr_damper.tau }
+    ControllerParams::from_model(cfg, law)
 }
 
 #[derive(Debug, thiserror::Error, PartialEq)]
