@@ -1,0 +1,102 @@
+"""Cyclone DDS IdlStructs of the ROS 2 types the driver needs beyond seat_msgs: the graph's
+ros_discovery_info (rmw_dds_common, Iron-and-later 16-byte Gid, as ros2-client's `jazzy`
+feature) and the rcl_interfaces parameter services (request/response types as rosidl maps
+them: `rcl_interfaces::srv::dds_::GetParameters_Request_`)."""
+from dataclasses import dataclass, field
+
+from cyclonedds.idl import IdlStruct
+import cyclonedds.idl.types as t
+
+from . import params
+from .params import (NOT_SET, BOOL, INTEGER, DOUBLE, STRING, BYTE_ARRAY, BOOL_ARRAY,  # noqa: F401
+                     INTEGER_ARRAY, DOUBLE_ARRAY, STRING_ARRAY)
+
+
+@dataclass
+class Gid(IdlStruct, typename="rmw_dds_common::msg::dds_::Gid_"):
+    data: t.array[t.uint8, 16]
+
+
+@dataclass
+class NodeEntitiesInfo(IdlStruct, typename="rmw_dds_common::msg::dds_::NodeEntitiesInfo_"):
+    node_namespace: str
+    node_name: str
+    reader_gid_seq: t.sequence[Gid]
+    writer_gid_seq: t.sequence[Gid]
+
+
+@dataclass
+class ParticipantEntitiesInfo(IdlStruct, typename="rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_"):
+    gid: Gid
+    node_entities_info_seq: t.sequence[NodeEntitiesInfo]
+
+
+@dataclass
+class ParameterValue(IdlStruct, typename="rcl_interfaces::msg::dds_::ParameterValue_"):
+    type: t.uint8 = 0
+    bool_value: bool = False
+    integer_value: t.int64 = 0
+    double_value: t.float64 = 0.0
+    string_value: str = ""
+    byte_array_value: t.sequence[t.uint8] = field(default_factory=list)
+    bool_array_value: t.sequence[bool] = field(default_factory=list)
+    integer_array_value: t.sequence[t.int64] = field(default_factory=list)
+    double_array_value: t.sequence[t.float64] = field(default_factory=list)
+    string_array_value: t.sequence[str] = field(default_factory=list)
+
+
+@dataclass
+class Parameter(IdlStruct, typename="rcl_interfaces::msg::dds_::Parameter_"):
+    name: str
+    value: ParameterValue
+
+
+@dataclass
+class SetParametersResult(IdlStruct, typename="rcl_interfaces::msg::dds_::SetParametersResult_"):
+    successful: bool
+    reason: str
+
+
+@dataclass
+class GetParametersRequest(IdlStruct, typename="rcl_interfaces::srv::dds_::GetParameters_Request_"):
+    names: t.sequence[str]
+
+
+@dataclass
+class GetParametersResponse(IdlStruct, typename="rcl_interfaces::srv::dds_::GetParameters_Response_"):
+    values: t.sequence[ParameterValue]
+
+
+@dataclass
+class SetParametersRequest(IdlStruct, typename="rcl_interfaces::srv::dds_::SetParameters_Request_"):
+    parameters: t.sequence[Parameter]
+
+
+@dataclass
+class SetParametersResponse(IdlStruct, typename="rcl_interfaces::srv::dds_::SetParameters_Response_"):
+    results: t.sequence[SetParametersResult]
+
+
+# rmw_cyclonedds_cpp's service wire form: a 16-byte header in the payload before the request
+# (client GUID's last 8 bytes + 64-bit sequence number), see rmw_cyclonedds_cpp serdata.hpp.
+@dataclass
+class CycloneGetParametersRequest(IdlStruct, typename="rcl_interfaces::srv::dds_::GetParameters_Request_"):
+    guid: t.array[t.uint8, 8]
+    seq_high: t.int32
+    seq_low: t.uint32
+    names: t.sequence[str]
+
+
+@dataclass
+class CycloneGetParametersResponse(IdlStruct, typename="rcl_interfaces::srv::dds_::GetParameters_Response_"):
+    guid: t.array[t.uint8, 8]
+    seq_high: t.int32
+    seq_low: t.uint32
+    values: t.sequence[ParameterValue]
+
+
+def to_parameter_value(v):
+    return ParameterValue(**params.fields_for(v))
+
+
+from_parameter_value = params.from_parameter_value
