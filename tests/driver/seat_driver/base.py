@@ -192,8 +192,15 @@ class Driver:
         self.close()
 
 
-def qos_for(topic, qos):
-    q = qos or documented_qos(topic)
+QOS_BY_TYPE = {"SeatState": TOPIC_QOS["seat/state"], "BodyAccelerations": TOPIC_QOS["seat/body_accelerations"],
+               "YieldForceCommand": TOPIC_QOS["seat/yield_force_command"],
+               "InjuryAssessment": TOPIC_QOS["seat/injury_assessment"], "Clock": TOPIC_QOS["/clock"]}
+
+
+def qos_for(topic, qos, type_name=None):
+    """The QoS to use: given, else the documented one for the topic, else (a remapped topic
+    such as /rig/seat_state) the one the nodes use for that type."""
+    q = qos or documented_qos(topic) or QOS_BY_TYPE.get(type_name)
     if q is None:
         raise ValueError(f"no documented QoS for {topic}: pass qos=QosSpec(...)")
     return q

@@ -122,11 +122,11 @@ class CycloneDriver(base.Driver):
 
     # --- topics -------------------------------------------------------------------------------
     def subscription(self, topic, type_name, qos=None, depth=None):
-        q = base.qos_for(topic, qos)
+        q = base.qos_for(topic, qos, type_name)
         return _Sub(self.dp, dds_topic(topic), seat_types.TYPES[type_name], to_cyclone_qos(q, depth))
 
     def publisher(self, topic, type_name, qos=None):
-        q = base.qos_for(topic, qos)
+        q = base.qos_for(topic, qos, type_name)
         return _Pub(self.dp, dds_topic(topic), seat_types.TYPES[type_name], to_cyclone_qos(q))
 
     def message(self, type_name, **fields):
@@ -141,6 +141,9 @@ class CycloneDriver(base.Driver):
         for reader, kind in ((self._pubs, "publisher"), (self._subs, "subscription")):
             for s in reader.take(N=1000):
                 if not hasattr(s, "topic_name"):
+                    continue
+                if s.topic_name is None:  # disposed: the endpoint is gone
+                    self._endpoints.pop(s.key.bytes, None)
                     continue
                 if s.participant_key == self.dp.guid:
                     continue  # our own endpoints: not part of the graph under test

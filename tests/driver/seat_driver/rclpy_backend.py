@@ -99,10 +99,10 @@ class RclpyDriver(base.Driver):
             self.ex.spin_once(timeout_sec=0.01)
 
     def subscription(self, topic, type_name, qos=None, depth=None):
-        return _Sub(self.node, topic, _TYPES[type_name], to_rclpy_qos(base.qos_for(topic, qos), depth))
+        return _Sub(self.node, topic, _TYPES[type_name], to_rclpy_qos(base.qos_for(topic, qos, type_name), depth))
 
     def publisher(self, topic, type_name, qos=None):
-        return _Pub(self.node, topic, _TYPES[type_name], to_rclpy_qos(base.qos_for(topic, qos)))
+        return _Pub(self.node, topic, _TYPES[type_name], to_rclpy_qos(base.qos_for(topic, qos, type_name)))
 
     def message(self, type_name, **fields):
         return _TYPES[type_name](**fields)
