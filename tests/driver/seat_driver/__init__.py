@@ -17,7 +17,7 @@ from .base import (Driver, Endpoint, QosSpec, TOPIC_QOS, TOPIC_TYPES, BackendUna
                    wait_until)
 
 __all__ = ["open_driver", "available_backends", "Driver", "Endpoint", "QosSpec", "TOPIC_QOS",
-           "TOPIC_TYPES", "BackendUnavailable", "wait_until"]
+           "TOPIC_TYPES", "BackendUnavailable", "wait_until", "ros_types_available"]
 
 
 def _rclpy_importable():
@@ -26,6 +26,15 @@ def _rclpy_importable():
         import seat_msgs.msg  # noqa: F401
         return True
     except Exception:  # ImportError, or a broken ROS environment
+        return False
+
+
+def ros_types_available():
+    """True when the Cyclone DDS binding (and so seat_driver.ros_types) imports."""
+    try:
+        import cyclonedds.idl  # noqa: F401
+        return True
+    except ImportError:
         return False
 
 

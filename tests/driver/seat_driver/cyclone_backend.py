@@ -181,15 +181,26 @@ class CycloneDriver(base.Driver):
             self._services[key] = (rq, rr)
         return self._services[key]
 
-    def call(self, node, srv, req_cls, resp_cls, request, timeout=5.0):
-        """One service call: the bare request (ros2-client's Enhanced mapping); None on timeout."""
+    def call(self, node, srv, req_cls, resp_cls, request, timeout=5.0, retries=2):
+        """One service call: the bare request (ros2-client's Enhanced mapping); None on timeout.
+
+        Matching is asymmetric: our request writer can match the server's reader before the
+        server's reply writer knows our reply reader, and a volatile reply to an unknown reader
+        is lost. So a first call waits a moment after matching, and an unanswered request is
+        re-sent (get/set of the same values are idempotent)."""
+        first = (node, srv, req_cls) not in self._services
         rq, rr = self._service(node, srv, req_cls, resp_cls)
         if not (rq.wait_matched(timeout) and rr.wait_matched(timeout)):
             raise TimeoutError(f"{node}/{srv}: service not discovered within {timeout} s")
-        rr.take()  # drop any stale reply
-        rq.write(request)
-        got, _ = rr.take_until(lambda s: True, timeout)
-        return got
+        if first:
+            time.sleep(0.5)
+        for _ in range(retries + 1):
+            rr.take()  # drop any stale reply
+            rq.write(request)
+            got, _ = rr.take_until(lambda s: True, timeout / (retries + 1))
+            if got is not None:
+                return got
+        return None
 
     def get_parameters(self, node, names, timeout=5.0):
         r = self.call(node, "get_parameters", ros_types.GetParametersRequest,

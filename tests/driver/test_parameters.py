@@ -1,0 +1,95 @@
+"""Parameters through the standard rcl_interfaces services (rq/<node>/get_parametersRequest,
+rr/<node>/get_parametersReply, rcl_interfaces::srv::dds_::GetParameters_Request_ ...), the
+services `ros2 param get/set` calls.
+
+Wire form: the nodes' ROS library (ros2-client 0.12.1) serves them with the RPC-over-DDS
+"Enhanced" mapping: the bare request/response in the payload, correlation by the
+related-sample-identity inline QoS. That is what rmw_fastrtps_cpp (ROS 2's default RMW) sends,
+and what the Cyclone backend speaks. rmw_cyclonedds_cpp instead puts a 16-byte header (client
+GUID half + sequence number) in the payload; the last test shows the nodes do not answer that.
+"""
+import time
+
+import pytest
+
+import seat_driver
+from seat_driver import launch, ros_types_available
+from seat_driver.compare import assert_flat_close, assessment_measures, measures
+
+PLANT, CTL = "/seat_plant_node", "/mr_controller_node"
+
+
+def test_get_and_set_plant_parameters_between_runs(procs, driver, domain):
+    procs(launch.plant, domain, "autostart:=false")
+    ctl = procs(launch.controller, domain)
+    got = driver.get_parameters(PLANT, ["sink_rate", "suspension", "mode", "control_period",
+                                        "model.pelvis.mass", "exit_after_run", "no_such_parameter"])
+    assert got == [6.71, "semi-active", "lockstep", 1e-4, 29.0, False, None], got
+
+    assert driver.set_parameters(PLANT, {"sink_rate": 8.0}) == [(True, "")]
+    assert driver.get_parameters(PLANT, ["sink_rate"]) == [8.0]
+
+    # refused, with a reason naming the parameter's allowed values; the value is unchanged
+    [(ok, why)] = driver.set_parameters(PLANT, {"suspension": "air"})
+    assert not ok and "hydraulic, passive-mr, semi-active" in why, why
+    [(ok, why)] = driver.set_parameters(PLANT, {"sink_rate": -1.0})
+    assert not ok and "sink_rate" in why and "(0, 100]" in why, why
+    [(ok, why)] = driver.set_parameters(PLANT, {"no_such_parameter": 1.0})
+    assert not ok, why
+    assert driver.get_parameters(PLANT, ["suspension", "sink_rate"]) == ["semi-active", 8.0]
+
+    # the new sink rate drives the next run (start_run := true), and its report agrees with
+    # the offline CLI at 8.0 m/s
+    inj = driver.subscription("/seat/injury_assessment", "InjuryAssessment")
+    assert driver.set_parameters(PLANT, {"start_run": True}) == [(True, "")]
+    msg, _ = inj.take_until(lambda m: True, 30)
+    assert msg is not None and msg.sink_rate == 8.0
+    assert_flat_close(assessment_measures(msg), measures(launch.cli_shock(8.0, "semi-active")), 1e-9,
+                      "run at sink_rate 8.0 vs CLI --v0 8.0")
+    # controller: its law parameter, and a refusal
+    assert driver.get_parameters(CTL, ["law", "model.mr_damper.tau"]) == ["rclf", 0.01]
+    [(ok, why)] = driver.set_parameters(CTL, {"law": "bang-bang"})
+    assert not ok and "rclf, constant, off" in why, why
+    assert ctl.proc.poll() is None
+
+
+def test_model_parameter_refused_during_a_run(procs, driver, domain):
+    # A long real-time run of the passive seat (no controller needed) keeps a run in progress.
+    plant = procs(launch.plant, domain, "mode:=realtime", "suspension:=passive-mr", "run_duration:=60.0")
+    state = driver.subscription("/seat/state", "SeatState")
+    assert state.wait_matched(10) and state.take_until(lambda s: s.seq > 10, 10)[0] is not None
+    [(ok, why)] = driver.set_parameters(PLANT, {"model.pelvis.mass": 30.0})
+    assert not ok and "run is in progress" in why, why
+    assert driver.get_parameters(PLANT, ["model.pelvis.mass"]) == [29.0]
+    # a scenario parameter is accepted (it applies to the next run)
+    assert driver.set_parameters(PLANT, {"sink_rate": 7.0}) == [(True, "")]
+    assert plant.stop() == 0
+    assert plant.wait_event("report", 1)["interrupted"] is True
+
+
+@pytest.mark.skipif(not ros_types_available(), reason="needs the cyclonedds backend's raw types")
+@pytest.mark.xfail(strict=True, reason=(
+    "rmw_cyclonedds_cpp's service wire form (16-byte request header in the payload) is not "
+    "understood: ros2-client 0.12.1 hard-codes ServiceMapping::Enhanced for the parameter "
+    "services (node.rs `let service_mapping = ServiceMapping::Enhanced; //TODO: parameterize`), "
+    "so `ros2 param get` on a ROS 2 machine running RMW_IMPLEMENTATION=rmw_cyclonedds_cpp gets no "
+    "answer (measured: the plant logs `GetParameter request error Deserialization { reason: \"unexpected end of input\" }` and sends nothing). Fix: in ros2-client, let "
+    "NodeOptions choose the mapping (or detect it per request: a Cyclone-mapped request has no "
+    "related-sample-identity inline QoS and a payload that starts with the writer GUID's last 8 "
+    "bytes) and answer in the same mapping; until then use rmw_fastrtps_cpp (the Jazzy default)."))
+def test_rmw_cyclonedds_wire_form(procs, domain):
+    from seat_driver.cyclone_backend import CycloneDriver
+    from seat_driver import ros_types
+    procs(launch.plant, domain, "autostart:=false")
+    d = CycloneDriver(domain)
+    try:
+        # rmw_cyclonedds: header = last 8 bytes of the client's request-writer GUID + seq (i64)
+        req = ros_types.CycloneGetParametersRequest(guid=[0, 0, 0x12, 0x34, 0, 0, 0x04, 0x03],
+                                                    seq_high=0, seq_low=1, names=["sink_rate"])
+        r = d.call(PLANT, "get_parameters", ros_types.CycloneGetParametersRequest,
+                   ros_types.CycloneGetParametersResponse, req, timeout=3.0)
+        assert r is not None, "no reply to an rmw_cyclonedds-style request"
+        assert (list(r.guid), r.seq_low) == (list(req.guid), 1)
+        assert [ros_types.from_parameter_value(v) for v in r.values] == [6.71]
+    finally:
+        d.close()
