@@ -25,4 +25,4 @@ if ! cargo build --release --offline -q -p seat_plant_node -p mr_controller_node
   echo "50-node-pair: 0 passed, 1 failed (cargo build)"
   exit 1
 fi
-.venv/bin/python -m pytest -p no:cacheprovider -rA --durations=0 -q tests/pair
+.venv/bin/python -m pytest -p no:cacheprovider -v -rfEsxX --durations=15 tests/pair
