@@ -2,7 +2,7 @@
 test, node processes that are always stopped, and one reference run (plant + Rust controller,
 recorded) shared by the echo, rig and controller-swap suites."""
 import itertools
-import json
+import os
 import pathlib
 import subprocess
 import sys
@@ -26,7 +26,8 @@ def isolated_netns():
     """Refuse to start any DDS process outside a private network namespace (loopback only)."""
     links = subprocess.run(["ip", "-o", "link", "show"], capture_output=True, text=True, check=True)
     others = [line for line in links.stdout.splitlines() if ": lo:" not in line]
-    if others:
+    # A lab's ROS 2 machine (LAB.md) opts out explicitly; CI never sets this.
+    if others and os.environ.get("SEAT_DRIVER_ALLOW_NETWORK") != "1":
         pytest.exit("refusing to run DDS: not in a loopback-only network namespace "
                     "(use tests/run-all.sh or /work/shared/tools/isolated)\n" + "\n".join(others), 2)
     for exe in ("seat_plant_node", "mr_controller_node", "seat-testbed"):

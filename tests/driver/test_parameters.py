@@ -8,7 +8,6 @@ related-sample-identity inline QoS. That is what rmw_fastrtps_cpp (ROS 2's defau
 and what the Cyclone backend speaks. rmw_cyclonedds_cpp instead puts a 16-byte header (client
 GUID half + sequence number) in the payload; the last test shows the nodes do not answer that.
 """
-import time
 
 import pytest
 
@@ -67,7 +66,8 @@ def test_model_parameter_refused_during_a_run(procs, driver, domain):
     assert plant.wait_event("report", 1)["interrupted"] is True
 
 
-@pytest.mark.skipif(not ros_types_available(), reason="needs the cyclonedds backend's raw types")
+@pytest.mark.skipif(not ros_types_available() or seat_driver.backend_name() != "cyclonedds",
+                    reason="crafts raw rmw_cyclonedds bytes with the cyclonedds backend's types")
 @pytest.mark.xfail(strict=True, reason=(
     "rmw_cyclonedds_cpp's service wire form (16-byte request header in the payload) is not "
     "understood: ros2-client 0.12.1 hard-codes ServiceMapping::Enhanced for the parameter "

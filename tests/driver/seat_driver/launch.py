@@ -19,7 +19,8 @@ class NodeProcess:
         self.env = dict(os.environ)
         self.env["ROS_DOMAIN_ID"] = str(domain_id)
         self.env.setdefault("ROS_DISTRO", "jazzy")
-        self.env.pop("ROS_AUTOMATIC_DISCOVERY_RANGE", None)
+        if os.environ.get("SEAT_DRIVER_ALLOW_NETWORK") != "1":
+            self.env.pop("ROS_AUTOMATIC_DISCOVERY_RANGE", None)  # CI: the netns is the isolation
         if env:
             self.env.update(env)
         args = [self.exe]
