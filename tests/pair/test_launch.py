@@ -92,7 +92,8 @@ def test_launch_arguments_declared():
     assert declared["suspension"] == "semi-active" and declared["sink_rate"] == "6.71" and declared["mode"] == "lockstep"
 
 
-@pytest.mark.parametrize("bad", [{"suspension": "air"}, {"mode": "fast"}, {"sink_rate": "-1"}, {"params_file": "/nonexistent.yaml"}])
+@pytest.mark.parametrize("bad", [{"suspension": "air"}, {"mode": "fast"}, {"sink_rate": "-1"}, {"params_file": "/nonexistent.yaml"}],
+                         ids=["suspension", "mode", "sink_rate", "params_file"])
 def test_launch_refuses_bad_arguments(bad):
     with pytest.raises(ValueError, match=next(iter(bad))):
         evaluate(**bad)
