@@ -34,6 +34,9 @@ pub struct FallbackTimes {
     pub last_valid_before_fallback_s: Option<f64>,
     /// Sim time at which the first fallback period started.
     pub first_fallback_s: Option<f64>,
+    /// Real time only: wall-clock time from the last valid command to the first fallback, s
+    /// (the watchdog's own clock; at most command_timeout plus one period).
+    pub wall_latency_s: Option<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq)]

@@ -181,18 +181,14 @@ pub async fn realtime(node: &Node, io: &mut Io, s: &RunSettings, stop: &AtomicBo
     gate.counters.states_published += 1;
     let mut answered = false;
     let mut interrupted = false;
-    let start = Instant::now();
-    let mut published_at = Instant::now();
-    let mut rtts: Vec<f64> = Vec::new();
-    let mut k: u32 = 0;
+    let mut next_tick = Instant::now() + period;
     while !sim.is_finished() {
         if stop.load(Ordering::SeqCst) {
             interrupted = true;
             break;
         }
-        // Wait for tick k + 1, taking commands as they come.
-        k += 1;
-        let tick = start + period * k;
+        // Wait for the next tick, taking commands as they come.
+        let tick = next_tick;
         loop {
             while let Ok(Some((cmd, _))) = io.commands.take() {
                 let topic = io.names.commands.clone();
@@ -200,7 +196,6 @@ pub async fn realtime(node: &Node, io: &mut Io, s: &RunSettings, stop: &AtomicBo
                 let offer = gate.offer(&cmd, state.seq);
                 if matches!(offer, Offer::Current { .. }) {
                     answered = true;
-                    rtts.push(published_at.elapsed().as_secs_f64());
                 }
                 if let Some((y, d)) = apply_offer(node, &mut gate, &offer) {
                     held = y;
@@ -212,18 +207,29 @@ pub async fn realtime(node: &Node, io: &mut Io, s: &RunSettings, stop: &AtomicBo
             let now = Instant::now();
             if now >= tick {
                 if now - tick > period / 2 {
+                    // Late by more than half a period: count it and re-anchor instead of
+                    // integrating the missed periods back to back, so sim time keeps pace with
+                    // the wall clock the watchdog runs on.
                     gate.counters.overruns += 1;
+                    next_tick = now + period;
+                } else {
+                    next_tick = tick + period;
                 }
                 break;
             }
-            // Poll commands every 50 µs (a 1 kHz answer arrives ~0.15-0.3 ms after its state).
-            std::thread::sleep((tick - now).min(Duration::from_micros(50)));
+            // One sleep to the tick (the OS timer has tens of µs of slack), then one more pass
+            // over the commands: polling in between only takes CPU from the DDS threads that
+            // carry the samples (measured: more lost states with a 50 µs poll).
+            std::thread::sleep(tick - now);
         }
         let f0 = if controlled {
             if !answered {
                 gate.counters.commands_missing += 1;
             }
             if last_valid_wall.elapsed() > timeout {
+                if times.wall_latency_s.is_none() {
+                    times.wall_latency_s = Some(last_valid_wall.elapsed().as_secs_f64());
+                }
                 fall_back(node, &mut gate, s.command_timeout, state_time(&state), &mut times, last_valid)
             } else {
                 held
@@ -234,16 +240,10 @@ pub async fn realtime(node: &Node, io: &mut Io, s: &RunSettings, stop: &AtomicBo
         sim.advance(f0, if gate.in_fallback() { f0 } else { desired })?;
         if !sim.is_finished() {
             state = io.publish_sample(&sim);
-            published_at = Instant::now();
             gate.counters.states_published += 1;
         }
         answered = false;
         tokio::task::yield_now().await;
-    }
-    if !rtts.is_empty() {
-        rtts.sort_by(f64::total_cmp);
-        let q = |p: f64| rtts[((rtts.len() - 1) as f64 * p) as usize] * 1e6;
-        tracing::info!("real-time state->command round trip: median {:.0} us, p90 {:.0} us, max {:.0} us over {} answers", q(0.5), q(0.9), q(1.0), rtts.len());
     }
     Ok(Outcome { sim, gate, interrupted, fallback_times: times })
 }
