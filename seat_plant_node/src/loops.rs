@@ -207,14 +207,13 @@ pub async fn realtime(node: &Node, io: &mut Io, s: &RunSettings, stop: &AtomicBo
             let now = Instant::now();
             if now >= tick {
                 if now - tick > period / 2 {
-                    // Late by more than half a period: count it and re-anchor instead of
-                    // integrating the missed periods back to back, so sim time keeps pace with
-                    // the wall clock the watchdog runs on.
                     gate.counters.overruns += 1;
-                    next_tick = now + period;
-                } else {
-                    next_tick = tick + period;
                 }
+                // Ticks stay on the fixed grid: after a stall the missed periods are integrated
+                // back to back (their commands count as missing), so sim time = wall time on
+                // average, as for the physical seat a rig would be. The watchdog runs on the
+                // wall clock (`wall_latency_s` in the report).
+                next_tick = tick + period;
                 break;
             }
             // One sleep to the tick (the OS timer has tens of µs of slack), then one more pass

@@ -84,23 +84,20 @@ def test_controller_killed_mid_crash_falls_back(launch):
     assert c["fallback_periods"] >= 2000 - round(ft["first_fallback_s"] / period) - 1, c
     log = plant.stderr()
     assert "fail-safe" in log and "fallback_yield_force" in log, plant.stderr_tail()
-    # The fail-safe is a wall-clock watchdog: it engaged command_timeout after the last command
-    # (which came at most ~1 ms after the kill), checked once per period; 8 ms of scheduling
-    # slack for this loaded 2-core machine.
+    # The fail-safe is a wall-clock watchdog: it engaged command_timeout after the last valid
+    # command, which came at or before the kill (a stalled period can make it several ms
+    # before), checked once per period; 8 ms of scheduling slack for this loaded 2-core machine.
     latency = log_time(log, "fail-safe") - killed_at
     print(f"fail-safe engaged {latency * 1e3:.1f} ms (wall clock) after SIGKILL; "
           f"sim-time gap {1e3 * (ft['first_fallback_s'] - ft['last_valid_before_fallback_s']):.1f} ms, "
           f"overruns {c['overruns']}")
-    assert timeout - 2 * period <= latency <= timeout + 2 * period + 0.008, latency
-    # The report's own fallback times are in sim time: the same bound holds there as long as
-    # sim time kept pace with the wall clock.
+    assert 0 < latency <= timeout + 2 * period + 0.008, latency
+    # The report's own measure of the watchdog, on the wall clock it runs on: from the last
+    # valid command to the first fallback period, at most command_timeout plus one period
+    # (plus the same scheduling slack).
+    wall = ft["wall_latency_s"]
+    assert wall is not None and timeout <= wall <= timeout + period + 0.008, ft
+    # In sim time the gap is larger after an overrun: the loop then integrates the missed
+    # periods back to back to keep sim time = wall time on average (printed, not asserted).
     gap = ft["first_fallback_s"] - ft["last_valid_before_fallback_s"]
     assert gap > 0, ft
-    if gap > timeout + 2 * period + 1e-9:
-        assert c["overruns"] > 0, f"sim-time fallback gap {gap} s without any overrun: {ft}"
-        pytest.xfail(
-            f"sim-time fallback gap {gap * 1e3:.0f} ms > {1e3 * (timeout + 2 * period):.0f} ms with "
-            f"{c['overruns']} overruns (wall-clock latency {latency * 1e3:.1f} ms was fine): the realtime "
-            "loop integrates missed periods back to back after an overrun (tick = start + k*period), so "
-            "sim time sprints past the wall-clock watchdog; node fix: re-anchor after a late tick "
-            "(next tick = max(tick, now) + period) or report the wall-clock latency")
