@@ -24,6 +24,19 @@ pub struct RunSpec {
     /// Samples before this time are not kept in the history, s (0: keep everything). The
     /// measures then cover only the recorded part.
     pub record_from: f64,
+    /// Which history columns are kept.
+    pub recording: Recording,
+}
+
+/// Which columns of the [`History`] a run fills.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Recording {
+    /// Every column (crash runs: the measures and the CSV need them).
+    Full,
+    /// Only time, floor acceleration, the five accelerations and the stroke: all a
+    /// transmissibility needs, at a fraction of the memory traffic. [`Simulation::finish`]
+    /// needs `Full`.
+    Accelerations,
 }
 
 impl RunSpec {
@@ -39,6 +52,7 @@ impl RunSpec {
             control_period: cfg.controller.control_period,
             law: ControlLaw::Rclf(rclf_params(cfg)),
             record_from: 0.0,
+            recording: Recording::Full,
         }
     }
 
@@ -57,6 +71,7 @@ impl RunSpec {
             // Only the steady state is measured; not storing the transient saves most of the
             // memory traffic of a long low-frequency run.
             record_from: settle - 0.5 * v.time_step,
+            recording: Recording::Accelerations,
         }
     }
 }
@@ -244,6 +259,15 @@ impl Simulation {
 
     fn record(&mut self, t: f64, floor: &FloorMotion, f: &Forces, a: &[f64; 5]) {
         let h = &mut self.history;
+        if self.spec.recording == Recording::Accelerations {
+            h.time.push(t);
+            h.floor_acceleration.push(floor.acceleration);
+            for (col, ai) in h.acceleration.iter_mut().zip(a) {
+                col.push(*ai);
+            }
+            h.stroke.push(self.y[0] - floor.position);
+            return;
+        }
         h.time.push(t);
         h.floor_position.push(floor.position);
         h.floor_velocity.push(floor.velocity);
@@ -295,8 +319,9 @@ impl Simulation {
         &self.history
     }
 
-    /// Ends the run and computes its measures.
+    /// Ends the run and computes its measures (needs [`Recording::Full`]).
     pub fn finish(self, cfg: &ModelConfig) -> RunResult {
+        assert_eq!(self.spec.recording, Recording::Full, "Simulation::finish needs a full recording");
         let measures = RunMeasures::from_history(cfg, &self.plant, &self.history);
         let rest_stroke = self.plant.rest_stroke();
         RunResult { suspension: self.spec.suspension, spec: self.spec, history: self.history, measures, rest_stroke }
@@ -327,6 +352,11 @@ pub fn stamp_seconds(t: f64) -> f64 {
 /// The offline closed loop: the controller samples the seat state at the start of every control
 /// period and its filtered command is held over the period (zero-order hold).
 pub fn offline_run(cfg: &ModelConfig, spec: RunSpec) -> Result<RunResult, RunError> {
+    Ok(offline_simulation(cfg, spec)?.finish(cfg))
+}
+
+/// The same closed loop, returning the finished simulation (its history) without measures.
+pub fn offline_simulation(cfg: &ModelConfig, spec: RunSpec) -> Result<Simulation, RunError> {
     let mut sim = Simulation::new(cfg, spec)?;
     let mut controller = if sim.spec().suspension.is_controlled() {
         Some(Controller::new(controller_params(cfg, sim.spec().law))?)
@@ -346,5 +376,5 @@ pub fn offline_run(cfg: &ModelConfig, spec: RunSpec) -> Result<RunResult, RunErr
             }
         }
     }
-    Ok(sim.finish(cfg))
+    Ok(sim)
 }

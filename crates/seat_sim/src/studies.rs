@@ -8,7 +8,7 @@ use seat_config::ModelConfig;
 use serde::Serialize;
 
 use crate::measures::{ForcesKn, RunMeasures};
-use crate::run::{offline_run, vibration_window, RunError, RunResult, RunSpec};
+use crate::run::{offline_run, offline_simulation, RunError, RunResult, RunSpec};
 use crate::Suspension;
 
 /// Fig. 4: one crash per suspension. Sequential: three sub-millisecond runs finish sooner on
@@ -142,18 +142,18 @@ pub fn log_frequencies(from: f64, to: f64, points: usize) -> Vec<f64> {
 
 /// One vibration run's steady-state transmissibilities.
 pub fn vibration_point(cfg: &ModelConfig, s: Suspension, f: f64) -> Result<VibrationRow, RunError> {
-    let r = offline_run(cfg, RunSpec::vibration(cfg, s, f))?;
-    let (settle, _) = vibration_window(cfg, f);
-    let h = &r.history;
-    let floor = rms_over(&h.time, &h.floor_acceleration, settle - 1e-12);
-    let tr = |i: usize| rms_over(&h.time, &h.acceleration[i], settle - 1e-12) / floor;
-    let k0 = h.time.partition_point(|&t| t < settle - 1e-12);
-    let rest = r.rest_stroke;
+    let sim = offline_simulation(cfg, RunSpec::vibration(cfg, s, f))?;
+    let rest = sim.plant().rest_stroke();
+    let h = sim.history();
+    // The history starts at the end of the settling time (RunSpec::vibration's record_from).
+    let floor = rms_over(&h.time, &h.floor_acceleration, h.time[0]);
+    let tr = |i: usize| rms_over(&h.time, &h.acceleration[i], h.time[0]) / floor;
+    let z_st = cfg.end_stop.free_travel;
     Ok(VibrationRow {
         frequency_hz: f,
         transmissibility: Transmissibility { seat: tr(0), pelvis: tr(1), upper_torso: tr(2), viscera: tr(3), head: tr(4) },
-        stroke_amplitude_m: h.stroke[k0..].iter().fold(0.0, |m, s| m.max((s - rest).abs())),
-        end_stop_hit: r.measures.end_stop.hit,
+        stroke_amplitude_m: h.stroke.iter().fold(0.0, |m, s| m.max((s - rest).abs())),
+        end_stop_hit: h.stroke.iter().any(|s| s.abs() > z_st),
     })
 }
 
