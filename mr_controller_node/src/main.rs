@@ -15,11 +15,10 @@ mod responder;
 
 use std::error::Error;
 use std::process::ExitCode;
-use std::sync::{Arc, Mutex};
 
 use mr_control::{ControlLaw, ControllerParams};
 use ros2_client::ParameterValue;
-use ros_node_kit::{close_node, init_logging, make_context, node_options, resolve_parameters, rosout, DdsEnv, LogLevel, NodeIdentity, RosArgs, ShutdownSignal};
+use ros_node_kit::{close_node, make_context, node_options, rosout, LogLevel, ShutdownSignal};
 use seat_config::ModelConfig;
 use seat_msgs::msg::{SeatState, YieldForceCommand};
 use seat_msgs::rosgraph_msgs::Clock;
@@ -86,55 +85,26 @@ async fn main() -> ExitCode {
 
 async fn run() -> Result<(), Box<dyn Error>> {
     let mut stop = ShutdownSignal::install()?;
-    let (ros, rest) = RosArgs::from_env()?;
-    #[derive(clap::Parser)]
-    #[command(about = "ROS 2 node: the MR seat's semi-active yield-force controller")]
-    struct Cli {}
-    let _cli = <Cli as clap::Parser>::parse_from(rest);
-    init_logging(&ros)?;
-    let dds = DdsEnv::from_env()?;
-    let id = NodeIdentity::new("mr_controller_node", "/", &ros)?;
-
-    // Parameters: Table 1 < model_config_file < params files and -p.
-    let table1 = ModelConfig::default();
-    let first = resolve_parameters(&ros, &id, &as_refs(&defaults(&table1, "")))?;
-    let file = seat_node::param_string(&first, "model_config_file")?;
-    let base = seat_node::base_config(&file)?;
-    let params = resolve_parameters(&ros, &id, &as_refs(&defaults(&base, &file)))?;
+    let seat_node::Startup { ros, dds, id, base, params } = seat_node::startup(
+        "mr_controller_node",
+        "ROS 2 node: the MR seat's semi-active yield-force controller",
+        defaults,
+    )?;
     let mut responder = Responder::new(controller_params(&base, &params).map_err(|e| e.to_string())?)?;
     let use_sim_time = seat_node::param_bool(&params, "use_sim_time")?;
 
     // Parameter services: a change is validated against the whole set, then applied at the
     // next run.
-    let store = Arc::new(Mutex::new(params.clone()));
-    let dirty = Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let (vstore, vbase) = (store.clone(), base.clone());
-    let (sstore, sdirty) = (store.clone(), dirty.clone());
-    let options = node_options(&ros, &params)
-        .parameter_validator(Box::new(move |name, value| {
-            if vstore.lock().unwrap().iter().any(|(n, v)| n == name && v == value) {
-                // Declaration at node creation, or a no-op set.
-                return Ok(());
-            }
-            if name == "model_config_file" || name == "use_sim_time" {
-                return Err(format!("`{name}` is read at start-up only; restart the node to change it"));
-            }
-            let mut p = vstore.lock().unwrap().clone();
-            match p.iter_mut().find(|(n, _)| n == name) {
-                Some(slot) => slot.1 = value.clone(),
-                None => return Err(format!("unknown parameter `{name}`")),
-            }
-            controller_params(&vbase, &p).map(|_| ())
-        }))
-        .parameter_set_action(Box::new(move |name, value| {
-            if let Some(slot) = sstore.lock().unwrap().iter_mut().find(|(n, _)| n == name) {
-                if slot.1 != *value {
-                    slot.1 = value.clone();
-                    sdirty.store(true, std::sync::atomic::Ordering::SeqCst);
-                }
-            }
-            Ok(())
-        }));
+    let store = seat_node::ParameterStore::new(&params);
+    let vbase = base.clone();
+    let options = store.hooks(
+        node_options(&ros, &params),
+        |name| {
+            (name == "model_config_file" || name == "use_sim_time")
+                .then(|| format!("`{name}` is read at start-up only; restart the node to change it"))
+        },
+        move |p| controller_params(&vbase, &p.to_vec()).map(|_| ()),
+    );
 
     let context = make_context(&dds)?;
     let mut node = context.new_node(id.node_name()?, options)?;
@@ -145,7 +115,7 @@ async fn run() -> Result<(), Box<dyn Error>> {
     let states = node.create_subscription::<SeatState>(&state_topic, None)?;
     let commands = node.create_publisher::<YieldForceCommand>(&cmd_topic, None)?;
     let clock = node.create_subscription::<Clock>(&clock_topic, None)?;
-    rosout(&node, LogLevel::Info, &format!("{} up: {state_name} -> {cmd_name}, law {:?}", id.fully_qualified_name(), responder_law(&store)));
+    rosout(&node, LogLevel::Info, &format!("{} up: {state_name} -> {cmd_name}, law {:?}", id.fully_qualified_name(), seat_node::param_string(&store.snapshot(), "law").unwrap_or_default()));
     println!("{}", serde_json::json!({"event": "start", "node": id.fully_qualified_name(), "state_topic": state_name, "command_topic": cmd_name, "domain_id": dds.domain_id, "localhost_only": dds.localhost_only}));
 
     let mut sim_now: Option<f64> = None;
@@ -158,8 +128,8 @@ async fn run() -> Result<(), Box<dyn Error>> {
             }
             r = states.async_take() => {
                 let Ok((state, _info)) = r else { continue };
-                if dirty.swap(false, std::sync::atomic::Ordering::SeqCst) {
-                    let p = store.lock().unwrap().clone();
+                if store.take_changed() {
+                    let p = store.snapshot();
                     match controller_params(&base, &p) {
                         Ok(cp) => { let _ = responder.set_params(cp); rosout(&node, LogLevel::Info, "parameters changed: effective from the next run"); }
                         Err(e) => rosout(&node, LogLevel::Warn, &format!("parameters not applied: {e}")),
@@ -190,12 +160,4 @@ async fn run() -> Result<(), Box<dyn Error>> {
     println!("{}", serde_json::json!({"event": "exit", "signal": format!("{signal:?}"), "counters": responder.counters}));
     close_node((states, commands, clock), node, Some(spinner), context).await;
     Ok(())
-}
-
-fn as_refs(p: &Params) -> Vec<(&str, ParameterValue)> {
-    p.iter().map(|(k, v)| (k.as_str(), v.clone())).collect()
-}
-
-fn responder_law(store: &Arc<Mutex<Params>>) -> String {
-    seat_node::param_string(&store.lock().unwrap(), "law").unwrap_or_default()
 }

@@ -20,14 +20,13 @@ mod settings;
 use std::error::Error;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 use std::time::Duration;
 
 use ros2_client::ParameterValue;
-use ros_node_kit::{close_node, init_logging, make_context, node_options, resolve_parameters, rosout, DdsEnv, LogLevel, NodeIdentity, RosArgs, ShutdownSignal};
-use seat_config::ModelConfig;
+use ros_node_kit::{close_node, make_context, node_options, rosout, LogLevel, ShutdownSignal};
 
-use settings::{Mode, Params, RunSettings};
+use settings::{Mode, RunSettings};
 
 #[tokio::main(flavor = "current_thread")]
 async fn main() -> ExitCode {
@@ -40,59 +39,32 @@ async fn main() -> ExitCode {
     }
 }
 
-fn as_refs(p: &Params) -> Vec<(&str, ParameterValue)> {
-    p.iter().map(|(k, v)| (k.as_str(), v.clone())).collect()
-}
-
 async fn run() -> Result<ExitCode, Box<dyn Error>> {
     let mut stop_signal = ShutdownSignal::install()?;
-    let (ros, rest) = RosArgs::from_env()?;
-    #[derive(clap::Parser)]
-    #[command(about = "ROS 2 node: the simulated MR crew seat and occupant (Choi & Wereley 2005)")]
-    struct Cli {}
-    let _ = <Cli as clap::Parser>::parse_from(rest);
-    init_logging(&ros)?;
-    let dds = DdsEnv::from_env()?;
-    let id = NodeIdentity::new("seat_plant_node", "/", &ros)?;
-
-    // Parameters: Table 1 < model_config_file < params files and -p.
-    let first = resolve_parameters(&ros, &id, &as_refs(&settings::defaults(&ModelConfig::default(), "")))?;
-    let file = seat_node::param_string(&first, "model_config_file")?;
-    let base = seat_node::base_config(&file)?;
-    let params = resolve_parameters(&ros, &id, &as_refs(&settings::defaults(&base, &file)))?;
+    let seat_node::Startup { ros, dds, id, base, params } = seat_node::startup(
+        "seat_plant_node",
+        "ROS 2 node: the simulated MR crew seat and occupant (Choi & Wereley 2005)",
+        settings::defaults,
+    )?;
     // Refuse a bad start-up configuration at once, naming the parameter.
     settings::run_settings(&base, &params)?;
 
-    let store = Arc::new(Mutex::new(params.clone()));
+    let store = seat_node::ParameterStore::new(&params);
     let running = Arc::new(AtomicBool::new(false));
-    let (vstore, vbase, vrunning) = (store.clone(), base.clone(), running.clone());
-    let sstore = store.clone();
-    let options = node_options(&ros, &params)
-        .parameter_validator(Box::new(move |name, value| {
-            let unchanged = vstore.lock().unwrap().iter().any(|(n, v)| n == name && v == value);
-            if unchanged {
-                // Declaration at node creation, or a no-op set.
-                return Ok(());
-            }
+    let (vbase, vrunning) = (base.clone(), running.clone());
+    let options = store.hooks(
+        node_options(&ros, &params),
+        move |name| {
             if name == "model_config_file" {
-                return Err("`model_config_file` is read at start-up only; set `model.*` parameters or restart the node".into());
+                Some("`model_config_file` is read at start-up only; set `model.*` parameters or restart the node".into())
+            } else if vrunning.load(Ordering::SeqCst) && settings::is_model_parameter(name) {
+                Some(format!("`{name}` is a model parameter and a run is in progress: refused (set it between runs)"))
+            } else {
+                None
             }
-            if vrunning.load(Ordering::SeqCst) && settings::is_model_parameter(name) {
-                return Err(format!("`{name}` is a model parameter and a run is in progress: refused (set it between runs)"));
-            }
-            let mut p = vstore.lock().unwrap().clone();
-            match p.iter_mut().find(|(n, _)| n == name) {
-                Some(slot) => slot.1 = value.clone(),
-                None => return Err(format!("unknown parameter `{name}`")),
-            }
-            settings::run_settings(&vbase, &p).map(|_| ()).map_err(|e| e.to_string())
-        }))
-        .parameter_set_action(Box::new(move |name, value| {
-            if let Some(slot) = sstore.lock().unwrap().iter_mut().find(|(n, _)| n == name) {
-                slot.1 = value.clone();
-            }
-            Ok(())
-        }));
+        },
+        move |p| settings::run_settings(&vbase, &p.to_vec()).map(|_| ()).map_err(|e| e.to_string()),
+    );
 
     let context = make_context(&dds)?;
     let mut node = context.new_node(id.node_name()?, options)?;
@@ -121,7 +93,7 @@ async fn run() -> Result<ExitCode, Box<dyn Error>> {
         if stop.load(Ordering::SeqCst) {
             break;
         }
-        let p = store.lock().unwrap().clone();
+        let p = store.snapshot();
         let start_requested = matches!(ros_node_kit::params::get(&p, "start_run"), Some(ParameterValue::Boolean(true)));
         let autostart = seat_node::param_bool(&p, "autostart").unwrap_or(true);
         if !(start_requested || (first_run && autostart)) {

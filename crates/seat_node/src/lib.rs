@@ -151,3 +151,103 @@ mod tests {
         assert_eq!(only, vec![("model.spring.k1".to_string(), ParameterValue::Double(22600.0))]);
     }
 }
+
+/// What both nodes resolve before they create their DDS node.
+pub struct Startup {
+    pub ros: ros_node_kit::RosArgs,
+    pub dds: ros_node_kit::DdsEnv,
+    pub id: NodeIdentity,
+    /// Table 1, or the `model_config_file` named by the parameters.
+    pub base: ModelConfig,
+    /// Every parameter with its start-up value: defaults < model_config_file < params files < -p.
+    pub params: Vec<(String, ParameterValue)>,
+}
+
+/// Parses `--ros-args` (the rest through clap, for `--help`), sets up logging, reads the
+/// `ROS_*` environment, resolves the node's name and its parameters. `defaults(cfg, file)`
+/// gives every parameter's default for a model configuration and its file name.
+pub fn startup(
+    node_name: &'static str,
+    about: &'static str,
+    defaults: impl Fn(&ModelConfig, &str) -> Vec<(String, ParameterValue)>,
+) -> Result<Startup, Box<dyn std::error::Error>> {
+    let (ros, rest) = ros_node_kit::RosArgs::from_env()?;
+    // Exits by itself: 0 for --help, 2 with a usage message for anything unknown.
+    clap::Command::new(node_name).about(about).get_matches_from(rest);
+    ros_node_kit::init_logging(&ros)?;
+    let dds = ros_node_kit::DdsEnv::from_env()?;
+    let id = NodeIdentity::new(node_name, "/", &ros)?;
+    let resolve = |d: Vec<(String, ParameterValue)>| {
+        let refs: Vec<(&str, ParameterValue)> = d.iter().map(|(k, v)| (k.as_str(), v.clone())).collect();
+        ros_node_kit::resolve_parameters(&ros, &id, &refs)
+    };
+    // model_config_file is itself a parameter: resolve once with Table 1 to find it, then again
+    // with its values as the defaults, so files and -p still win over it.
+    let first = resolve(defaults(&ModelConfig::default(), ""))?;
+    let file = param_string(&first, "model_config_file")?;
+    let base = base_config(&file)?;
+    let params = resolve(defaults(&base, &file))?;
+    Ok(Startup { ros, dds, id, base, params })
+}
+
+/// The node's parameter store behind the standard parameter services: a set is validated
+/// against the whole candidate set (`check`), unless `refuse` says no first; accepted values
+/// land in the store and raise `changed`. Re-declaring or setting an unchanged value is always
+/// accepted (ros2-client validates the declarations at node creation too).
+pub struct ParameterStore {
+    pub values: std::sync::Arc<std::sync::Mutex<Vec<(String, ParameterValue)>>>,
+    pub changed: std::sync::Arc<std::sync::atomic::AtomicBool>,
+}
+
+impl ParameterStore {
+    pub fn new(params: &[(String, ParameterValue)]) -> Self {
+        ParameterStore {
+            values: std::sync::Arc::new(std::sync::Mutex::new(params.to_vec())),
+            changed: std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false)),
+        }
+    }
+
+    /// A copy of the current values.
+    pub fn snapshot(&self) -> Vec<(String, ParameterValue)> {
+        self.values.lock().unwrap().clone()
+    }
+
+    /// True once after any accepted change.
+    pub fn take_changed(&self) -> bool {
+        self.changed.swap(false, std::sync::atomic::Ordering::SeqCst)
+    }
+
+    /// `options` with the validator and set action of this store.
+    pub fn hooks(
+        &self,
+        options: ros2_client::NodeOptions,
+        refuse: impl Fn(&str) -> Option<String> + Send + Sync + 'static,
+        check: impl Fn(&[(String, ParameterValue)]) -> Result<(), String> + Send + Sync + 'static,
+    ) -> ros2_client::NodeOptions {
+        let (vstore, sstore, changed) = (self.values.clone(), self.values.clone(), self.changed.clone());
+        options
+            .parameter_validator(Box::new(move |name, value| {
+                let mut candidate = vstore.lock().unwrap().clone();
+                let Some(slot) = candidate.iter_mut().find(|(n, _)| n == name) else {
+                    return Err(format!("unknown parameter `{name}`"));
+                };
+                if slot.1 == *value {
+                    return Ok(());
+                }
+                if let Some(why) = refuse(name) {
+                    return Err(why);
+                }
+                slot.1 = value.clone();
+                check(&candidate)
+            }))
+            .parameter_set_action(Box::new(move |name, value| {
+                if let Some(slot) = sstore.lock().unwrap().iter_mut().find(|(n, _)| n == name) {
+                    if slot.1 != *value {
+                        slot.1 = value.clone();
+                        changed.store(true, std::sync::atomic::Ordering::SeqCst);
+                    }
+                }
+                Ok(())
+            }))
+    }
+}
