@@ -68,6 +68,9 @@ pub struct Forces {
 pub struct Plant {
     pub suspension: Suspension,
     mass: [f64; 5],
+    /// 1/M_i: Eqs. 1-5 are evaluated four times per step, and a multiply is much cheaper than
+    /// a divide.
+    inv_mass: [f64; 5],
     k1: f64,
     c1: f64,
     lambda1: f64,
@@ -107,6 +110,7 @@ impl Plant {
         let mut plant = Plant {
             suspension,
             mass,
+            inv_mass: mass.map(|m| 1.0 / m),
             k1: cfg.spring.k1,
             c1,
             lambda1: cfg.mr_damper.lambda1,
@@ -248,13 +252,13 @@ impl Plant {
     #[inline]
     pub fn accelerations_from(&self, f: &Forces) -> [f64; 5] {
         let g = if self.gravity == Gravity::Static { G } else { 0.0 };
-        let m = &self.mass;
+        let w = &self.inv_mass;
         [
-            (-f.suspension + f.cushion - f.yield_force - f.end_stop) / m[0] + g,
-            (-f.cushion + f.spine) / m[1] + g,
-            (-f.spine - f.viscera + f.neck) / m[2] + g,
-            f.viscera / m[3] + g,
-            -f.neck / m[4] + g,
+            (-f.suspension + f.cushion - f.yield_force - f.end_stop) * w[0] + g,
+            (-f.cushion + f.spine) * w[1] + g,
+            (-f.spine - f.viscera + f.neck) * w[2] + g,
+            f.viscera * w[3] + g,
+            -f.neck * w[4] + g,
         ]
     }
 

@@ -147,6 +147,9 @@ pub struct Simulation {
     desired: f64,
     /// Samples before this time are not recorded (a vibration run's start transient).
     record_from: f64,
+    /// The floor motion at `time()`, kept from the last step (the excitation is evaluated
+    /// once per instant, not again by every reader).
+    floor_now: FloorMotion,
     history: History,
 }
 
@@ -174,7 +177,8 @@ impl Simulation {
         let record_from = spec.record_from;
         let recorded = ((spec.duration - record_from.max(0.0)) / spec.time_step).max(0.0);
         let n = (recorded as usize).min((periods * steps_per_period) as usize) + 1;
-        Ok(Simulation { spec, plant, y, start, k: 0, periods, steps_per_period, f0, desired: f0, record_from, history: History::with_capacity(n) })
+        let floor_now = spec.excitation.at(0.0);
+        Ok(Simulation { spec, plant, y, start, k: 0, periods, steps_per_period, f0, desired: f0, record_from, floor_now, history: History::with_capacity(n) })
     }
 
     pub fn spec(&self) -> &RunSpec {
@@ -213,15 +217,14 @@ impl Simulation {
 
     /// z̈1..z̈5 now, with the F0 currently held (the BodyAccelerations topic).
     pub fn accelerations(&self) -> [f64; 5] {
-        let floor = self.spec.excitation.at(self.time());
-        self.plant.accelerations_from(&self.plant.forces(&floor, &self.y, self.f0))
+        self.plant.accelerations_from(&self.plant.forces(&self.floor_now, &self.y, self.f0))
     }
 
     /// The controller's input now (x = [z1, ż1], w = [z0, ż0]) and the time: what
     /// [`Simulation::seat_state`] gives, without computing the accelerations.
     pub fn controller_input(&self) -> (f64, Measured) {
         let t = self.time();
-        let floor = self.spec.excitation.at(t);
+        let floor = self.floor_now;
         let m = Measured {
             seat_position: self.y[0] - self.start[0],
             seat_velocity: self.y[5],
@@ -234,7 +237,7 @@ impl Simulation {
     /// The state a controller (or the SeatState topic) sees now.
     pub fn seat_state(&self) -> SeatSample {
         let t = self.time();
-        let floor = self.spec.excitation.at(t);
+        let floor = self.floor_now;
         let a = self.accelerations();
         SeatSample {
             seq: self.k,
@@ -298,7 +301,7 @@ impl Simulation {
         self.desired = desired_force;
         let first = self.k * self.steps_per_period;
         let dt = self.spec.time_step;
-        let mut floor = self.spec.excitation.at(self.time_at(first));
+        let mut floor = self.floor_now;
         for j in 0..self.steps_per_period {
             let t = self.time_at(first + j);
             let a = self.sample(t, &floor);
@@ -308,6 +311,7 @@ impl Simulation {
             floor = next;
         }
         self.k += 1;
+        self.floor_now = floor;
         if self.is_finished() {
             let t = self.time_at(self.k * self.steps_per_period);
             self.sample(t, &floor);
