@@ -30,6 +30,18 @@ fn main() {
         std::hint::black_box(seat_sim::studies::shock(&cfg, 6.71, 0.03, &Suspension::ALL).unwrap());
         par.push(t0.elapsed().as_secs_f64() * 1e3);
     }
+    let mut scoped = Vec::new();
+    for _ in 0..51 {
+        let t0 = std::time::Instant::now();
+        std::thread::scope(|sc| {
+            let h = sc.spawn(|| offline_run(&cfg, RunSpec::crash(&cfg, Suspension::SemiActive, 6.71, 0.03)).unwrap());
+            for s in [Suspension::Hydraulic, Suspension::PassiveMr] { std::hint::black_box(offline_run(&cfg, RunSpec::crash(&cfg, s, 6.71, 0.03)).unwrap()); }
+            std::hint::black_box(h.join().unwrap());
+        });
+        scoped.push(t0.elapsed().as_secs_f64() * 1e3);
+    }
+    scoped.sort_by(f64::total_cmp);
+    println!("scoped thread median {:.3} ms", scoped[25]);
     seq.sort_by(f64::total_cmp); par.sort_by(f64::total_cmp);
     println!("three crash runs: sequential median {:.3} ms, rayon median {:.3} ms", seq[25], par[25]);
 }
