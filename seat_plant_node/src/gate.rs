@@ -27,9 +27,24 @@ pub struct Counters {
     pub overruns: u64,
 }
 
+/// One activation of the fail-safe.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FallbackEvent {
+    /// Sim time at which the fallback period started, s.
+    pub at_s: f64,
+    /// Sim time of the state answered by the last valid command before it (None: no valid
+    /// command yet in this run), s.
+    pub last_valid_s: Option<f64>,
+    /// Real time only: wall-clock time from the last valid command (or the run's start) to
+    /// the fallback, s.
+    pub wall_latency_s: Option<f64>,
+}
+
 /// When the fail-safe acted, in sim time (s): for the report and the fallback-latency test.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct FallbackTimes {
+    /// Every activation, in order (at most [`FallbackTimes::MAX_EVENTS`] kept).
+    pub events: Vec<FallbackEvent>,
     /// Sim time of the state answered by the last valid command before the first fallback.
     pub last_valid_before_fallback_s: Option<f64>,
     /// Sim time at which the first fallback period started.
@@ -37,6 +52,22 @@ pub struct FallbackTimes {
     /// Real time only: wall-clock time from the last valid command to the first fallback, s
     /// (the watchdog's own clock; at most command_timeout plus one period).
     pub wall_latency_s: Option<f64>,
+}
+
+impl FallbackTimes {
+    pub const MAX_EVENTS: usize = 100;
+
+    /// Records an activation; the `first_*` fields keep the first one.
+    pub fn record(&mut self, e: FallbackEvent) {
+        if self.first_fallback_s.is_none() {
+            self.first_fallback_s = Some(e.at_s);
+            self.last_valid_before_fallback_s = e.last_valid_s;
+            self.wall_latency_s = e.wall_latency_s;
+        }
+        if self.events.len() < Self::MAX_EVENTS {
+            self.events.push(e);
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]

@@ -9,7 +9,7 @@ use ros_node_kit::{rosout, LogLevel};
 use seat_msgs::msg::SeatState;
 use seat_sim::Simulation;
 
-use crate::gate::{CommandGate, FallbackTimes, Offer};
+use crate::gate::{CommandGate, FallbackEvent, FallbackTimes, Offer};
 use crate::io::Io;
 use crate::settings::RunSettings;
 
@@ -41,12 +41,9 @@ fn apply_offer(node: &Node, gate: &mut CommandGate, offer: &Offer) -> Option<(f6
     }
 }
 
-fn fall_back(node: &Node, gate: &mut CommandGate, timeout: f64, t: f64, times: &mut FallbackTimes, last_valid: Option<f64>) -> f64 {
+fn fall_back(node: &Node, gate: &mut CommandGate, timeout: f64, t: f64, times: &mut FallbackTimes, last_valid: Option<f64>, wall_latency: Option<f64>) -> f64 {
     if gate.enter_fallback() {
-        if times.first_fallback_s.is_none() {
-            times.first_fallback_s = Some(t);
-            times.last_valid_before_fallback_s = last_valid;
-        }
+        times.record(FallbackEvent { at_s: t, last_valid_s: last_valid, wall_latency_s: wall_latency });
         rosout(
             node,
             LogLevel::Warn,
@@ -98,7 +95,7 @@ pub async fn lockstep(node: &Node, io: &mut Io, s: &RunSettings, stop: &AtomicBo
                 }
                 None => {
                     gate.counters.commands_missing += 1;
-                    let f = fall_back(node, &mut gate, s.lockstep_timeout, t, &mut times, last_valid);
+                    let f = fall_back(node, &mut gate, s.lockstep_timeout, t, &mut times, last_valid, None);
                     (f, f)
                 }
             }
@@ -180,6 +177,23 @@ pub async fn realtime(node: &Node, io: &mut Io, s: &RunSettings, stop: &AtomicBo
     let mut state = io.publish_sample(&sim);
     gate.counters.states_published += 1;
     let mut answered = false;
+    if controlled {
+        // Handshake before the clock starts: the first exchange on fresh DDS endpoints takes
+        // 5-30 ms here (measured), which would trip a 20 ms watchdog at t = 0. Wait for the
+        // answer to state 0 as lockstep does (bounded by lockstep_timeout), then start.
+        let resend = Duration::from_millis(5);
+        let t0 = Instant::now();
+        if let Some((y, d)) = wait_for_answer(node, io, &mut gate, &state, Duration::from_secs_f64(s.lockstep_timeout), resend).await {
+            held = y;
+            desired = d;
+            last_valid = Some(state_time(&state));
+            answered = true;
+            rosout(node, LogLevel::Info, &format!("real-time clock started: state 0 answered in {:.1} ms", t0.elapsed().as_secs_f64() * 1e3));
+        } else {
+            rosout(node, LogLevel::Warn, &format!("real-time clock started without an answer to state 0 within {} s", s.lockstep_timeout));
+        }
+        last_valid_wall = Instant::now();
+    }
     let mut interrupted = false;
     let mut next_tick = Instant::now() + period;
     while !sim.is_finished() {
@@ -225,11 +239,9 @@ pub async fn realtime(node: &Node, io: &mut Io, s: &RunSettings, stop: &AtomicBo
             if !answered {
                 gate.counters.commands_missing += 1;
             }
-            if last_valid_wall.elapsed() > timeout {
-                if times.wall_latency_s.is_none() {
-                    times.wall_latency_s = Some(last_valid_wall.elapsed().as_secs_f64());
-                }
-                fall_back(node, &mut gate, s.command_timeout, state_time(&state), &mut times, last_valid)
+            let quiet = last_valid_wall.elapsed();
+            if quiet > timeout {
+                fall_back(node, &mut gate, s.command_timeout, state_time(&state), &mut times, last_valid, Some(quiet.as_secs_f64()))
             } else {
                 held
             }

@@ -190,7 +190,7 @@ async fn one_run(node: &ros2_client::Node, io: &mut io::Io, s: &RunSettings, sto
         fallback_active_at_end: fallback_at_end,
     })?;
     rep["interrupted"] = outcome.interrupted.into();
-    rep["fallback_times"] = serde_json::to_value(outcome.fallback_times)?;
+    rep["fallback_times"] = serde_json::to_value(&outcome.fallback_times)?;
     rep["wall_time_s"] = wall.into();
     rep["sim_time_s"] = end_time.into();
     println!("{rep}");
