@@ -9,6 +9,7 @@
 //! seats (F0 constant) and the semi-active one (F0 from a controller, held between samples).
 
 pub mod excitation;
+pub mod fast_tanh;
 pub mod integrator;
 pub mod plant;
 

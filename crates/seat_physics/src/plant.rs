@@ -213,12 +213,9 @@ impl Plant {
             return 0.0;
         }
         let x = (stroke_rate + self.lambda1 * (stroke - self.rest_stroke)) * self.lambda2;
-        // tanh(x) rounds to exactly ±1 in f64 for |x| > 19.1 (1 - tanh x < 2^-54): skip the call,
-        // which dominates the model's cost during a crash, without changing a bit of the result.
-        if x.abs() > 20.0 {
-            return f0.copysign(x);
-        }
-        f0 * x.tanh()
+        // The model's most expensive operation: an exp-based tanh within a few ulps of
+        // f64::tanh, exactly ±1 when saturated (|x| > 20), as almost always during a crash.
+        f0 * crate::fast_tanh::tanh(x)
     }
 
     /// F_st of Eq. 13, odd in the stroke: acts at both ends beyond the free travel.
