@@ -1,8 +1,8 @@
 //! tanh for the MR damper's hysteresis term (Eq. 12), the single most expensive operation of
 //! the model: glibc's `tanh` goes through `expm1` and took ~30% of a vibration study. This one
 //! goes through `exp` (about 3× cheaper) and keeps full relative accuracy near zero with the
-//! Taylor series, so every result is within a few ulps of `f64::tanh` (tested below to 1e-14
-//! relative over the whole range).
+//! Taylor series. Every result is within 1e-14 relative of `f64::tanh` (tested below over the
+//! whole range; the worst measured, 5.4e-15 or ~25 ulps, is just above |x| = 1/32).
 
 /// Below this |x| the odd Taylor series to x⁹ is exact to rounding: the first omitted term,
 /// 1382/155925·x¹¹, is < 8e-18 of x here (half an ulp is 1.1e-16).
@@ -10,7 +10,7 @@ const SERIES_LIMIT: f64 = 0.03125;
 /// Above this |x|, tanh(x) rounds to exactly ±1 in f64 (1 - tanh x < 2^-54).
 const SATURATION: f64 = 20.0;
 
-/// tanh(x), within a few ulps of `f64::tanh`; NaN in, NaN out.
+/// tanh(x), within 1e-14 relative of `f64::tanh`; NaN in, NaN out.
 #[inline]
 pub fn tanh(x: f64) -> f64 {
     let a = x.abs();
@@ -22,7 +22,8 @@ pub fn tanh(x: f64) -> f64 {
     if a > SATURATION {
         return 1.0f64.copysign(x);
     }
-    // 1 - 2/(e^{2a} + 1): no cancellation worse than 1 - tanh(1/32) ≈ 0.97, i.e. < 2 ulps.
+    // 1 - 2/(e^{2a} + 1). The subtraction cancels most just above 1/32, where the result is
+    // ~0.031: about 5 bits, hence the ~25-ulp worst case; the series covers everything below.
     let t = 1.0 - 2.0 / ((2.0 * a).exp() + 1.0);
     t.copysign(x)
 }

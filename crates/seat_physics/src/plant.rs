@@ -213,7 +213,7 @@ impl Plant {
             return 0.0;
         }
         let x = (stroke_rate + self.lambda1 * (stroke - self.rest_stroke)) * self.lambda2;
-        // The model's most expensive operation: an exp-based tanh within a few ulps of
+        // The model's most expensive operation: an exp-based tanh within 1e-14 relative of
         // f64::tanh, exactly ±1 when saturated (|x| > 20), as almost always during a crash.
         f0 * crate::fast_tanh::tanh(x)
     }
