@@ -61,7 +61,13 @@ fn controller_params(base: &ModelConfig, p: &Params) -> Result<ControllerParams,
     let law = match seat_node::param_string(p, "law").map_err(|e| e.to_string())?.as_str() {
         "rclf" => ControlLaw::Rclf(mr_control::RclfParams::from_model(&cfg)),
         "constant" => {
-            let f = seat_node::param_f64(p, "constant_force", |f| (0.0..=cfg.mr_damper.max_yield_force).contains(&f), "[0, model.mr_damper.max_yield_force] N").map_err(|e| e.to_string())?;
+            let f = seat_node::param_f64(
+                p,
+                "constant_force",
+                |f| (0.0..=cfg.mr_damper.max_yield_force).contains(&f),
+                "[0, model.mr_damper.max_yield_force] N",
+            )
+            .map_err(|e| e.to_string())?;
             ControlLaw::Constant(f)
         }
         "off" => ControlLaw::Off,
@@ -85,11 +91,8 @@ async fn main() -> ExitCode {
 
 async fn run() -> Result<(), Box<dyn Error>> {
     let mut stop = ShutdownSignal::install()?;
-    let seat_node::Startup { ros, dds, id, base, params } = seat_node::startup(
-        "mr_controller_node",
-        "ROS 2 node: the MR seat's semi-active yield-force controller",
-        defaults,
-    )?;
+    let seat_node::Startup { ros, dds, id, base, params } =
+        seat_node::startup("mr_controller_node", "ROS 2 node: the MR seat's semi-active yield-force controller", defaults)?;
     let mut responder = Responder::new(controller_params(&base, &params).map_err(|e| e.to_string())?)?;
     let use_sim_time = seat_node::param_bool(&params, "use_sim_time")?;
 
@@ -115,8 +118,19 @@ async fn run() -> Result<(), Box<dyn Error>> {
     let states = node.create_subscription::<SeatState>(&state_topic, None)?;
     let commands = node.create_publisher::<YieldForceCommand>(&cmd_topic, None)?;
     let clock = node.create_subscription::<Clock>(&clock_topic, None)?;
-    rosout(&node, LogLevel::Info, &format!("{} up: {state_name} -> {cmd_name}, law {:?}", id.fully_qualified_name(), seat_node::param_string(&store.snapshot(), "law").unwrap_or_default()));
-    println!("{}", serde_json::json!({"event": "start", "node": id.fully_qualified_name(), "state_topic": state_name, "command_topic": cmd_name, "domain_id": dds.domain_id, "localhost_only": dds.localhost_only}));
+    rosout(
+        &node,
+        LogLevel::Info,
+        &format!(
+            "{} up: {state_name} -> {cmd_name}, law {:?}",
+            id.fully_qualified_name(),
+            seat_node::param_string(&store.snapshot(), "law").unwrap_or_default()
+        ),
+    );
+    println!(
+        "{}",
+        serde_json::json!({"event": "start", "node": id.fully_qualified_name(), "state_topic": state_name, "command_topic": cmd_name, "domain_id": dds.domain_id, "localhost_only": dds.localhost_only})
+    );
 
     let mut sim_now: Option<f64> = None;
     let mut rejected_logged = 0u64;

@@ -128,7 +128,10 @@ mod tests {
         bad.seat_velocity = f64::NAN;
         let Response::Reject(why) = r.on_state(&bad) else { panic!() };
         assert!(why.contains("seat_velocity"), "{why}");
-        assert_eq!(r.counters, Counters { states_received: 5, commands_sent: 2, repeats: 1, rejected_non_finite: 1, rejected_backwards: 1, runs_started: 1 });
+        assert_eq!(
+            r.counters,
+            Counters { states_received: 5, commands_sent: 2, repeats: 1, rejected_non_finite: 1, rejected_backwards: 1, runs_started: 1 }
+        );
         // A new run restarts the lag from 0, whatever the stamps did before.
         let Response::Command { yield_force, .. } = r.on_state(&state(0, 0.0, 0.0, 1.0)) else { panic!() };
         assert_eq!(yield_force, 0.0);

@@ -46,14 +46,10 @@ pub fn decode<T: DeserializeOwned>(payload: &[u8]) -> Result<T, CdrError> {
         return Err(CdrError::Encapsulation([payload[0], payload[1]]));
     }
     let body = &payload[4..];
-    let (v, used) = cdr_encoding::from_bytes::<T, LittleEndian>(body)
-        .map_err(|e| CdrError::Decode(e.to_string()))?;
+    let (v, used) = cdr_encoding::from_bytes::<T, LittleEndian>(body).map_err(|e| CdrError::Decode(e.to_string()))?;
     let rest = &body[used..];
     if rest.len() > 3 || rest.iter().any(|b| *b != 0) {
-        return Err(CdrError::Decode(format!(
-            "{} bytes left over after the message",
-            rest.len()
-        )));
+        return Err(CdrError::Decode(format!("{} bytes left over after the message", rest.len())));
     }
     Ok(v)
 }

@@ -186,28 +186,20 @@ impl MsgDesc {
                         _ => String::new(),
                     };
                     format!(
-            "{{\"name\": {}, \"type\": {{\"type_id\": {}, \"capacity\": 0, \"string_capacity\": 0, \
+                        "{{\"name\": {}, \"type\": {{\"type_id\": {}, \"capacity\": 0, \"string_capacity\": 0, \
              \"nested_type_name\": {}}}}}",
-            json_str(f.name),
-            f.ty.type_id(),
-            json_str(&nested)
-          )
+                        json_str(f.name),
+                        f.ty.type_id(),
+                        json_str(&nested)
+                    )
                 })
                 .collect();
-            format!(
-                "{{\"type_name\": {}, \"fields\": [{}]}}",
-                json_str(&d.full_name()),
-                fields.join(", ")
-            )
+            format!("{{\"type_name\": {}, \"fields\": [{}]}}", json_str(&d.full_name()), fields.join(", "))
         }
         let mut refs = self.dependencies();
         refs.sort_by_key(|d| d.full_name());
         let refs: Vec<String> = refs.into_iter().map(one).collect();
-        format!(
-            "{{\"type_description\": {}, \"referenced_type_descriptions\": [{}]}}",
-            one(self),
-            refs.join(", ")
-        )
+        format!("{{\"type_description\": {}, \"referenced_type_descriptions\": [{}]}}", one(self), refs.join(", "))
     }
 
     /// REP-2011 type hash `RIHS01_<sha256 hex>`, as Jazzy's rosidl computes it from the .msg.

@@ -100,10 +100,7 @@ pub mod builtin_interfaces {
         /// From nanoseconds (since the epoch, or since the start of simulation); negative times get
         /// `sec` rounded down and `nanosec` in [0, 1e9), as rclcpp does.
         pub fn from_nanos(nanos: i64) -> Self {
-            Time {
-                sec: nanos.div_euclid(1_000_000_000) as i32,
-                nanosec: nanos.rem_euclid(1_000_000_000) as u32,
-            }
+            Time { sec: nanos.div_euclid(1_000_000_000) as i32, nanosec: nanos.rem_euclid(1_000_000_000) as u32 }
         }
 
         pub fn to_nanos(&self) -> i64 {
@@ -266,12 +263,7 @@ pub mod msg {
             } else {
                 Self::LEVEL_BELOW_MODERATE
             };
-            InjuryMeasure {
-                value,
-                moderate,
-                severe,
-                level,
-            }
+            InjuryMeasure { value, moderate, severe, level }
         }
     }
 
@@ -315,9 +307,7 @@ pub mod msg {
 }
 
 pub use builtin_interfaces::Time;
-pub use msg::{
-    BodyAccelerations, InjuryAssessment, InjuryMeasure, SeatState, SegmentPeak, YieldForceCommand,
-};
+pub use msg::{BodyAccelerations, InjuryAssessment, InjuryMeasure, SeatState, SegmentPeak, YieldForceCommand};
 pub use rosgraph_msgs::Clock;
 pub use std_msgs::Header;
 
@@ -344,40 +334,13 @@ pub fn all_types() -> Vec<&'static MsgDesc> {
 /// files. Pinned; `tests/type_hash.rs` recomputes them from the descriptors. RustDDS 0.15 has no
 /// USER_DATA QoS, so they are not announced in discovery (Jazzy tools show the hash as unknown).
 pub const TYPE_HASHES: &[(&str, &str)] = &[
-    (
-        "seat_msgs/msg/SeatState",
-        "RIHS01_8066e75f38309ce40499c6f813761f9e0bf870075b7e510a222bc6c7d062af96",
-    ),
-    (
-        "seat_msgs/msg/BodyAccelerations",
-        "RIHS01_fc34b3ea9887b964d0cb27051809c07002ae645543d013285e3a4ff408d3d0d6",
-    ),
-    (
-        "seat_msgs/msg/YieldForceCommand",
-        "RIHS01_61f716d0ff5af11c6fb332b71b07457148e9293d83e48101fca85b032f4a3564",
-    ),
-    (
-        "seat_msgs/msg/SegmentPeak",
-        "RIHS01_b1f700ee4feb0d7edcef180a32c02e2a2af7012f29a298eaa839a5e551c5ce7e",
-    ),
-    (
-        "seat_msgs/msg/InjuryMeasure",
-        "RIHS01_762753d37ab6c61e798c0ba7cb5bd86d68c810670a89d73e9a0f2a543bd2535c",
-    ),
-    (
-        "seat_msgs/msg/InjuryAssessment",
-        "RIHS01_9f749129151a40c47cc4446ab36d76cff3705745f5df40d98973c05aafe38f46",
-    ),
-    (
-        "std_msgs/msg/Header",
-        "RIHS01_f49fb3ae2cf070f793645ff749683ac6b06203e41c891e17701b1cb597ce6a01",
-    ),
-    (
-        "builtin_interfaces/msg/Time",
-        "RIHS01_b106235e25a4c5ed35098aa0a61a3ee9c9b18d197f398b0e4206cea9acf9c197",
-    ),
-    (
-        "rosgraph_msgs/msg/Clock",
-        "RIHS01_692f7a66e93a3c83e71765d033b60349ba68023a8c689a79e48078bcb5c58564",
-    ),
+    ("seat_msgs/msg/SeatState", "RIHS01_8066e75f38309ce40499c6f813761f9e0bf870075b7e510a222bc6c7d062af96"),
+    ("seat_msgs/msg/BodyAccelerations", "RIHS01_fc34b3ea9887b964d0cb27051809c07002ae645543d013285e3a4ff408d3d0d6"),
+    ("seat_msgs/msg/YieldForceCommand", "RIHS01_61f716d0ff5af11c6fb332b71b07457148e9293d83e48101fca85b032f4a3564"),
+    ("seat_msgs/msg/SegmentPeak", "RIHS01_b1f700ee4feb0d7edcef180a32c02e2a2af7012f29a298eaa839a5e551c5ce7e"),
+    ("seat_msgs/msg/InjuryMeasure", "RIHS01_762753d37ab6c61e798c0ba7cb5bd86d68c810670a89d73e9a0f2a543bd2535c"),
+    ("seat_msgs/msg/InjuryAssessment", "RIHS01_9f749129151a40c47cc4446ab36d76cff3705745f5df40d98973c05aafe38f46"),
+    ("std_msgs/msg/Header", "RIHS01_f49fb3ae2cf070f793645ff749683ac6b06203e41c891e17701b1cb597ce6a01"),
+    ("builtin_interfaces/msg/Time", "RIHS01_b106235e25a4c5ed35098aa0a61a3ee9c9b18d197f398b0e4206cea9acf9c197"),
+    ("rosgraph_msgs/msg/Clock", "RIHS01_692f7a66e93a3c83e71765d033b60349ba68023a8c689a79e48078bcb5c58564"),
 ];

@@ -16,18 +16,11 @@ pub enum RecordError {
     #[error("MCAP: {0}")]
     Mcap(#[from] mcap::McapError),
     #[error("creating {path}: {source}")]
-    Create {
-        path: String,
-        source: std::io::Error,
-    },
+    Create { path: String, source: std::io::Error },
     #[error(transparent)]
     Cdr(#[from] crate::cdr::CdrError),
     #[error("topic {topic} was first recorded with type {first}, now with {now}")]
-    TypeChanged {
-        topic: String,
-        first: String,
-        now: String,
-    },
+    TypeChanged { topic: String, first: String, now: String },
 }
 
 struct Channel {
@@ -56,48 +49,26 @@ impl McapRecorder {
     /// compressed: every MCAP reader handles that, and it needs no C library.
     pub fn create(path: impl AsRef<Path>) -> Result<Self, RecordError> {
         let path = path.as_ref();
-        let file = File::create(path).map_err(|source| RecordError::Create {
-            path: path.display().to_string(),
-            source,
-        })?;
+        let file = File::create(path).map_err(|source| RecordError::Create { path: path.display().to_string(), source })?;
         let writer = mcap::WriteOptions::new()
             .profile("ros2")
             .library(concat!("seat_msgs-", env!("CARGO_PKG_VERSION")))
             .compression(None)
             .create(BufWriter::new(file))?;
-        Ok(McapRecorder {
-            writer: Some(writer),
-            channels: HashMap::new(),
-            schemas: HashMap::new(),
-        })
+        Ok(McapRecorder { writer: Some(writer), channels: HashMap::new(), schemas: HashMap::new() })
     }
 
     /// Records one message on `topic` (made absolute as rosbag2 stores it: `seat/state` ->
     /// `/seat/state`) at `log_time_ns` (nanoseconds; the run's simulation time or the receive
     /// time), which is also used as the publish time.
-    pub fn record<T: RosMsg>(
-        &mut self,
-        topic: &str,
-        msg: &T,
-        log_time_ns: u64,
-    ) -> Result<(), RecordError> {
+    pub fn record<T: RosMsg>(&mut self, topic: &str, msg: &T, log_time_ns: u64) -> Result<(), RecordError> {
         self.record_at(topic, msg, log_time_ns, log_time_ns)
     }
 
     /// As [`Self::record`] with a separate publish time (e.g. the message's header stamp).
-    pub fn record_at<T: RosMsg>(
-        &mut self,
-        topic: &str,
-        msg: &T,
-        log_time_ns: u64,
-        publish_time_ns: u64,
-    ) -> Result<(), RecordError> {
+    pub fn record_at<T: RosMsg>(&mut self, topic: &str, msg: &T, log_time_ns: u64, publish_time_ns: u64) -> Result<(), RecordError> {
         let data = crate::cdr::encode(msg)?;
-        let topic = if topic.starts_with('/') {
-            topic.to_string()
-        } else {
-            format!("/{topic}")
-        };
+        let topic = if topic.starts_with('/') { topic.to_string() } else { format!("/{topic}") };
         let desc = T::desc();
         let type_name = desc.full_name();
         let writer = self.writer.as_mut().expect("recorder used after finish");
@@ -105,40 +76,23 @@ impl McapRecorder {
             let schema_id = match self.schemas.get(&type_name) {
                 Some(id) => *id,
                 None => {
-                    let id = writer.add_schema(
-                        &type_name,
-                        "ros2msg",
-                        desc.ros2msg_schema().as_bytes(),
-                    )?;
+                    let id = writer.add_schema(&type_name, "ros2msg", desc.ros2msg_schema().as_bytes())?;
                     self.schemas.insert(type_name.clone(), id);
                     id
                 }
             };
             let mut metadata = BTreeMap::new();
             // What rosbag2 (Jazzy) stores per channel; `ros2 bag play` re-offers this QoS.
-            if let Some(q) = crate::qos::for_topic(topic.trim_start_matches('/'))
-                .or_else(|| crate::qos::for_topic(&topic))
-            {
+            if let Some(q) = crate::qos::for_topic(topic.trim_start_matches('/')).or_else(|| crate::qos::for_topic(&topic)) {
                 metadata.insert("offered_qos_profiles".to_string(), rosbag2_qos_yaml(&q));
             }
             metadata.insert("topic_type_hash".to_string(), desc.type_hash());
             let id = writer.add_channel(schema_id, &topic, "cdr", &metadata)?;
-            self.channels.insert(
-                topic.clone(),
-                Channel {
-                    id,
-                    type_name: type_name.clone(),
-                    sequence: 0,
-                },
-            );
+            self.channels.insert(topic.clone(), Channel { id, type_name: type_name.clone(), sequence: 0 });
         }
         let ch = self.channels.get_mut(&topic).expect("inserted above");
         if ch.type_name != type_name {
-            return Err(RecordError::TypeChanged {
-                topic,
-                first: ch.type_name.clone(),
-                now: type_name,
-            });
+            return Err(RecordError::TypeChanged { topic, first: ch.type_name.clone(), now: type_name });
         }
         ch.sequence = ch.sequence.wrapping_add(1);
         writer.write_to_known_channel(
@@ -184,8 +138,8 @@ fn rosbag2_qos_yaml(q: &ros2_client::QosProfile) -> String {
     };
     let inf = "{sec: 2147483647, nsec: 4294967295}";
     format!(
-    "- history: {history}\n  depth: {depth}\n  reliability: {reliability}\n  durability: {durability}\n  \
+        "- history: {history}\n  depth: {depth}\n  reliability: {reliability}\n  durability: {durability}\n  \
      deadline: {inf}\n  lifespan: {inf}\n  liveliness: 1\n  liveliness_lease_duration: {inf}\n  \
      avoid_ros_namespace_conventions: false"
-  )
+    )
 }

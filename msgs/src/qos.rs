@@ -36,13 +36,11 @@ pub const BODY_ACCELERATIONS: QosProfile = SENSOR_DATA;
 
 /// `seat/yield_force_command`: reliable, volatile, keep last 1. `publish` waits at most 1 ms for
 /// send-buffer space (at 1 kHz a longer wait would stall the loop it serves).
-pub const YIELD_FORCE_COMMAND: QosProfile =
-    BASE.reliability_reliable(WhenFull::Wait(Duration::from_millis(1)));
+pub const YIELD_FORCE_COMMAND: QosProfile = BASE.reliability_reliable(WhenFull::Wait(Duration::from_millis(1)));
 
 /// `seat/injury_assessment`: reliable, transient local ("latched"), keep last 1.
-pub const INJURY_ASSESSMENT: QosProfile = BASE
-    .reliability_reliable(WhenFull::Wait(Duration::from_millis(100)))
-    .durability(Durability::TransientLocal);
+pub const INJURY_ASSESSMENT: QosProfile =
+    BASE.reliability_reliable(WhenFull::Wait(Duration::from_millis(100))).durability(Durability::TransientLocal);
 
 /// `/clock`: rclcpp's ClockQoS (best effort, volatile, keep last 1).
 pub const CLOCK: QosProfile = BASE;
@@ -78,18 +76,12 @@ mod tests {
         assert_eq!(s.durability(), Some(policy::Durability::Volatile));
 
         let c = policies(&YIELD_FORCE_COMMAND);
-        assert!(matches!(
-            c.reliability(),
-            Some(policy::Reliability::Reliable { .. })
-        ));
+        assert!(matches!(c.reliability(), Some(policy::Reliability::Reliable { .. })));
         assert_eq!(c.history(), Some(policy::History::KeepLast { depth: 1 }));
 
         let i = policies(&INJURY_ASSESSMENT);
         assert_eq!(i.durability(), Some(policy::Durability::TransientLocal));
-        assert!(matches!(
-            i.reliability(),
-            Some(policy::Reliability::Reliable { .. })
-        ));
+        assert!(matches!(i.reliability(), Some(policy::Reliability::Reliable { .. })));
 
         let k = policies(&CLOCK);
         assert_eq!(k.reliability(), Some(policy::Reliability::BestEffort));
@@ -99,13 +91,7 @@ mod tests {
     #[test]
     fn every_topic_has_a_profile() {
         use crate::topics as t;
-        for n in [
-            t::SEAT_STATE,
-            t::BODY_ACCELERATIONS,
-            t::YIELD_FORCE_COMMAND,
-            t::INJURY_ASSESSMENT,
-            t::CLOCK,
-        ] {
+        for n in [t::SEAT_STATE, t::BODY_ACCELERATIONS, t::YIELD_FORCE_COMMAND, t::INJURY_ASSESSMENT, t::CLOCK] {
             assert!(for_topic(n).is_some(), "{n}");
         }
         assert!(for_topic("seat/unknown").is_none());

@@ -30,8 +30,7 @@ pub fn resolve(ns: &str, name: &str) -> ros2_client::Name {
 /// The DDS topic name that [`resolve`]`(ns, name)` gets on the wire (ros2-client's own mapping).
 pub fn dds_topic_name(ns: &str, name: &str) -> String {
     let ns = ns.trim_end_matches('/');
-    let node = ros2_client::NodeName::new(if ns.is_empty() { "/" } else { ns }, "any_node")
-        .expect("valid namespace");
+    let node = ros2_client::NodeName::new(if ns.is_empty() { "/" } else { ns }, "any_node").expect("valid namespace");
     resolve(ns, name).to_dds_name("rt", &node, "")
 }
 
@@ -42,26 +41,11 @@ mod tests {
     #[test]
     fn wire_names_follow_ros2_mapping() {
         assert_eq!(dds_topic_name("/", SEAT_STATE), "rt/seat/state");
-        assert_eq!(
-            dds_topic_name("/", BODY_ACCELERATIONS),
-            "rt/seat/body_accelerations"
-        );
-        assert_eq!(
-            dds_topic_name("/", YIELD_FORCE_COMMAND),
-            "rt/seat/yield_force_command"
-        );
-        assert_eq!(
-            dds_topic_name("/", INJURY_ASSESSMENT),
-            "rt/seat/injury_assessment"
-        );
-        assert_eq!(
-            dds_topic_name("/lab1", YIELD_FORCE_COMMAND),
-            "rt/lab1/seat/yield_force_command"
-        );
-        assert_eq!(
-            dds_topic_name("/lab1/rig2/", SEAT_STATE),
-            "rt/lab1/rig2/seat/state"
-        );
+        assert_eq!(dds_topic_name("/", BODY_ACCELERATIONS), "rt/seat/body_accelerations");
+        assert_eq!(dds_topic_name("/", YIELD_FORCE_COMMAND), "rt/seat/yield_force_command");
+        assert_eq!(dds_topic_name("/", INJURY_ASSESSMENT), "rt/seat/injury_assessment");
+        assert_eq!(dds_topic_name("/lab1", YIELD_FORCE_COMMAND), "rt/lab1/seat/yield_force_command");
+        assert_eq!(dds_topic_name("/lab1/rig2/", SEAT_STATE), "rt/lab1/rig2/seat/state");
         // /clock is absolute: a namespace does not move it.
         assert_eq!(dds_topic_name("/lab1", CLOCK), "rt/clock");
     }

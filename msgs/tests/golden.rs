@@ -10,9 +10,7 @@ use seat_msgs::cdr;
 use std::path::PathBuf;
 
 fn fixture(type_name: &str, case: &str) -> Vec<u8> {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../tests/msgs/fixtures")
-        .join(format!("{type_name}.{case}.bin"));
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tests/msgs/fixtures").join(format!("{type_name}.{case}.bin"));
     std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
@@ -36,12 +34,7 @@ macro_rules! check_type {
             );
             // And back: decoding Cyclone's bytes re-encodes to the same bytes (bit-exact floats).
             let back: seat_msgs::$t = cdr::decode(&want).unwrap();
-            assert_eq!(
-                cdr::encode(&back).unwrap(),
-                want,
-                "{}.{case} decode",
-                stringify!($t)
-            );
+            assert_eq!(cdr::encode(&back).unwrap(), want, "{}.{case} decode", stringify!($t));
         }
     }};
 }

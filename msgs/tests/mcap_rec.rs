@@ -10,36 +10,16 @@ fn tmpfile(name: &str) -> std::path::PathBuf {
 #[test]
 fn records_ros2_profile_with_cdr_payloads() {
     let path = tmpfile("rec");
-    let s = SeatState {
-        seq: 7,
-        seat_velocity: -0.0,
-        floor_position: f64::NAN,
-        ..Default::default()
-    };
-    let c = YieldForceCommand {
-        state_seq: 7,
-        yield_force: 1500.0,
-        ..Default::default()
-    };
+    let s = SeatState { seq: 7, seat_velocity: -0.0, floor_position: f64::NAN, ..Default::default() };
+    let c = YieldForceCommand { state_seq: 7, yield_force: 1500.0, ..Default::default() };
     let mut rec = McapRecorder::create(&path).unwrap();
     rec.record(topics::SEAT_STATE, &s, 10).unwrap();
     rec.record(topics::YIELD_FORCE_COMMAND, &c, 20).unwrap();
-    rec.record(
-        topics::SEAT_STATE,
-        &SeatState {
-            seq: 8,
-            ..s.clone()
-        },
-        30,
-    )
-    .unwrap();
+    rec.record(topics::SEAT_STATE, &SeatState { seq: 8, ..s.clone() }, 30).unwrap();
     rec.finish().unwrap();
 
     let bytes = std::fs::read(&path).unwrap();
-    let msgs: Vec<_> = mcap::MessageStream::new(&bytes)
-        .unwrap()
-        .map(|m| m.unwrap())
-        .collect();
+    let msgs: Vec<_> = mcap::MessageStream::new(&bytes).unwrap().map(|m| m.unwrap()).collect();
     assert_eq!(msgs.len(), 3);
     let m0 = &msgs[0];
     assert_eq!(m0.channel.topic, "/seat/state");
@@ -47,10 +27,7 @@ fn records_ros2_profile_with_cdr_payloads() {
     let schema = m0.channel.schema.as_ref().unwrap();
     assert_eq!(schema.name, "seat_msgs/msg/SeatState");
     assert_eq!(schema.encoding, "ros2msg");
-    assert_eq!(
-        schema.data.as_ref(),
-        SeatState::desc().ros2msg_schema().as_bytes()
-    );
+    assert_eq!(schema.data.as_ref(), SeatState::desc().ros2msg_schema().as_bytes());
     assert_eq!(m0.log_time, 10);
     assert_eq!(m0.sequence, 1);
     assert_eq!(m0.data.as_ref(), cdr::encode(&s).unwrap().as_slice());
@@ -68,10 +45,7 @@ fn a_topic_keeps_its_type() {
     let mut rec = McapRecorder::create(&path).unwrap();
     rec.record("seat/state", &SeatState::default(), 1).unwrap();
     let err = rec.record("/seat/state", &Clock::default(), 2).unwrap_err();
-    assert!(
-        matches!(err, mcap_rec::RecordError::TypeChanged { .. }),
-        "{err}"
-    );
+    assert!(matches!(err, mcap_rec::RecordError::TypeChanged { .. }), "{err}");
     rec.finish().unwrap();
     std::fs::remove_file(&path).ok();
 }
@@ -80,12 +54,7 @@ fn a_topic_keeps_its_type() {
 fn schema_lists_each_dependency_once_after_the_top_level_text() {
     let s = InjuryAssessment::desc().ros2msg_schema();
     assert!(s.starts_with(InjuryAssessment::desc().definition.trim_end()));
-    for dep in [
-        "std_msgs/msg/Header",
-        "builtin_interfaces/msg/Time",
-        "seat_msgs/msg/SegmentPeak",
-        "seat_msgs/msg/InjuryMeasure",
-    ] {
+    for dep in ["std_msgs/msg/Header", "builtin_interfaces/msg/Time", "seat_msgs/msg/SegmentPeak", "seat_msgs/msg/InjuryMeasure"] {
         assert_eq!(s.matches(&format!("\nMSG: {dep}\n")).count(), 1, "{dep}");
     }
     assert_eq!(s.matches(&format!("{}\nMSG: ", "=".repeat(80))).count(), 4);

@@ -7,15 +7,8 @@ use std::path::PathBuf;
 
 #[derive(Debug, PartialEq)]
 enum Line {
-    Field {
-        ty: String,
-        name: String,
-    },
-    Const {
-        ty: String,
-        name: String,
-        value: String,
-    },
+    Field { ty: String, name: String },
+    Const { ty: String, name: String, value: String },
 }
 
 /// Minimal .msg parser: `TYPE NAME`, `TYPE NAME DEFAULT`, `TYPE NAME = VALUE`; `#` comments.
@@ -51,22 +44,12 @@ fn parse_msg(text: &str, pkg: &str) -> Vec<(Line, bool)> {
             let mut it = lhs.split_whitespace();
             let ty = qualify(it.next().unwrap());
             let name = it.next().unwrap().to_string();
-            out.push((
-                Line::Const {
-                    ty,
-                    name,
-                    value: value.to_string(),
-                },
-                documented,
-            ));
+            out.push((Line::Const { ty, name, value: value.to_string() }, documented));
         } else {
             let mut it = code.split_whitespace();
             let ty = qualify(it.next().unwrap());
             let name = it.next().unwrap().to_string();
-            assert!(
-                it.next().is_none(),
-                "default values are not used in seat_msgs: {raw}"
-            );
+            assert!(it.next().is_none(), "default values are not used in seat_msgs: {raw}");
             out.push((Line::Field { ty, name }, documented));
         }
     }
@@ -74,19 +57,9 @@ fn parse_msg(text: &str, pkg: &str) -> Vec<(Line, bool)> {
 }
 
 fn expected(d: &MsgDesc) -> Vec<Line> {
-    let mut v: Vec<Line> = d
-        .constants
-        .iter()
-        .map(|c| Line::Const {
-            ty: c.ty.msg_name(),
-            name: c.name.into(),
-            value: c.value.into(),
-        })
-        .collect();
-    v.extend(d.fields.iter().map(|f| Line::Field {
-        ty: f.ty.msg_name(),
-        name: f.name.into(),
-    }));
+    let mut v: Vec<Line> =
+        d.constants.iter().map(|c| Line::Const { ty: c.ty.msg_name(), name: c.name.into(), value: c.value.into() }).collect();
+    v.extend(d.fields.iter().map(|f| Line::Field { ty: f.ty.msg_name(), name: f.name.into() }));
     v
 }
 
@@ -98,8 +71,7 @@ fn msg_dir() -> PathBuf {
 fn every_msg_file_matches_its_rust_type() {
     for d in seat_msgs::seat_msgs_types() {
         let path = msg_dir().join(format!("{}.msg", d.name));
-        let text =
-            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         // The embedded definition (MCAP schemas) is the file itself.
         assert_eq!(d.definition, text, "{}", d.name);
         let mut parsed = parse_msg(&text, "seat_msgs");
@@ -116,11 +88,7 @@ fn every_field_is_documented() {
         let text = d.definition;
         for (line, documented) in parse_msg(text, "seat_msgs") {
             if let Line::Field { name, .. } = &line {
-                assert!(
-                    documented,
-                    "{}.{name} has no comment (unit, sign convention)",
-                    d.name
-                );
+                assert!(documented, "{}.{name} has no comment (unit, sign convention)", d.name);
             }
         }
     }
@@ -135,19 +103,13 @@ fn every_msg_file_has_a_rust_type() {
         .map(|n| n.trim_end_matches(".msg").to_string())
         .collect();
     files.sort();
-    let mut types: Vec<String> = seat_msgs::seat_msgs_types()
-        .iter()
-        .map(|d| d.name.to_string())
-        .collect();
+    let mut types: Vec<String> = seat_msgs::seat_msgs_types().iter().map(|d| d.name.to_string()).collect();
     types.sort();
     assert_eq!(files, types);
     // And CMakeLists.txt generates every one of them (colcon would silently skip a forgotten file).
     let cmake = std::fs::read_to_string(msg_dir().join("../CMakeLists.txt")).unwrap();
     for f in files {
-        assert!(
-            cmake.contains(&format!("\"msg/{f}.msg\"")),
-            "CMakeLists.txt misses msg/{f}.msg"
-        );
+        assert!(cmake.contains(&format!("\"msg/{f}.msg\"")), "CMakeLists.txt misses msg/{f}.msg");
     }
 }
 
@@ -155,15 +117,8 @@ fn every_msg_file_has_a_rust_type() {
 fn ros_dependency_definitions_parse_to_their_rust_fields() {
     // The std types' .msg text is written in lib.rs (ROS ships the files); it goes into MCAP
     // schemas, so it must describe the same fields as the Rust struct.
-    for d in [
-        seat_msgs::Header::desc_ref(),
-        seat_msgs::Time::desc_ref(),
-        seat_msgs::Clock::desc_ref(),
-    ] {
-        let lines: Vec<Line> = parse_msg(d.definition, d.package)
-            .into_iter()
-            .map(|(l, _)| l)
-            .collect();
+    for d in [seat_msgs::Header::desc_ref(), seat_msgs::Time::desc_ref(), seat_msgs::Clock::desc_ref()] {
+        let lines: Vec<Line> = parse_msg(d.definition, d.package).into_iter().map(|(l, _)| l).collect();
         assert_eq!(lines, expected(d), "{}", d.name);
     }
 }
@@ -173,10 +128,7 @@ fn parser_catches_a_drift() {
     // The check above can fail: a renamed or retyped field is a difference.
     let d = seat_msgs::SegmentPeak::desc_ref();
     let drifted = d.definition.replace("float64 time", "float32 time");
-    let lines: Vec<Line> = parse_msg(&drifted, "seat_msgs")
-        .into_iter()
-        .map(|(l, _)| l)
-        .collect();
+    let lines: Vec<Line> = parse_msg(&drifted, "seat_msgs").into_iter().map(|(l, _)| l).collect();
     assert_ne!(lines, expected(d));
 }
 

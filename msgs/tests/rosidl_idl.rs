@@ -45,12 +45,9 @@ fn parse_idl(text: &str, type_name: &str) -> IdlStruct {
             let l = l.strip_prefix("const ").expect(l).trim_end_matches(';');
             let (lhs, value) = l.split_once('=').unwrap();
             let (ty, name) = lhs.trim().rsplit_once(' ').unwrap();
-            out.constants
-                .push((ty.into(), name.into(), value.trim().into()));
+            out.constants.push((ty.into(), name.into(), value.trim().into()));
         } else if in_struct {
-            let l = l
-                .strip_suffix(';')
-                .unwrap_or_else(|| panic!("unexpected IDL line in {type_name}: {raw}"));
+            let l = l.strip_suffix(';').unwrap_or_else(|| panic!("unexpected IDL line in {type_name}: {raw}"));
             let (ty, name) = l.rsplit_once(' ').unwrap();
             out.members.push((ty.trim().into(), name.into()));
         }
@@ -60,16 +57,8 @@ fn parse_idl(text: &str, type_name: &str) -> IdlStruct {
 
 fn expected(d: &MsgDesc) -> IdlStruct {
     IdlStruct {
-        members: d
-            .fields
-            .iter()
-            .map(|f| (f.ty.idl_name(), f.name.to_string()))
-            .collect(),
-        constants: d
-            .constants
-            .iter()
-            .map(|c| (c.ty.idl_name(), c.name.to_string(), c.value.to_string()))
-            .collect(),
+        members: d.fields.iter().map(|f| (f.ty.idl_name(), f.name.to_string())).collect(),
+        constants: d.constants.iter().map(|c| (c.ty.idl_name(), c.name.to_string(), c.value.to_string())).collect(),
     }
 }
 
@@ -82,11 +71,7 @@ fn translate(pkg_dir: &Path, pkg: &str, files: &[String], out: &Path) {
         .args(files)
         .output()
         .expect("`rosidl` not found: install rosidl-tools python3-rosidl (tests/apt.d/msgs.txt)");
-    assert!(
-        res.status.success(),
-        "rosidl translate rejected {pkg} {files:?}:\n{}",
-        String::from_utf8_lossy(&res.stderr)
-    );
+    assert!(res.status.success(), "rosidl translate rejected {pkg} {files:?}:\n{}", String::from_utf8_lossy(&res.stderr));
 }
 
 fn tmp(name: &str) -> PathBuf {
@@ -100,20 +85,12 @@ fn tmp(name: &str) -> PathBuf {
 fn rosidl_translates_every_msg_and_agrees_with_the_rust_types() {
     let pkg_dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let types = seat_msgs::seat_msgs_types();
-    let files: Vec<String> = types
-        .iter()
-        .map(|d| format!("msg/{}.msg", d.name))
-        .collect();
+    let files: Vec<String> = types.iter().map(|d| format!("msg/{}.msg", d.name)).collect();
     let out = tmp("seat");
     translate(&pkg_dir, "seat_msgs", &files, &out);
     for d in types {
         let idl = std::fs::read_to_string(out.join(format!("msg/{}.idl", d.name))).unwrap();
-        assert_eq!(
-            parse_idl(&idl, d.name),
-            expected(d),
-            "{}: IDL differs from the Rust type",
-            d.name
-        );
+        assert_eq!(parse_idl(&idl, d.name), expected(d), "{}: IDL differs from the Rust type", d.name);
     }
     std::fs::remove_dir_all(&out).ok();
 }
@@ -122,11 +99,7 @@ fn rosidl_translates_every_msg_and_agrees_with_the_rust_types() {
 fn rosidl_accepts_the_embedded_ros_definitions() {
     // Header, Time, Clock: the .msg text we embed in MCAP schemas must be what ROS would parse into
     // the Rust struct's fields.
-    for d in [
-        seat_msgs::Header::desc_ref(),
-        seat_msgs::Time::desc_ref(),
-        seat_msgs::Clock::desc_ref(),
-    ] {
+    for d in [seat_msgs::Header::desc_ref(), seat_msgs::Time::desc_ref(), seat_msgs::Clock::desc_ref()] {
         let pkg_dir = tmp(d.package);
         std::fs::create_dir_all(pkg_dir.join("msg")).unwrap();
         std::fs::write(pkg_dir.join(format!("msg/{}.msg", d.name)), d.definition).unwrap();
@@ -146,21 +119,10 @@ fn rosidl_rejects_what_colcon_would_reject() {
     std::fs::write(pkg_dir.join("msg/Bad.msg"), "float64 Bad_Name\n").unwrap();
     let res = Command::new("rosidl")
         .current_dir(&pkg_dir)
-        .args([
-            "translate",
-            "--to",
-            "idl",
-            "-o",
-            "out",
-            "bad_msgs",
-            "msg/Bad.msg",
-        ])
+        .args(["translate", "--to", "idl", "-o", "out", "bad_msgs", "msg/Bad.msg"])
         .output()
         .expect("rosidl");
-    assert!(
-        !res.status.success(),
-        "rosidl accepted an invalid field name"
-    );
+    assert!(!res.status.success(), "rosidl accepted an invalid field name");
     std::fs::remove_dir_all(&pkg_dir).ok();
 }
 

@@ -9,24 +9,14 @@ fn any_f64() -> impl Strategy<Value = f64> {
 }
 
 fn any_header() -> impl Strategy<Value = Header> {
-    (any::<i32>(), any::<u32>(), ".{0,40}").prop_map(|(sec, nanosec, frame_id)| Header {
-        stamp: Time { sec, nanosec },
-        frame_id,
-    })
+    (any::<i32>(), any::<u32>(), ".{0,40}").prop_map(|(sec, nanosec, frame_id)| Header { stamp: Time { sec, nanosec }, frame_id })
 }
 
 fn bits(s: &SeatState) -> Vec<u64> {
-    [
-        s.floor_position,
-        s.floor_velocity,
-        s.floor_acceleration,
-        s.seat_position,
-        s.seat_velocity,
-        s.seat_acceleration,
-    ]
-    .iter()
-    .map(|x| x.to_bits())
-    .collect()
+    [s.floor_position, s.floor_velocity, s.floor_acceleration, s.seat_position, s.seat_velocity, s.seat_acceleration]
+        .iter()
+        .map(|x| x.to_bits())
+        .collect()
 }
 
 proptest! {
@@ -67,39 +57,15 @@ proptest! {
 #[test]
 fn time_of_negative_nanos_is_normalised_like_rclcpp() {
     // -1.7 s is {sec: -2, nanosec: 3e8} (builtin_interfaces/Time's own comment).
-    assert_eq!(
-        Time::from_nanos(-1_700_000_000),
-        Time {
-            sec: -2,
-            nanosec: 300_000_000
-        }
-    );
-    assert_eq!(
-        Time::from_secs_f64(0.0612),
-        Time {
-            sec: 0,
-            nanosec: 61_200_000
-        }
-    );
+    assert_eq!(Time::from_nanos(-1_700_000_000), Time { sec: -2, nanosec: 300_000_000 });
+    assert_eq!(Time::from_secs_f64(0.0612), Time { sec: 0, nanosec: 61_200_000 });
 }
 
 #[test]
 fn injury_measure_levels() {
-    assert_eq!(
-        InjuryMeasure::judged(3799.9, 3800.0, 10000.0).level,
-        InjuryMeasure::LEVEL_BELOW_MODERATE
-    );
-    assert_eq!(
-        InjuryMeasure::judged(3800.0, 3800.0, 10000.0).level,
-        InjuryMeasure::LEVEL_MODERATE
-    );
-    assert_eq!(
-        InjuryMeasure::judged(10000.0, 3800.0, 10000.0).level,
-        InjuryMeasure::LEVEL_SEVERE
-    );
+    assert_eq!(InjuryMeasure::judged(3799.9, 3800.0, 10000.0).level, InjuryMeasure::LEVEL_BELOW_MODERATE);
+    assert_eq!(InjuryMeasure::judged(3800.0, 3800.0, 10000.0).level, InjuryMeasure::LEVEL_MODERATE);
+    assert_eq!(InjuryMeasure::judged(10000.0, 3800.0, 10000.0).level, InjuryMeasure::LEVEL_SEVERE);
     // NaN is not below a threshold in any sense, but it crosses none either.
-    assert_eq!(
-        InjuryMeasure::judged(f64::NAN, 3800.0, 10000.0).level,
-        InjuryMeasure::LEVEL_BELOW_MODERATE
-    );
+    assert_eq!(InjuryMeasure::judged(f64::NAN, 3800.0, 10000.0).level, InjuryMeasure::LEVEL_BELOW_MODERATE);
 }

@@ -8,49 +8,28 @@ use seat_msgs::*;
 
 #[test]
 fn standard_types_hash_as_jazzy_does() {
-    assert_eq!(
-        Time::desc().type_hash(),
-        "RIHS01_b106235e25a4c5ed35098aa0a61a3ee9c9b18d197f398b0e4206cea9acf9c197"
-    );
+    assert_eq!(Time::desc().type_hash(), "RIHS01_b106235e25a4c5ed35098aa0a61a3ee9c9b18d197f398b0e4206cea9acf9c197");
     // Header exercises a nested field and a referenced type description.
-    assert_eq!(
-        Header::desc().type_hash(),
-        "RIHS01_f49fb3ae2cf070f793645ff749683ac6b06203e41c891e17701b1cb597ce6a01"
-    );
-    assert_eq!(
-        Clock::desc().type_hash(),
-        "RIHS01_692f7a66e93a3c83e71765d033b60349ba68023a8c689a79e48078bcb5c58564"
-    );
+    assert_eq!(Header::desc().type_hash(), "RIHS01_f49fb3ae2cf070f793645ff749683ac6b06203e41c891e17701b1cb597ce6a01");
+    assert_eq!(Clock::desc().type_hash(), "RIHS01_692f7a66e93a3c83e71765d033b60349ba68023a8c689a79e48078bcb5c58564");
     // std_msgs/String: a string field (type id 17).
     static STRING: MsgDesc = MsgDesc {
         package: "std_msgs",
         name: "String",
-        fields: &[FieldDesc {
-            name: "data",
-            ty: FieldType::String,
-        }],
+        fields: &[FieldDesc { name: "data", ty: FieldType::String }],
         constants: &[],
         definition: "string data\n",
     };
-    assert_eq!(
-        STRING.type_hash(),
-        "RIHS01_df668c740482bbd48fb39d76a70dfd4bd59db1288021743503259e948f6b1a18"
-    );
+    assert_eq!(STRING.type_hash(), "RIHS01_df668c740482bbd48fb39d76a70dfd4bd59db1288021743503259e948f6b1a18");
     // std_msgs/Float64: a float64 field (type id 11).
     static FLOAT64: MsgDesc = MsgDesc {
         package: "std_msgs",
         name: "Float64",
-        fields: &[FieldDesc {
-            name: "data",
-            ty: FieldType::Float64,
-        }],
+        fields: &[FieldDesc { name: "data", ty: FieldType::Float64 }],
         constants: &[],
         definition: "float64 data\n",
     };
-    assert_eq!(
-        FLOAT64.type_hash(),
-        "RIHS01_705ba9c3d1a09df43737eb67095534de36fd426c0587779bda2bc51fe790182a"
-    );
+    assert_eq!(FLOAT64.type_hash(), "RIHS01_705ba9c3d1a09df43737eb67095534de36fd426c0587779bda2bc51fe790182a");
 }
 
 #[test]
@@ -82,25 +61,14 @@ fn referenced_types_are_sorted_and_unique() {
             &s[..s.find('"').unwrap()]
         })
         .collect();
-    assert_eq!(
-        names,
-        [
-            "builtin_interfaces/msg/Time",
-            "seat_msgs/msg/InjuryMeasure",
-            "seat_msgs/msg/SegmentPeak",
-            "std_msgs/msg/Header"
-        ]
-    );
+    assert_eq!(names, ["builtin_interfaces/msg/Time", "seat_msgs/msg/InjuryMeasure", "seat_msgs/msg/SegmentPeak", "std_msgs/msg/Header"]);
 }
 
 #[test]
 fn seat_msgs_hashes_are_pinned() {
     // Regenerate with `cargo run -p seat_msgs --release --bin seat_msgs_describe` if a .msg
     // changes on purpose (and say so: ROS 2 peers built from the old .msg will report a mismatch).
-    let got: Vec<(String, String)> = all_types()
-        .iter()
-        .map(|d| (d.full_name(), d.type_hash()))
-        .collect();
+    let got: Vec<(String, String)> = all_types().iter().map(|d| (d.full_name(), d.type_hash())).collect();
     let want = seat_msgs::TYPE_HASHES;
     assert_eq!(got.len(), want.len());
     for ((name, hash), (wname, whash)) in got.iter().zip(want.iter()) {

@@ -109,7 +109,10 @@ impl CommandGate {
         }
         if !cmd.desired_force.is_finite() {
             self.counters.commands_rejected += 1;
-            return Offer::Rejected(format!("YieldForceCommand state_seq {}: `desired_force` = {} must be finite", cmd.state_seq, cmd.desired_force));
+            return Offer::Rejected(format!(
+                "YieldForceCommand state_seq {}: `desired_force` = {} must be finite",
+                cmd.state_seq, cmd.desired_force
+            ));
         }
         if cmd.state_seq > expected {
             self.counters.commands_rejected += 1;

@@ -41,7 +41,15 @@ fn apply_offer(node: &Node, gate: &mut CommandGate, offer: &Offer) -> Option<(f6
     }
 }
 
-fn fall_back(node: &Node, gate: &mut CommandGate, timeout: f64, t: f64, times: &mut FallbackTimes, last_valid: Option<f64>, wall_latency: Option<f64>) -> f64 {
+fn fall_back(
+    node: &Node,
+    gate: &mut CommandGate,
+    timeout: f64,
+    t: f64,
+    times: &mut FallbackTimes,
+    last_valid: Option<f64>,
+    wall_latency: Option<f64>,
+) -> f64 {
     if gate.enter_fallback() {
         times.record(FallbackEvent { at_s: t, last_valid_s: last_valid, wall_latency_s: wall_latency });
         rosout(
@@ -126,7 +134,14 @@ fn state_time(s: &SeatState) -> f64 {
     seat_node::stamp_seconds(&s.header)
 }
 
-async fn wait_for_answer(node: &Node, io: &mut Io, gate: &mut CommandGate, state: &SeatState, wait: Duration, resend: Duration) -> Option<(f64, f64)> {
+async fn wait_for_answer(
+    node: &Node,
+    io: &mut Io,
+    gate: &mut CommandGate,
+    state: &SeatState,
+    wait: Duration,
+    resend: Duration,
+) -> Option<(f64, f64)> {
     let deadline = tokio::time::Instant::now() + wait;
     let mut resend_at = tokio::time::Instant::now() + resend;
     loop {
@@ -188,7 +203,11 @@ pub async fn realtime(node: &Node, io: &mut Io, s: &RunSettings, stop: &AtomicBo
             desired = d;
             last_valid = Some(state_time(&state));
             answered = true;
-            rosout(node, LogLevel::Info, &format!("real-time clock started: state 0 answered in {:.1} ms", t0.elapsed().as_secs_f64() * 1e3));
+            rosout(
+                node,
+                LogLevel::Info,
+                &format!("real-time clock started: state 0 answered in {:.1} ms", t0.elapsed().as_secs_f64() * 1e3),
+            );
         } else {
             rosout(node, LogLevel::Warn, &format!("real-time clock started without an answer to state 0 within {} s", s.lockstep_timeout));
         }

@@ -147,7 +147,11 @@ async fn one_run(node: &ros2_client::Node, io: &mut io::Io, s: &RunSettings, sto
             io.commands.wait_for_publisher(node).await;
         };
         if tokio::time::timeout(Duration::from_secs_f64(s.startup_timeout), wait).await.is_err() {
-            rosout(node, LogLevel::Warn, &format!("no controller matched within startup_timeout = {} s: running anyway (fallback will engage)", s.startup_timeout));
+            rosout(
+                node,
+                LogLevel::Warn,
+                &format!("no controller matched within startup_timeout = {} s: running anyway (fallback will engage)", s.startup_timeout),
+            );
         } else {
             // Matching comes early in discovery; the rest of it (both participants' endpoints,
             // ros_discovery_info) briefly keeps the DDS threads busy enough to delay samples by
@@ -204,7 +208,14 @@ async fn one_run(node: &ros2_client::Node, io: &mut io::Io, s: &RunSettings, sto
         }
     }
     if counters.fallback_activations > 0 {
-        rosout(node, LogLevel::Warn, &format!("run finished with {} fallback activation(s), {} periods on fallback", counters.fallback_activations, counters.fallback_periods));
+        rosout(
+            node,
+            LogLevel::Warn,
+            &format!(
+                "run finished with {} fallback activation(s), {} periods on fallback",
+                counters.fallback_activations, counters.fallback_periods
+            ),
+        );
     }
     // Give the reliable, latched assessment a moment to reach late subscribers' first
     // handshake before a possible exit (publishing is asynchronous).

@@ -131,7 +131,12 @@ pub fn run_settings(base: &ModelConfig, p: &Params) -> Result<RunSettings, NodeE
     spec.duration = duration;
     spec.time_step = step;
     spec.control_period = period;
-    let fallback = param_f64(p, "fallback_yield_force", |v| (0.0..=cfg.mr_damper.max_yield_force).contains(&v), "[0, model.mr_damper.max_yield_force] N")?;
+    let fallback = param_f64(
+        p,
+        "fallback_yield_force",
+        |v| (0.0..=cfg.mr_damper.max_yield_force).contains(&v),
+        "[0, model.mr_damper.max_yield_force] N",
+    )?;
     Ok(RunSettings {
         mode,
         suspension,

@@ -67,10 +67,7 @@ pub fn hic15(t: &[f64], a_g: &[f64]) -> Hic {
 /// If the lengths differ, `t` decreases somewhere, or `max_window` is not finite and positive.
 pub fn hic(t: &[f64], a_g: &[f64], max_window: f64) -> Hic {
     assert_eq!(t.len(), a_g.len(), "hic: t and a_g differ in length");
-    assert!(
-        max_window.is_finite() && max_window > 0.0,
-        "hic: max_window must be finite and > 0, got {max_window}"
-    );
+    assert!(max_window.is_finite() && max_window > 0.0, "hic: max_window must be finite and > 0, got {max_window}");
     let n = t.len();
     if n == 0 {
         return Hic { value: 0.0, t1: f64::NAN, t2: f64::NAN };
@@ -107,10 +104,7 @@ pub fn hic(t: &[f64], a_g: &[f64], max_window: f64) -> Hic {
     // Per start block b: Â_b^1.5 over a[b·BLOCK ..= last[block end]] (block maxima of |a|,
     // then a sliding max over blocks; both ends move forward) and the block's bound Ī·Â^1.5.
     let nb = n.div_ceil(BLOCK);
-    let bmax: Vec<f64> = a_g
-        .chunks(BLOCK)
-        .map(|c| c.iter().fold(0.0f64, |m, v| m.max(v.abs())))
-        .collect();
+    let bmax: Vec<f64> = a_g.chunks(BLOCK).map(|c| c.iter().fold(0.0f64, |m, v| m.max(v.abs()))).collect();
     let mut a15 = Vec::with_capacity(nb);
     let mut bbound = Vec::with_capacity(nb);
     let mut deque = VecDeque::<usize>::new();

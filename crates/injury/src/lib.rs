@@ -42,9 +42,7 @@ pub use hic::{hic, hic15, Hic, HIC15_WINDOW};
 pub use peaks::{peak_abs, peak_force, upper_torso_split, Peak, SegmentForces};
 pub use table::{format_injury_table, format_injury_tables, injury_table, InjuryRow};
 pub use thresholds::{InjuryLevel, Threshold, ThresholdError, Thresholds};
-pub use transmissibility::{
-    rms, rms_over, transmissibility, try_transmissibility, TransmissibilityError,
-};
+pub use transmissibility::{rms, rms_over, transmissibility, try_transmissibility, TransmissibilityError};
 
 /// Standard gravity (m/s²), the paper's "g" for HIC and for reporting decelerations.
 pub const G: f64 = 9.80665;

@@ -76,11 +76,7 @@ pub fn peak_force(mass: f64, decel: &[f64]) -> f64 {
 /// # Panics
 /// If `decel` and `head_minus_torso` differ in length.
 pub fn upper_torso_split(mass: f64, decel: &[f64], head_minus_torso: &[f64]) -> (f64, f64) {
-    assert_eq!(
-        decel.len(),
-        head_minus_torso.len(),
-        "upper_torso_split: decel and head_minus_torso differ in length"
-    );
+    assert_eq!(decel.len(), head_minus_torso.len(), "upper_torso_split: decel and head_minus_torso differ in length");
     let (mut comp, mut tens) = (0.0_f64, 0.0_f64);
     for (&a, &d) in decel.iter().zip(head_minus_torso) {
         let v = a.abs();

@@ -18,13 +18,7 @@ pub struct InjuryRow {
 
 /// The five rows of the paper's assessment, in the order of [`Thresholds::fields`].
 pub fn injury_table(forces: &SegmentForces, hic15: f64, th: &Thresholds) -> Vec<InjuryRow> {
-    let values = [
-        forces.pelvis,
-        forces.upper_torso_compression,
-        forces.upper_torso_tension,
-        forces.viscera,
-        hic15,
-    ];
+    let values = [forces.pelvis, forces.upper_torso_compression, forces.upper_torso_tension, forces.viscera, hic15];
     th.fields()
         .into_iter()
         .zip(values)
@@ -89,18 +83,12 @@ pub fn format_injury_tables(columns: &[(&str, Vec<InjuryRow>)]) -> String {
     for m in &measures {
         let mut line = vec![m.measure.to_string(), fmt_thresholds(m)];
         for (_, rows) in columns {
-            line.push(
-                rows.iter()
-                    .find(|r| r.measure == m.measure)
-                    .map_or_else(|| "-".to_string(), fmt_cell),
-            );
+            line.push(rows.iter().find(|r| r.measure == m.measure).map_or_else(|| "-".to_string(), fmt_cell));
         }
         grid.push(line);
     }
     let ncol = grid[0].len();
-    let widths: Vec<usize> = (0..ncol)
-        .map(|c| grid.iter().map(|l| l[c].chars().count()).max().unwrap_or(0))
-        .collect();
+    let widths: Vec<usize> = (0..ncol).map(|c| grid.iter().map(|l| l[c].chars().count()).max().unwrap_or(0)).collect();
     let mut out = String::new();
     for line in &grid {
         let mut s = String::new();
@@ -122,19 +110,13 @@ mod tests {
     use super::*;
 
     fn forces() -> SegmentForces {
-        SegmentForces {
-            pelvis: 4100.0,
-            upper_torso_compression: 3210.0,
-            upper_torso_tension: 3300.0,
-            viscera: 999.9,
-        }
+        SegmentForces { pelvis: 4100.0, upper_torso_compression: 3210.0, upper_torso_tension: 3300.0, viscera: 999.9 }
     }
 
     #[test]
     fn rows_are_named_and_classified() {
         let rows = injury_table(&forces(), 85.31, &Thresholds::default());
-        let got: Vec<(&str, f64, &str, InjuryLevel)> =
-            rows.iter().map(|r| (r.measure, r.value, r.unit, r.level)).collect();
+        let got: Vec<(&str, f64, &str, InjuryLevel)> = rows.iter().map(|r| (r.measure, r.value, r.unit, r.level)).collect();
         assert_eq!(
             got,
             vec![

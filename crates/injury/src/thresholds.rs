@@ -107,20 +107,11 @@ impl Thresholds {
         for (name, th, unit) in self.fields() {
             for (part, value) in [("moderate", th.moderate), ("severe", th.severe)] {
                 if !value.is_finite() || value < 0.0 {
-                    return Err(ThresholdError::OutOfRange {
-                        field: format!("{name}.{part}"),
-                        value,
-                        unit,
-                    });
+                    return Err(ThresholdError::OutOfRange { field: format!("{name}.{part}"), value, unit });
                 }
             }
             if th.moderate > th.severe {
-                return Err(ThresholdError::Order {
-                    field: name,
-                    moderate: th.moderate,
-                    severe: th.severe,
-                    unit,
-                });
+                return Err(ThresholdError::Order { field: name, moderate: th.moderate, severe: th.severe, unit });
             }
         }
         Ok(())
@@ -162,23 +153,16 @@ mod tests {
 
     #[test]
     fn partial_override_keeps_paper_values() {
-        let th: Thresholds =
-            serde_json::from_str(r#"{"pelvis": {"moderate": 4000, "severe": 9000}}"#).unwrap();
+        let th: Thresholds = serde_json::from_str(r#"{"pelvis": {"moderate": 4000, "severe": 9000}}"#).unwrap();
         assert_eq!(th.pelvis, Threshold::new(4000.0, 9000.0));
         assert_eq!(th.viscera, Threshold::new(1000.0, 2500.0));
     }
 
     #[test]
     fn unknown_fields_are_refused() {
-        let e = serde_json::from_str::<Thresholds>(r#"{"pelvic": {"moderate": 1, "severe": 2}}"#)
-            .unwrap_err()
-            .to_string();
+        let e = serde_json::from_str::<Thresholds>(r#"{"pelvic": {"moderate": 1, "severe": 2}}"#).unwrap_err().to_string();
         assert!(e.contains("unknown field `pelvic`"), "{e}");
-        let e = serde_json::from_str::<Thresholds>(
-            r#"{"viscera": {"moderate": 1, "severe": 2, "critical": 3}}"#,
-        )
-        .unwrap_err()
-        .to_string();
+        let e = serde_json::from_str::<Thresholds>(r#"{"viscera": {"moderate": 1, "severe": 2, "critical": 3}}"#).unwrap_err().to_string();
         assert!(e.contains("unknown field `critical`"), "{e}");
     }
 
@@ -193,13 +177,9 @@ mod tests {
         th.hic15.moderate = f64::INFINITY;
         assert!(th.validate().unwrap_err().to_string().starts_with("thresholds.hic15.moderate = inf"));
 
-        let mut th =
-            Thresholds { viscera: Threshold::new(3000.0, 2500.0), ..Thresholds::default() };
+        let mut th = Thresholds { viscera: Threshold::new(3000.0, 2500.0), ..Thresholds::default() };
         let e = th.validate().unwrap_err().to_string();
-        assert_eq!(
-            e,
-            "thresholds.viscera: moderate = 3000 exceeds severe = 2500; need 0 <= moderate <= severe (N)"
-        );
+        assert_eq!(e, "thresholds.viscera: moderate = 3000 exceeds severe = 2500; need 0 <= moderate <= severe (N)");
         // Equal thresholds are allowed (a single cut-off).
         th.viscera = Threshold::new(2500.0, 2500.0);
         assert_eq!(th.validate(), Ok(()));

@@ -40,25 +40,15 @@ pub fn rms_over(t: &[f64], x: &[f64], t_from: f64) -> f64 {
     if !span.is_finite() || span <= 0.0 {
         return f64::NAN;
     }
-    let integral: f64 = t
-        .windows(2)
-        .zip(x.windows(2))
-        .map(|(tw, xw)| 0.5 * (xw[0] * xw[0] + xw[1] * xw[1]) * (tw[1] - tw[0]))
-        .sum();
+    let integral: f64 = t.windows(2).zip(x.windows(2)).map(|(tw, xw)| 0.5 * (xw[0] * xw[0] + xw[1] * xw[1]) * (tw[1] - tw[0])).sum();
     (integral / span).sqrt()
 }
 
 /// rms(segment) / rms(floor), with the failure named. Both series must be the same samples
 /// (same length) of the steady-state portion.
-pub fn try_transmissibility(
-    segment_acc: &[f64],
-    floor_acc: &[f64],
-) -> Result<f64, TransmissibilityError> {
+pub fn try_transmissibility(segment_acc: &[f64], floor_acc: &[f64]) -> Result<f64, TransmissibilityError> {
     if segment_acc.len() != floor_acc.len() {
-        return Err(TransmissibilityError::LengthMismatch {
-            segment: segment_acc.len(),
-            floor: floor_acc.len(),
-        });
+        return Err(TransmissibilityError::LengthMismatch { segment: segment_acc.len(), floor: floor_acc.len() });
     }
     if segment_acc.is_empty() {
         return Err(TransmissibilityError::Empty);
@@ -97,8 +87,7 @@ mod tests {
     fn rms_over_weights_by_time_and_skips_transient() {
         let t: Vec<f64> = (0..=1000).map(|k| k as f64 * 1e-3).collect();
         // Transient of 100 before t = 0.5, then a sine of amplitude 2 over 5 whole periods.
-        let x: Vec<f64> =
-            t.iter().map(|&ti| if ti < 0.5 { 100.0 } else { 2.0 * (2.0 * PI * 10.0 * ti).sin() }).collect();
+        let x: Vec<f64> = t.iter().map(|&ti| if ti < 0.5 { 100.0 } else { 2.0 * (2.0 * PI * 10.0 * ti).sin() }).collect();
         let r = rms_over(&t, &x, 0.5);
         // Trapezoid on a sampled sine over whole periods is exact to rounding.
         assert!((r - 2.0 / 2f64.sqrt()).abs() < 1e-9, "{r}");
@@ -118,15 +107,9 @@ mod tests {
         let seg: Vec<f64> = floor.iter().map(|v| -2.5 * v).collect();
         assert!((transmissibility(&seg, &floor) - 2.5).abs() < 1e-12);
         assert_eq!(try_transmissibility(&seg, &[0.0; 200]), Err(TransmissibilityError::ZeroFloor));
-        assert_eq!(
-            try_transmissibility(&seg, &floor[..10]),
-            Err(TransmissibilityError::LengthMismatch { segment: 200, floor: 10 })
-        );
+        assert_eq!(try_transmissibility(&seg, &floor[..10]), Err(TransmissibilityError::LengthMismatch { segment: 200, floor: 10 }));
         assert_eq!(try_transmissibility(&[], &[]), Err(TransmissibilityError::Empty));
-        assert_eq!(
-            try_transmissibility(&[f64::NAN], &[1.0]),
-            Err(TransmissibilityError::NonFinite)
-        );
+        assert_eq!(try_transmissibility(&[f64::NAN], &[1.0]), Err(TransmissibilityError::NonFinite));
         assert!(transmissibility(&seg, &[0.0; 200]).is_nan());
     }
 }

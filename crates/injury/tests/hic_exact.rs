@@ -34,8 +34,7 @@ fn window_value(t: &[f64], a: &[f64], h: &Hic, max_window: f64) -> f64 {
     let j = t.iter().rposition(|&x| x == h.t2).expect("t2 is a sample time");
     let d = h.t2 - h.t1;
     assert!(d > 0.0 && d <= max_window * (1.0 + WINDOW_REL_TOL), "window {d}");
-    let integral: f64 =
-        (i + 1..=j).map(|k| 0.5 * (a[k - 1].abs() + a[k].abs()) * (t[k] - t[k - 1])).sum();
+    let integral: f64 = (i + 1..=j).map(|k| 0.5 * (a[k - 1].abs() + a[k].abs()) * (t[k] - t[k - 1])).sum();
     d * (integral / d).powf(2.5)
 }
 
@@ -69,11 +68,7 @@ fn head_record(n: usize, duration: f64) -> (Vec<f64>, Vec<f64>) {
         .iter()
         .map(|&t| {
             let pulse = if (0.05..0.09).contains(&t) { 20.0 * (PI * (t - 0.05) / 0.04).sin() } else { 0.0 };
-            let ring = if t > 0.06 {
-                3.0 * (-(t - 0.06) / 0.03).exp() * (2.0 * PI * 30.0 * (t - 0.06)).sin()
-            } else {
-                0.0
-            };
+            let ring = if t > 0.06 { 3.0 * (-(t - 0.06) / 0.03).exp() * (2.0 * PI * 30.0 * (t - 0.06)).sin() } else { 0.0 };
             1.0 + pulse + ring
         })
         .collect();
@@ -174,7 +169,11 @@ fn half_sine_shorter_than_optimum_closed_form() {
     let (mut lo, mut hi) = (0.5f64, 1.5f64);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
-        if mid.tan() - 5.0 * mid / 3.0 < 0.0 { lo = mid } else { hi = mid }
+        if mid.tan() - 5.0 * mid / 3.0 < 0.0 {
+            lo = mid
+        } else {
+            hi = mid
+        }
     }
     let x = 0.5 * (lo + hi);
     let dstar = 2.0 * tp * x / PI;

@@ -91,27 +91,15 @@ impl ControllerParams {
     /// Checks every range; the error names the field and the allowed range.
     pub fn validate(&self) -> Result<(), ControlError> {
         if !(self.tau.is_finite() && self.tau > 0.0) {
-            return Err(ControlError::InvalidParameter {
-                name: "tau",
-                value: self.tau,
-                allowed: "finite, > 0 s",
-            });
+            return Err(ControlError::InvalidParameter { name: "tau", value: self.tau, allowed: "finite, > 0 s" });
         }
         if !(self.f_max.is_finite() && self.f_max > 0.0) {
-            return Err(ControlError::InvalidParameter {
-                name: "f_max",
-                value: self.f_max,
-                allowed: "finite, > 0 N",
-            });
+            return Err(ControlError::InvalidParameter { name: "f_max", value: self.f_max, allowed: "finite, > 0 N" });
         }
         match self.law {
             ControlLaw::Rclf(p) => p.validate(),
             ControlLaw::Constant(f) if !(f >= 0.0 && f <= self.f_max) => {
-                Err(ControlError::InvalidParameter {
-                    name: "constant.force",
-                    value: f,
-                    allowed: "finite, in [0, f_max] N",
-                })
+                Err(ControlError::InvalidParameter { name: "constant.force", value: f, allowed: "finite, in [0, f_max] N" })
             }
             ControlLaw::Constant(_) | ControlLaw::Off => Ok(()),
         }
@@ -143,11 +131,7 @@ impl Controller {
     pub fn new(params: ControllerParams) -> Result<Self, ControlError> {
         params.validate()?;
         let lag = FirstOrderLag::try_new(params.tau)?;
-        Ok(Self {
-            params,
-            lag,
-            last_time: None,
-        })
+        Ok(Self { params, lag, last_time: None })
     }
 
     /// Answers the state measured at stamp `time` (s).
@@ -166,35 +150,23 @@ impl Controller {
     /// `Off` gives 0 for both.
     pub fn step(&mut self, time: f64, m: &Measured) -> Result<YieldForceOutput, ControlError> {
         if !time.is_finite() {
-            return Err(ControlError::NonFinite {
-                field: "time",
-                value: time,
-            });
+            return Err(ControlError::NonFinite { field: "time", value: time });
         }
         m.validate()?;
         if let Some(previous) = self.last_time {
             if time < previous {
-                return Err(ControlError::TimeWentBackwards {
-                    previous,
-                    now: time,
-                });
+                return Err(ControlError::TimeWentBackwards { previous, now: time });
             }
         }
         let out = match self.params.law {
             ControlLaw::Rclf(p) => {
                 let desired = clip_yield_force(rclf_force(&p, m), self.params.f_max);
                 let yield_force = self.lag.update(time, desired)?;
-                YieldForceOutput {
-                    desired_force: desired,
-                    yield_force,
-                }
+                YieldForceOutput { desired_force: desired, yield_force }
             }
             ControlLaw::Constant(f0) => {
                 let f = clip_yield_force(f0, self.params.f_max);
-                YieldForceOutput {
-                    desired_force: f,
-                    yield_force: f,
-                }
+                YieldForceOutput { desired_force: f, yield_force: f }
             }
             ControlLaw::Off => YieldForceOutput::default(),
         };

@@ -45,24 +45,12 @@ impl FirstOrderLag {
     /// Fallible [`FirstOrderLag::with_initial`].
     pub fn try_with_initial(tau: f64, u0: f64) -> Result<Self, ControlError> {
         if !(tau.is_finite() && tau > 0.0) {
-            return Err(ControlError::InvalidParameter {
-                name: "tau",
-                value: tau,
-                allowed: "finite, > 0 s",
-            });
+            return Err(ControlError::InvalidParameter { name: "tau", value: tau, allowed: "finite, > 0 s" });
         }
         if !u0.is_finite() {
-            return Err(ControlError::NonFinite {
-                field: "initial",
-                value: u0,
-            });
+            return Err(ControlError::NonFinite { field: "initial", value: u0 });
         }
-        Ok(Self {
-            tau,
-            state: u0,
-            last_time: None,
-            initial: u0,
-        })
+        Ok(Self { tau, state: u0, last_time: None, initial: u0 })
     }
 
     /// Current filtered output u_pf.
@@ -93,16 +81,10 @@ impl FirstOrderLag {
     ///   `Err(NonFinite)`, nothing changes.
     pub fn update(&mut self, time: f64, input: f64) -> Result<f64, ControlError> {
         if !time.is_finite() {
-            return Err(ControlError::NonFinite {
-                field: "time",
-                value: time,
-            });
+            return Err(ControlError::NonFinite { field: "time", value: time });
         }
         if !input.is_finite() {
-            return Err(ControlError::NonFinite {
-                field: "input",
-                value: input,
-            });
+            return Err(ControlError::NonFinite { field: "input", value: input });
         }
         let Some(last) = self.last_time else {
             self.last_time = Some(time);
@@ -110,19 +92,12 @@ impl FirstOrderLag {
         };
         let dt = time - last;
         if dt < 0.0 {
-            return Err(ControlError::TimeWentBackwards {
-                previous: last,
-                now: time,
-            });
+            return Err(ControlError::TimeWentBackwards { previous: last, now: time });
         }
         if dt > 0.0 {
             let decay = (-dt / self.tau).exp();
             let next = input + (self.state - input) * decay;
-            let (lo, hi) = if self.state <= input {
-                (self.state, input)
-            } else {
-                (input, self.state)
-            };
+            let (lo, hi) = if self.state <= input { (self.state, input) } else { (input, self.state) };
             self.state = next.clamp(lo, hi);
         }
         self.last_time = Some(time);

@@ -51,10 +51,7 @@ pub fn sontag_gain(psi: f64, lg_v: f64) -> SontagGain {
     };
     let m = saturate(m);
     let u_p = if lg_v > 0.0 { -m } else { m };
-    SontagGain {
-        p: saturate(p),
-        u_p,
-    }
+    SontagGain { p: saturate(p), u_p }
 }
 
 /// u_p of Eq. 22 at the measured state, unclipped (it may be negative or huge;

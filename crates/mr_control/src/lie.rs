@@ -122,50 +122,16 @@ impl RclfParams {
     pub fn validate(&self) -> Result<(), crate::ControlError> {
         use crate::ControlError::InvalidParameter;
         let checks: [(&'static str, f64, bool, &'static str); 6] = [
-            (
-                "k1",
-                self.k1,
-                self.k1.is_finite() && self.k1 >= 0.0,
-                "finite, >= 0 N/m",
-            ),
-            (
-                "c1",
-                self.c1,
-                self.c1.is_finite() && self.c1 >= 0.0,
-                "finite, >= 0 N*s/m",
-            ),
-            (
-                "total_mass",
-                self.total_mass,
-                self.total_mass.is_finite() && self.total_mass > 0.0,
-                "finite, > 0 kg",
-            ),
-            (
-                "lambda1",
-                self.lambda1,
-                self.lambda1.is_finite(),
-                "finite (1/s)",
-            ),
-            (
-                "lambda2",
-                self.lambda2,
-                self.lambda2.is_finite() && self.lambda2 > 0.0,
-                "finite, > 0 s/m",
-            ),
-            (
-                "delta_gain",
-                self.delta_gain,
-                self.delta_gain.is_finite() && self.delta_gain >= 0.0,
-                "finite, >= 0",
-            ),
+            ("k1", self.k1, self.k1.is_finite() && self.k1 >= 0.0, "finite, >= 0 N/m"),
+            ("c1", self.c1, self.c1.is_finite() && self.c1 >= 0.0, "finite, >= 0 N*s/m"),
+            ("total_mass", self.total_mass, self.total_mass.is_finite() && self.total_mass > 0.0, "finite, > 0 kg"),
+            ("lambda1", self.lambda1, self.lambda1.is_finite(), "finite (1/s)"),
+            ("lambda2", self.lambda2, self.lambda2.is_finite() && self.lambda2 > 0.0, "finite, > 0 s/m"),
+            ("delta_gain", self.delta_gain, self.delta_gain.is_finite() && self.delta_gain >= 0.0, "finite, >= 0"),
         ];
         for (name, value, ok, allowed) in checks {
             if !ok {
-                return Err(InvalidParameter {
-                    name,
-                    value,
-                    allowed,
-                });
+                return Err(InvalidParameter { name, value, allowed });
             }
         }
         Ok(())
@@ -212,12 +178,7 @@ pub(crate) fn evaluate(params: &RclfParams, m: &Measured) -> (LieDerivatives, f6
 /// tanh{[(x2-w2) + λ1(x1-w1)]λ2}, with the bracket evaluated on inputs scaled by a
 /// power of two so that huge inputs give ±1 instead of NaN.
 fn tanh_switch(params: &RclfParams, m: &Measured) -> f64 {
-    let big = m
-        .seat_position
-        .abs()
-        .max(m.seat_velocity.abs())
-        .max(m.floor_position.abs())
-        .max(m.floor_velocity.abs());
+    let big = m.seat_position.abs().max(m.seat_velocity.abs()).max(m.floor_position.abs()).max(m.floor_velocity.abs());
     if big == 0.0 {
         return 0.0;
     }
@@ -230,12 +191,7 @@ fn tanh_switch(params: &RclfParams, m: &Measured) -> f64 {
 
 /// The unscaled formulas, for non-finite inputs only.
 fn plain(params: &RclfParams, m: &Measured) -> (LieDerivatives, f64) {
-    let (x1, x2, w1, w2) = (
-        m.seat_position,
-        m.seat_velocity,
-        m.floor_position,
-        m.floor_velocity,
-    );
+    let (x1, x2, w1, w2) = (m.seat_position, m.seat_velocity, m.floor_position, m.floor_velocity);
     let mm = params.total_mass;
     let s = x1 + x2;
     let lf = 2.0 * x1 * x2 + x2 * x2 + s * (-(params.k1 / mm) * x1 - (params.c1 / mm) * x2);
@@ -245,17 +201,7 @@ fn plain(params: &RclfParams, m: &Measured) -> (LieDerivatives, f64) {
     let delta = params.delta_gain * (x1.abs() + x2.abs());
     let psi = lf + ld1.abs() * delta + ld2.abs() * delta;
     let g = sontag_gain(psi, lg);
-    (
-        LieDerivatives {
-            lf_v: lf,
-            lg_v: lg,
-            ld1_v: ld1,
-            ld2_v: ld2,
-            psi,
-            p: g.p,
-        },
-        g.u_p,
-    )
+    (LieDerivatives { lf_v: lf, lg_v: lg, ld1_v: ld1, ld2_v: ld2, psi, p: g.p }, g.u_p)
 }
 
 /// Clamps ±inf to ±f64::MAX (NaN passes through).
@@ -302,17 +248,7 @@ mod tests {
 
     #[test]
     fn exponent_and_ldexp_are_exact() {
-        for v in [
-            1.0,
-            1.5,
-            3.0,
-            1e300,
-            1e-300,
-            5e-324,
-            f64::MAX,
-            f64::MIN_POSITIVE,
-            0.1,
-        ] {
+        for v in [1.0, 1.5, 3.0, 1e300, 1e-300, 5e-324, f64::MAX, f64::MIN_POSITIVE, 0.1] {
             let k = exponent(v);
             let y = ldexp(v, -k);
             assert!((1.0..2.0).contains(&y), "v={v} k={k} y={y}");

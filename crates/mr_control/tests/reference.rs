@@ -17,19 +17,11 @@ fn rel_close(got: f64, want: f64, tol: f64) -> bool {
 
 #[track_caller]
 fn check(name: &str, got: f64, want: f64, tol: f64) {
-    assert!(
-        rel_close(got, want, tol),
-        "{name}: got {got:e}, want {want:e} (rel tol {tol:e})"
-    );
+    assert!(rel_close(got, want, tol), "{name}: got {got:e}, want {want:e} (rel tol {tol:e})");
 }
 
 fn meas(x1: f64, x2: f64, w1: f64, w2: f64) -> Measured {
-    Measured {
-        seat_position: x1,
-        seat_velocity: x2,
-        floor_position: w1,
-        floor_velocity: w2,
-    }
+    Measured { seat_position: x1, seat_velocity: x2, floor_position: w1, floor_velocity: w2 }
 }
 
 struct Expected {
@@ -98,12 +90,7 @@ fn lie_derivatives_match_hand_computed_values() {
         check(&format!("state {i} ld2_v"), l.ld2_v, e.ld2_v, tol);
         check(&format!("state {i} psi"), l.psi, e.psi, tol);
         check(&format!("state {i} p"), l.p, e.p, tol);
-        check(
-            &format!("state {i} u_p"),
-            rclf_force(&params, &e.m),
-            e.u_p,
-            tol,
-        );
+        check(&format!("state {i} u_p"), rclf_force(&params, &e.m), e.u_p, tol);
     }
 }
 
@@ -112,10 +99,7 @@ fn clipped_reference_states_are_bang_bang_or_smooth() {
     let params = RclfParams::default();
     let s = states();
     // A: u_p = 9.3e5 N >> F_max → saturates.
-    assert_eq!(
-        clip_yield_force(rclf_force(&params, &s[0].m), 1500.0),
-        1500.0
-    );
+    assert_eq!(clip_yield_force(rclf_force(&params, &s[0].m), 1500.0), 1500.0);
     // B: u_p < 0 → the damper cannot push → 0.
     assert_eq!(clip_yield_force(rclf_force(&params, &s[1].m), 1500.0), 0.0);
     // C: the smooth part of Sontag's formula, tiny but positive.
@@ -140,12 +124,7 @@ const SONTAG: &[(f64, f64, f64, f64)] = &[
     (-1e200, 1e100, 0.4142135623730951, -4.1421356237309506e+99),
     // Ψ², LgV⁴ underflow in f64 (plain formula: p = 1 instead of 1+√2).
     (1e-200, -1e-100, 2.414213562373095, 2.414213562373095e-100),
-    (
-        -1e-200,
-        1e-100,
-        0.4142135623730951,
-        -4.1421356237309506e-101,
-    ),
+    (-1e-200, 1e-100, 0.4142135623730951, -4.1421356237309506e-101),
     (1e-300, 1e150, 1.0, -1e150),
 ];
 
@@ -194,10 +173,7 @@ fn plain_formula_would_fail_where_the_stable_one_does_not() {
 fn zero_state_gives_zero() {
     let l = lie_derivatives(&RclfParams::default(), &meas(0.0, 0.0, 0.3, -2.0));
     assert_eq!(l, LieDerivatives::default());
-    assert_eq!(
-        rclf_force(&RclfParams::default(), &meas(0.0, 0.0, 0.3, -2.0)),
-        0.0
-    );
+    assert_eq!(rclf_force(&RclfParams::default(), &meas(0.0, 0.0, 0.3, -2.0)), 0.0);
 }
 
 /// In the normal range the power-of-two scaling must not change a single bit
@@ -206,12 +182,7 @@ fn zero_state_gives_zero() {
 fn scaling_is_bit_identical_to_plain_evaluation_in_normal_range() {
     let pr = RclfParams::default();
     for e in states() {
-        let (x1, x2, w1, w2) = (
-            e.m.seat_position,
-            e.m.seat_velocity,
-            e.m.floor_position,
-            e.m.floor_velocity,
-        );
+        let (x1, x2, w1, w2) = (e.m.seat_position, e.m.seat_velocity, e.m.floor_position, e.m.floor_velocity);
         let mm = pr.total_mass;
         let (km, cm) = (pr.k1 / mm, pr.c1 / mm);
         let s = x1 + x2;
@@ -220,9 +191,6 @@ fn scaling_is_bit_identical_to_plain_evaluation_in_normal_range() {
         let delta = pr.delta_gain * (x1.abs() + x2.abs());
         let psi = lf + (s * km).abs() * delta + (s * cm).abs() * delta;
         let l = lie_derivatives(&pr, &e.m);
-        assert_eq!(
-            (l.lf_v, l.lg_v, l.ld1_v, l.ld2_v, l.psi),
-            (lf, lg, s * km, s * cm, psi)
-        );
+        assert_eq!((l.lf_v, l.lg_v, l.ld1_v, l.ld2_v, l.psi), (lf, lg, s * km, s * cm, psi));
     }
 }

@@ -15,13 +15,11 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use clap::Parser;
-use ros2_client::{
-    MessageTypeName, ParameterValue, DEFAULT_PUBLISHER_QOS, DEFAULT_SUBSCRIPTION_QOS,
-};
+use ros2_client::{MessageTypeName, ParameterValue, DEFAULT_PUBLISHER_QOS, DEFAULT_SUBSCRIPTION_QOS};
 use ros_node_kit::params::{get, get_f64, to_json};
 use ros_node_kit::{
-    close_node, init_logging, make_context, node_options, resolve_parameters, rosout, to_ros2_name,
-    DdsEnv, LogLevel, NodeIdentity, ParamError, RosArgs, ShutdownSignal, Signal,
+    close_node, init_logging, make_context, node_options, resolve_parameters, rosout, to_ros2_name, DdsEnv, LogLevel, NodeIdentity,
+    ParamError, RosArgs, ShutdownSignal, Signal,
 };
 use serde::{Deserialize, Serialize};
 
@@ -66,21 +64,11 @@ async fn run() -> Result<(), Box<dyn Error>> {
     let dds = DdsEnv::from_env()?;
 
     let id = NodeIdentity::new(if cli.listen { "listener" } else { "talker" }, "/", &ros)?;
-    let params = resolve_parameters(
-        &ros,
-        &id,
-        &[
-            ("rate", ParameterValue::Double(10.0)),
-            ("message", ParameterValue::String("hello".into())),
-        ],
-    )?;
+    let params =
+        resolve_parameters(&ros, &id, &[("rate", ParameterValue::Double(10.0)), ("message", ParameterValue::String("hello".into()))])?;
     let rate = get_f64(&params, "rate")?;
     if !(rate.is_finite() && rate > 0.0 && rate <= 1000.0) {
-        return Err(Box::new(ParamError::Type {
-            name: "rate".into(),
-            expected: "a rate in (0, 1000] Hz",
-            got: rate.to_string(),
-        }));
+        return Err(Box::new(ParamError::Type { name: "rate".into(), expected: "a rate in (0, 1000] Hz", got: rate.to_string() }));
     }
     let text = match get(&params, "message") {
         Some(ParameterValue::String(s)) => s.clone(),
@@ -92,16 +80,9 @@ async fn run() -> Result<(), Box<dyn Error>> {
     let context = make_context(&dds)?;
     let mut node = context.new_node(id.node_name()?, node_options(&ros, &params))?;
     let spinner = tokio::spawn(node.spinner()?.spin());
-    let topic = node.create_topic(
-        &to_ros2_name(&topic_name)?,
-        MessageTypeName::new("std_msgs", "String"),
-        &DEFAULT_PUBLISHER_QOS,
-    )?;
+    let topic = node.create_topic(&to_ros2_name(&topic_name)?, MessageTypeName::new("std_msgs", "String"), &DEFAULT_PUBLISHER_QOS)?;
 
-    let params_json: serde_json::Map<String, serde_json::Value> = params
-        .iter()
-        .map(|(n, v)| (n.clone(), to_json(v)))
-        .collect();
+    let params_json: serde_json::Map<String, serde_json::Value> = params.iter().map(|(n, v)| (n.clone(), to_json(v))).collect();
     emit(serde_json::json!({
         "event": "start",
         "mode": if cli.listen { "listener" } else { "talker" },
@@ -113,11 +94,7 @@ async fn run() -> Result<(), Box<dyn Error>> {
         "localhost_only": dds.localhost_only,
         "params": params_json,
     }));
-    rosout(
-        &node,
-        LogLevel::Info,
-        &format!("{} up on {topic_name}", id.fully_qualified_name()),
-    );
+    rosout(&node, LogLevel::Info, &format!("{} up on {topic_name}", id.fully_qualified_name()));
 
     let signal;
     let mut count: u64 = 0;

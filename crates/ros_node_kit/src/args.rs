@@ -114,18 +114,11 @@ impl Default for RosArgs {
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum ArgsError {
     #[error("--ros-args: `{flag}` is the last argument but needs a value: {expected}")]
-    MissingValue {
-        flag: String,
-        expected: &'static str,
-    },
+    MissingValue { flag: String, expected: &'static str },
     #[error("--ros-args: unknown argument `{arg}`; allowed: {ALLOWED_FLAGS}")]
     Unknown { arg: String },
     #[error("--ros-args: bad `{flag} {value}`: {why}")]
-    Invalid {
-        flag: String,
-        value: String,
-        why: String,
-    },
+    Invalid { flag: String, value: String, why: String },
 }
 
 impl RosArgs {
@@ -158,13 +151,7 @@ impl RosArgs {
             }
             // Within a block; a repeated --ros-args is ignored, as rcl does.
             let mut value = |expected: &'static str| -> Result<String, ArgsError> {
-                let v = argv
-                    .get(i)
-                    .cloned()
-                    .ok_or_else(|| ArgsError::MissingValue {
-                        flag: arg.to_owned(),
-                        expected,
-                    })?;
+                let v = argv.get(i).cloned().ok_or_else(|| ArgsError::MissingValue { flag: arg.to_owned(), expected })?;
                 i += 1;
                 Ok(v)
             };
@@ -182,11 +169,7 @@ impl RosArgs {
                 "--params-file" => {
                     let v = value("a YAML parameters file path")?;
                     if v.is_empty() {
-                        return Err(ArgsError::Invalid {
-                            flag: arg.into(),
-                            value: v,
-                            why: "empty file path".into(),
-                        });
+                        return Err(ArgsError::Invalid { flag: arg.into(), value: v, why: "empty file path".into() });
                     }
                     out.params_files.push(PathBuf::from(v));
                 }
@@ -200,11 +183,7 @@ impl RosArgs {
                 "--disable-stdout-logs" => out.stdout_logs = false,
                 "--enable-external-lib-logs" => out.external_lib_logs = true,
                 "--disable-external-lib-logs" => out.external_lib_logs = false,
-                other => {
-                    return Err(ArgsError::Unknown {
-                        arg: other.to_owned(),
-                    })
-                }
+                other => return Err(ArgsError::Unknown { arg: other.to_owned() }),
             }
         }
         Ok((out, rest))
@@ -212,23 +191,13 @@ impl RosArgs {
 }
 
 fn bad(flag: &str, value: &str, why: impl Into<String>) -> ArgsError {
-    ArgsError::Invalid {
-        flag: flag.to_owned(),
-        value: value.to_owned(),
-        why: why.into(),
-    }
+    ArgsError::Invalid { flag: flag.to_owned(), value: value.to_owned(), why: why.into() }
 }
 
 /// `[node:]lhs` and `rhs` of `...:=...`; the node prefix is everything before the last ':'
 /// of the left side (so `/**/talker:rate` has node `/**/talker`).
-fn split_rule<'a>(
-    flag: &str,
-    v: &'a str,
-    what: &str,
-) -> Result<(Option<&'a str>, &'a str, &'a str), ArgsError> {
-    let (lhs, rhs) = v
-        .split_once(":=")
-        .ok_or_else(|| bad(flag, v, format!("expected {what} with ':='")))?;
+fn split_rule<'a>(flag: &str, v: &'a str, what: &str) -> Result<(Option<&'a str>, &'a str, &'a str), ArgsError> {
+    let (lhs, rhs) = v.split_once(":=").ok_or_else(|| bad(flag, v, format!("expected {what} with ':='")))?;
     let (node, lhs) = match lhs.rsplit_once(':') {
         Some((n, l)) => (Some(n), l),
         None => (None, lhs),
@@ -237,11 +206,7 @@ fn split_rule<'a>(
         return Err(bad(flag, v, "empty node name before ':'"));
     }
     if lhs.is_empty() {
-        return Err(bad(
-            flag,
-            v,
-            format!("nothing before ':='; expected {what}"),
-        ));
+        return Err(bad(flag, v, format!("nothing before ':='; expected {what}")));
     }
     Ok((node, lhs, rhs))
 }
@@ -266,16 +231,10 @@ fn parse_remap(flag: &str, v: &str) -> Result<RemapRule, ArgsError> {
         _ => {
             validate_topic_name(from).map_err(|e| bad(flag, v, format!("FROM: {e}")))?;
             validate_topic_name(to).map_err(|e| bad(flag, v, format!("TO: {e}")))?;
-            RemapKind::Name {
-                from: from.to_owned(),
-                to: to.to_owned(),
-            }
+            RemapKind::Name { from: from.to_owned(), to: to.to_owned() }
         }
     };
-    Ok(RemapRule {
-        node: node.map(str::to_owned),
-        kind,
-    })
+    Ok(RemapRule { node: node.map(str::to_owned), kind })
 }
 
 /// Parameter names: dot-separated tokens of `[A-Za-z0-9_]`, starting with a letter or `_`.
@@ -284,15 +243,11 @@ pub fn validate_param_name(name: &str) -> Result<(), String> {
         return Err("empty parameter name".into());
     }
     if !name.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
-        return Err(format!(
-            "parameter name `{name}` must start with a letter or '_'"
-        ));
+        return Err(format!("parameter name `{name}` must start with a letter or '_'"));
     }
     for tok in name.split('.') {
         if tok.is_empty() || !tok.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
-            return Err(format!(
-                "parameter name `{name}`: allowed are dot-separated tokens of A-Z a-z 0-9 _"
-            ));
+            return Err(format!("parameter name `{name}`: allowed are dot-separated tokens of A-Z a-z 0-9 _"));
         }
     }
     Ok(())
@@ -301,16 +256,11 @@ pub fn validate_param_name(name: &str) -> Result<(), String> {
 fn parse_param(flag: &str, v: &str) -> Result<ParamOverride, ArgsError> {
     let (node, name, value) = split_rule(flag, v, "[NODE:]NAME:=VALUE")?;
     if let Some(n) = node {
-        crate::params::validate_node_pattern(n)
-            .map_err(|e| bad(flag, v, format!("node prefix: {e}")))?;
+        crate::params::validate_node_pattern(n).map_err(|e| bad(flag, v, format!("node prefix: {e}")))?;
     }
     validate_param_name(name).map_err(|e| bad(flag, v, e))?;
     let value = parse_yaml_value(value).map_err(|e| bad(flag, v, format!("value: {e}")))?;
-    Ok(ParamOverride {
-        node: node.map(str::to_owned),
-        name: name.to_owned(),
-        value,
-    })
+    Ok(ParamOverride { node: node.map(str::to_owned), name: name.to_owned(), value })
 }
 
 fn parse_log_level(flag: &str, v: &str, out: &mut RosArgs) -> Result<(), ArgsError> {
@@ -320,16 +270,8 @@ fn parse_log_level(flag: &str, v: &str, out: &mut RosArgs) -> Result<(), ArgsErr
             out.log_level = Some(LogLevel::parse(v).ok_or_else(|| bad(flag, v, ALLOWED))?);
         }
         Some((logger, level)) => {
-            if logger.is_empty()
-                || !logger
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || "_.".contains(c))
-            {
-                return Err(bad(
-                    flag,
-                    v,
-                    "logger name must be non-empty A-Z a-z 0-9 _ . (e.g. rig2.talker)",
-                ));
+            if logger.is_empty() || !logger.chars().all(|c| c.is_ascii_alphanumeric() || "_.".contains(c)) {
+                return Err(bad(flag, v, "logger name must be non-empty A-Z a-z 0-9 _ . (e.g. rig2.talker)"));
             }
             let level = LogLevel::parse(level).ok_or_else(|| bad(flag, v, ALLOWED))?;
             out.logger_levels.push((logger.to_owned(), level));
@@ -348,20 +290,7 @@ mod tests {
 
     #[test]
     fn splits_blocks_and_keeps_program_args() {
-        let (a, rest) = parse(&[
-            "prog",
-            "--rate",
-            "3",
-            "--ros-args",
-            "-r",
-            "a:=b",
-            "--",
-            "--verbose",
-            "--ros-args",
-            "-p",
-            "x:=1",
-        ])
-        .unwrap();
+        let (a, rest) = parse(&["prog", "--rate", "3", "--ros-args", "-r", "a:=b", "--", "--verbose", "--ros-args", "-p", "x:=1"]).unwrap();
         assert_eq!(rest, ["prog", "--rate", "3", "--verbose"]);
         assert_eq!(a.remaps.len(), 1);
         assert_eq!(a.params[0].value, ParameterValue::Integer(1));
@@ -399,43 +328,13 @@ mod tests {
         assert_eq!(
             a.remaps,
             vec![
-                RemapRule {
-                    node: None,
-                    kind: RemapKind::Name {
-                        from: "chatter".into(),
-                        to: "/x/y".into()
-                    }
-                },
-                RemapRule {
-                    node: Some("talker".into()),
-                    kind: RemapKind::Name {
-                        from: "chatter".into(),
-                        to: "out".into()
-                    }
-                },
-                RemapRule {
-                    node: None,
-                    kind: RemapKind::Namespace("/rig2".into())
-                },
-                RemapRule {
-                    node: None,
-                    kind: RemapKind::NodeName("n2".into())
-                },
-                RemapRule {
-                    node: None,
-                    kind: RemapKind::NodeName("n3".into())
-                },
-                RemapRule {
-                    node: Some("t".into()),
-                    kind: RemapKind::Namespace("/".into())
-                },
-                RemapRule {
-                    node: None,
-                    kind: RemapKind::Name {
-                        from: "~/a".into(),
-                        to: "~/b".into()
-                    }
-                },
+                RemapRule { node: None, kind: RemapKind::Name { from: "chatter".into(), to: "/x/y".into() } },
+                RemapRule { node: Some("talker".into()), kind: RemapKind::Name { from: "chatter".into(), to: "out".into() } },
+                RemapRule { node: None, kind: RemapKind::Namespace("/rig2".into()) },
+                RemapRule { node: None, kind: RemapKind::NodeName("n2".into()) },
+                RemapRule { node: None, kind: RemapKind::NodeName("n3".into()) },
+                RemapRule { node: Some("t".into()), kind: RemapKind::Namespace("/".into()) },
+                RemapRule { node: None, kind: RemapKind::Name { from: "~/a".into(), to: "~/b".into() } },
             ]
         );
     }
@@ -469,11 +368,7 @@ mod tests {
             "/**/talker:z:=off",
         ])
         .unwrap();
-        let got: Vec<_> = a
-            .params
-            .iter()
-            .map(|p| (p.node.as_deref(), p.name.as_str(), p.value.clone()))
-            .collect();
+        let got: Vec<_> = a.params.iter().map(|p| (p.node.as_deref(), p.name.as_str(), p.value.clone())).collect();
         use ParameterValue::*;
         assert_eq!(
             got,
@@ -514,18 +409,9 @@ mod tests {
             "--disable-external-lib-logs",
         ])
         .unwrap();
-        assert_eq!(
-            a.params_files,
-            [PathBuf::from("/tmp/a.yaml"), PathBuf::from("b.yaml")]
-        );
+        assert_eq!(a.params_files, [PathBuf::from("/tmp/a.yaml"), PathBuf::from("b.yaml")]);
         assert_eq!(a.log_level, Some(LogLevel::Debug));
-        assert_eq!(
-            a.logger_levels,
-            [
-                ("rig2.talker".to_string(), LogLevel::Warn),
-                ("rustdds".to_string(), LogLevel::Fatal)
-            ]
-        );
+        assert_eq!(a.logger_levels, [("rig2.talker".to_string(), LogLevel::Warn), ("rustdds".to_string(), LogLevel::Fatal)]);
         assert!(!a.rosout_logs);
         assert!(a.stdout_logs);
         assert!(!a.external_lib_logs);
@@ -542,25 +428,12 @@ mod tests {
     #[test]
     fn errors_name_the_argument() {
         let e = err(&["--foo"]);
-        assert!(
-            e.contains("unknown argument `--foo`") && e.contains("-r/--remap"),
-            "{e}"
-        );
+        assert!(e.contains("unknown argument `--foo`") && e.contains("-r/--remap"), "{e}");
         let e = err(&["stray"]);
         assert!(e.contains("unknown argument `stray`"), "{e}");
-        for flag in [
-            "-r",
-            "--remap",
-            "-p",
-            "--param",
-            "--params-file",
-            "--log-level",
-        ] {
+        for flag in ["-r", "--remap", "-p", "--param", "--params-file", "--log-level"] {
             let e = err(&[flag]);
-            assert!(
-                e.contains(&format!("`{flag}` is the last argument but needs a value")),
-                "{e}"
-            );
+            assert!(e.contains(&format!("`{flag}` is the last argument but needs a value")), "{e}");
         }
         let e = err(&["-r", "chatter"]);
         assert!(e.contains("bad `-r chatter`") && e.contains("':='"), "{e}");
@@ -571,10 +444,7 @@ mod tests {
         let e = err(&["-r", ":a:=b"]);
         assert!(e.contains("empty node name"), "{e}");
         let e = err(&["-r", "__ns:=rig2"]);
-        assert!(
-            e.contains("`-r __ns:=rig2`") && e.contains("must be absolute"),
-            "{e}"
-        );
+        assert!(e.contains("`-r __ns:=rig2`") && e.contains("must be absolute"), "{e}");
         let e = err(&["-r", "__ns:=/rig-2"]);
         assert!(e.contains("not allowed"), "{e}");
         let e = err(&["-r", "__node:=my-node"]);
@@ -586,10 +456,7 @@ mod tests {
         let e = err(&["-r", "a:=b//c"]);
         assert!(e.contains("TO:") && e.contains("'//'"), "{e}");
         let e = err(&["-p", "rate"]);
-        assert!(
-            e.contains("bad `-p rate`") && e.contains("NAME:=VALUE"),
-            "{e}"
-        );
+        assert!(e.contains("bad `-p rate`") && e.contains("NAME:=VALUE"), "{e}");
         let e = err(&["-p", "rate:="]);
         assert!(e.contains("value:"), "{e}");
         let e = err(&["-p", "1rate:=3"]);
@@ -599,10 +466,7 @@ mod tests {
         let e = err(&["-p", "a:={b: 1}"]);
         assert!(e.contains("value:"), "{e}");
         let e = err(&["--log-level", "verbose"]);
-        assert!(
-            e.contains("`--log-level verbose`") && e.contains("debug, info, warn, error, fatal"),
-            "{e}"
-        );
+        assert!(e.contains("`--log-level verbose`") && e.contains("debug, info, warn, error, fatal"), "{e}");
         let e = err(&["--log-level", "x:=loud"]);
         assert!(e.contains("allowed levels"), "{e}");
         let e = err(&["--params-file", ""]);

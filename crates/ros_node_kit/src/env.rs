@@ -46,11 +46,7 @@ pub struct DdsEnv {
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum EnvError {
     #[error("{var}={value:?} is not valid: {allowed}")]
-    Invalid {
-        var: &'static str,
-        value: String,
-        allowed: &'static str,
-    },
+    Invalid { var: &'static str, value: String, allowed: &'static str },
 }
 
 /// The highest domain id ROS 2 accepts.
@@ -102,13 +98,8 @@ impl DdsEnv {
             }
         };
 
-        let static_peers: Vec<String> = get("ROS_STATIC_PEERS")
-            .unwrap_or_default()
-            .split(';')
-            .map(str::trim)
-            .filter(|s| !s.is_empty())
-            .map(str::to_owned)
-            .collect();
+        let static_peers: Vec<String> =
+            get("ROS_STATIC_PEERS").unwrap_or_default().split(';').map(str::trim).filter(|s| !s.is_empty()).map(str::to_owned).collect();
 
         let legacy_localhost = get("ROS_LOCALHOST_ONLY").as_deref() == Some("1");
         let localhost_only = if legacy_localhost {
@@ -118,16 +109,11 @@ impl DdsEnv {
                     .to_owned(),
             );
             if !range_raw.is_empty() || !static_peers.is_empty() {
-                warnings.push(
-                    "ROS_LOCALHOST_ONLY=1: ROS_AUTOMATIC_DISCOVERY_RANGE and ROS_STATIC_PEERS are ignored".to_owned(),
-                );
+                warnings.push("ROS_LOCALHOST_ONLY=1: ROS_AUTOMATIC_DISCOVERY_RANGE and ROS_STATIC_PEERS are ignored".to_owned());
             }
             true
         } else {
-            matches!(
-                requested_range,
-                DiscoveryRange::Localhost | DiscoveryRange::Off
-            )
+            matches!(requested_range, DiscoveryRange::Localhost | DiscoveryRange::Off)
         };
 
         if !static_peers.is_empty() && !legacy_localhost {
@@ -136,13 +122,7 @@ impl DdsEnv {
                 static_peers.join(";")
             ));
         }
-        Ok(DdsEnv {
-            domain_id,
-            requested_range,
-            localhost_only,
-            static_peers,
-            warnings,
-        })
+        Ok(DdsEnv { domain_id, requested_range, localhost_only, static_peers, warnings })
     }
 }
 
@@ -150,15 +130,9 @@ impl DdsEnv {
 #[derive(Debug, thiserror::Error)]
 pub enum ContextError {
     #[error("cannot create DDS participant on domain {domain}: {source}")]
-    Participant {
-        domain: u16,
-        source: rustdds::dds::CreateError,
-    },
+    Participant { domain: u16, source: rustdds::dds::CreateError },
     #[error("cannot create ros2-client context on domain {domain}: {source}")]
-    Context {
-        domain: u16,
-        source: ros2_client::CreateError,
-    },
+    Context { domain: u16, source: ros2_client::CreateError },
 }
 
 /// The loopback address localhost mode is restricted to.
@@ -176,16 +150,9 @@ pub fn make_context(env: &DdsEnv) -> Result<ros2_client::Context, ContextError> 
         // participants never find each other.
         builder = builder.with_only_networks([LOOPBACK]);
     }
-    let dp = builder
-        .build()
-        .map_err(|source| ContextError::Participant { domain, source })?;
-    tracing::info!(
-        domain,
-        localhost_only = env.localhost_only,
-        "DDS participant created"
-    );
-    ros2_client::Context::from_domain_participant(dp)
-        .map_err(|source| ContextError::Context { domain, source })
+    let dp = builder.build().map_err(|source| ContextError::Participant { domain, source })?;
+    tracing::info!(domain, localhost_only = env.localhost_only, "DDS participant created");
+    ros2_client::Context::from_domain_participant(dp).map_err(|source| ContextError::Context { domain, source })
 }
 
 #[cfg(test)]
@@ -194,10 +161,7 @@ mod tests {
     use std::collections::HashMap;
 
     fn env(vars: &[(&str, &str)]) -> Result<DdsEnv, EnvError> {
-        let m: HashMap<String, String> = vars
-            .iter()
-            .map(|(k, v)| (k.to_string(), v.to_string()))
-            .collect();
+        let m: HashMap<String, String> = vars.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
         DdsEnv::from_lookup(|k| m.get(k).cloned())
     }
 
@@ -209,10 +173,7 @@ mod tests {
         assert_eq!(env(&[("ROS_DOMAIN_ID", "232")]).unwrap().domain_id, 232);
         for bad in ["233", "-1", "abc", "1.5", "99999999999"] {
             let e = env(&[("ROS_DOMAIN_ID", bad)]).unwrap_err().to_string();
-            assert!(
-                e.starts_with(&format!("ROS_DOMAIN_ID=\"{bad}\" is not valid")),
-                "{e}"
-            );
+            assert!(e.starts_with(&format!("ROS_DOMAIN_ID=\"{bad}\" is not valid")), "{e}");
             assert!(e.contains("0..=232"), "{e}");
         }
     }
@@ -220,26 +181,14 @@ mod tests {
     #[test]
     fn discovery_range() {
         let d = env(&[]).unwrap();
-        assert_eq!(
-            (d.requested_range, d.localhost_only),
-            (DiscoveryRange::Subnet, false)
-        );
+        assert_eq!((d.requested_range, d.localhost_only), (DiscoveryRange::Subnet, false));
         assert!(d.warnings.is_empty());
         let d = env(&[("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")]).unwrap();
-        assert_eq!(
-            (d.requested_range, d.localhost_only),
-            (DiscoveryRange::Localhost, true)
-        );
+        assert_eq!((d.requested_range, d.localhost_only), (DiscoveryRange::Localhost, true));
         let d = env(&[("ROS_AUTOMATIC_DISCOVERY_RANGE", "SYSTEM_DEFAULT")]).unwrap();
-        assert_eq!(
-            (d.requested_range, d.localhost_only),
-            (DiscoveryRange::SystemDefault, false)
-        );
+        assert_eq!((d.requested_range, d.localhost_only), (DiscoveryRange::SystemDefault, false));
         let d = env(&[("ROS_AUTOMATIC_DISCOVERY_RANGE", "OFF")]).unwrap();
-        assert_eq!(
-            (d.requested_range, d.localhost_only),
-            (DiscoveryRange::Off, true)
-        );
+        assert_eq!((d.requested_range, d.localhost_only), (DiscoveryRange::Off, true));
         assert!(d.warnings[0].contains("OFF is not supported"));
         let d = env(&[("ROS_AUTOMATIC_DISCOVERY_RANGE", "lan")]).unwrap();
         assert!(d.localhost_only);
@@ -252,12 +201,7 @@ mod tests {
         assert!(d.localhost_only);
         assert!(d.warnings[0].contains("deprecated"));
         // Jazzy: ROS_LOCALHOST_ONLY=1 wins over SUBNET and static peers.
-        let d = env(&[
-            ("ROS_LOCALHOST_ONLY", "1"),
-            ("ROS_AUTOMATIC_DISCOVERY_RANGE", "SUBNET"),
-            ("ROS_STATIC_PEERS", "10.0.0.2"),
-        ])
-        .unwrap();
+        let d = env(&[("ROS_LOCALHOST_ONLY", "1"), ("ROS_AUTOMATIC_DISCOVERY_RANGE", "SUBNET"), ("ROS_STATIC_PEERS", "10.0.0.2")]).unwrap();
         assert!(d.localhost_only);
         assert!(d.warnings.iter().any(|w| w.contains("are ignored")));
         let d = env(&[("ROS_LOCALHOST_ONLY", "0")]).unwrap();

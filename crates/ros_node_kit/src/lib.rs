@@ -19,12 +19,6 @@ pub use shutdown::{close_node, shutdown_signal, spawn_spinner, ShutdownSignal, S
 
 /// `NodeOptions` with rosout as `--enable/--disable-rosout-logs` says and every parameter in
 /// `params` declared (so `ros2 param get` sees them and their types are fixed).
-pub fn node_options(
-    args: &RosArgs,
-    params: &[(String, ros2_client::ParameterValue)],
-) -> ros2_client::NodeOptions {
-    params.iter().fold(
-        ros2_client::NodeOptions::new().enable_rosout(args.rosout_logs),
-        |o, (n, v)| o.declare_parameter(n, v.clone()),
-    )
+pub fn node_options(args: &RosArgs, params: &[(String, ros2_client::ParameterValue)]) -> ros2_client::NodeOptions {
+    params.iter().fold(ros2_client::NodeOptions::new().enable_rosout(args.rosout_logs), |o, (n, v)| o.declare_parameter(n, v.clone()))
 }

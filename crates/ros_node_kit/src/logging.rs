@@ -43,11 +43,7 @@ pub fn filter_directives(args: &RosArgs, rust_log: Option<&str>) -> String {
         parts.push("rustdds=off".to_owned());
     }
     for (logger, level) in &args.logger_levels {
-        parts.push(format!(
-            "{}={}",
-            logger.replace('.', "::"),
-            tracing_level(*level)
-        ));
+        parts.push(format!("{}={}", logger.replace('.', "::"), tracing_level(*level)));
     }
     parts.join(",")
 }
@@ -58,10 +54,7 @@ pub fn init_logging(args: &RosArgs) -> Result<(), LoggingError> {
         return Ok(());
     }
     let directives = filter_directives(args, std::env::var("RUST_LOG").ok().as_deref());
-    let filter = EnvFilter::try_new(&directives).map_err(|e| LoggingError::Filter {
-        directive: directives.clone(),
-        why: e.to_string(),
-    })?;
+    let filter = EnvFilter::try_new(&directives).map_err(|e| LoggingError::Filter { directive: directives.clone(), why: e.to_string() })?;
     tracing_subscriber::fmt()
         .with_env_filter(filter)
         .with_writer(std::io::stderr)
@@ -83,15 +76,7 @@ pub fn rosout(node: &impl ros2_client::RosoutRaw, level: LogLevel, msg: &str) {
         LogLevel::Fatal => L::Fatal,
     };
     let at = std::panic::Location::caller();
-    node.rosout_raw(
-        ros2_client::builtin_interfaces::Time::now(),
-        lvl,
-        node.base_name(),
-        msg,
-        at.file(),
-        "<unknown>",
-        at.line(),
-    );
+    node.rosout_raw(ros2_client::builtin_interfaces::Time::now(), lvl, node.base_name(), msg, at.file(), "<unknown>", at.line());
 }
 
 #[cfg(test)]
@@ -107,25 +92,10 @@ mod tests {
     fn directives() {
         assert_eq!(d(&["p"], None), "info,rustdds=warn");
         assert_eq!(d(&["p"], Some("debug,x=trace")), "debug,x=trace");
+        assert_eq!(d(&["p", "--ros-args", "--log-level", "WARN"], Some("debug")), "warn");
+        assert_eq!(d(&["p", "--ros-args", "--log-level", "fatal"], None), "error");
         assert_eq!(
-            d(&["p", "--ros-args", "--log-level", "WARN"], Some("debug")),
-            "warn"
-        );
-        assert_eq!(
-            d(&["p", "--ros-args", "--log-level", "fatal"], None),
-            "error"
-        );
-        assert_eq!(
-            d(
-                &[
-                    "p",
-                    "--ros-args",
-                    "--log-level",
-                    "rig2.talker:=debug",
-                    "--disable-external-lib-logs"
-                ],
-                None
-            ),
+            d(&["p", "--ros-args", "--log-level", "rig2.talker:=debug", "--disable-external-lib-logs"], None),
             "info,rustdds=off,rig2::talker=debug"
         );
         EnvFilter::try_new(d(&["p", "--ros-args", "--log-level", "a.b:=error"], None)).unwrap();

@@ -17,19 +17,11 @@ use crate::args::{RemapKind, RemapRule, RosArgs};
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum NameError {
     #[error("invalid {kind} `{name}`: {why}")]
-    Invalid {
-        kind: &'static str,
-        name: String,
-        why: String,
-    },
+    Invalid { kind: &'static str, name: String, why: String },
 }
 
 fn invalid(kind: &'static str, name: &str, why: impl Into<String>) -> NameError {
-    NameError::Invalid {
-        kind,
-        name: name.to_owned(),
-        why: why.into(),
-    }
+    NameError::Invalid { kind, name: name.to_owned(), why: why.into() }
 }
 
 fn is_token_char(c: char) -> bool {
@@ -43,11 +35,7 @@ pub fn validate_node_name(name: &str) -> Result<(), NameError> {
         return Err(invalid(KIND, name, "must not be empty"));
     }
     if let Some(c) = name.chars().find(|c| !is_token_char(*c)) {
-        return Err(invalid(
-            KIND,
-            name,
-            format!("character {c:?} not allowed; allowed: A-Z a-z 0-9 _"),
-        ));
+        return Err(invalid(KIND, name, format!("character {c:?} not allowed; allowed: A-Z a-z 0-9 _")));
     }
     if name.starts_with(|c: char| c.is_ascii_digit()) {
         return Err(invalid(KIND, name, "must not start with a digit"));
@@ -63,11 +51,7 @@ pub fn validate_node_name(name: &str) -> Result<(), NameError> {
 pub fn validate_namespace(ns: &str) -> Result<(), NameError> {
     const KIND: &str = "namespace";
     if !ns.starts_with('/') {
-        return Err(invalid(
-            KIND,
-            ns,
-            "must be absolute (start with '/'), e.g. /rig2",
-        ));
+        return Err(invalid(KIND, ns, "must be absolute (start with '/'), e.g. /rig2"));
     }
     if ns == "/" {
         return Ok(());
@@ -85,18 +69,10 @@ fn check_absolute_tokens(kind: &'static str, name: &str) -> Result<(), NameError
             return Err(invalid(kind, name, "must not contain '//'"));
         }
         if let Some(c) = tok.chars().find(|c| !is_token_char(*c)) {
-            return Err(invalid(
-                kind,
-                name,
-                format!("character {c:?} not allowed; allowed: A-Z a-z 0-9 _ /"),
-            ));
+            return Err(invalid(kind, name, format!("character {c:?} not allowed; allowed: A-Z a-z 0-9 _ /")));
         }
         if tok.starts_with(|c: char| c.is_ascii_digit()) {
-            return Err(invalid(
-                kind,
-                name,
-                format!("token `{tok}` must not start with a digit"),
-            ));
+            return Err(invalid(kind, name, format!("token `{tok}` must not start with a digit")));
         }
     }
     if name.len() > 255 {
@@ -126,18 +102,10 @@ pub fn validate_topic_name(name: &str) -> Result<(), NameError> {
         match c {
             '~' => {
                 if i != 0 {
-                    return Err(invalid(
-                        KIND,
-                        name,
-                        "'~' is only allowed as the first character",
-                    ));
+                    return Err(invalid(KIND, name, "'~' is only allowed as the first character"));
                 }
                 if name.len() > 1 && !name[1..].starts_with('/') {
-                    return Err(invalid(
-                        KIND,
-                        name,
-                        "'~' must be followed by '/' (write ~/x, not ~x)",
-                    ));
+                    return Err(invalid(KIND, name, "'~' must be followed by '/' (write ~/x, not ~x)"));
                 }
             }
             '{' => {
@@ -162,13 +130,7 @@ pub fn validate_topic_name(name: &str) -> Result<(), NameError> {
                     return Err(invalid(KIND, name, "a token must not start with a digit"));
                 }
             }
-            c => {
-                return Err(invalid(
-                    KIND,
-                    name,
-                    format!("character {c:?} not allowed; allowed: A-Z a-z 0-9 _ / ~ {{}}"),
-                ))
-            }
+            c => return Err(invalid(KIND, name, format!("character {c:?} not allowed; allowed: A-Z a-z 0-9 _ / ~ {{}}"))),
         }
         prev = Some(c);
     }
@@ -182,22 +144,11 @@ pub fn validate_topic_name(name: &str) -> Result<(), NameError> {
 /// that the result is a valid fully-qualified name.
 pub fn expand_name(name: &str, node_name: &str, namespace: &str) -> Result<String, NameError> {
     validate_topic_name(name)?;
-    let fqn_node = if namespace == "/" {
-        format!("/{node_name}")
-    } else {
-        format!("{namespace}/{node_name}")
-    };
-    let mut s = if let Some(rest) = name.strip_prefix('~') {
-        format!("{fqn_node}{rest}")
-    } else {
-        name.to_owned()
-    };
+    let fqn_node = if namespace == "/" { format!("/{node_name}") } else { format!("{namespace}/{node_name}") };
+    let mut s = if let Some(rest) = name.strip_prefix('~') { format!("{fqn_node}{rest}") } else { name.to_owned() };
     // Substitutions, as rcl's defaults: {node}, {ns}, {namespace}.
     while let Some(open) = s.find('{') {
-        let close = s[open..]
-            .find('}')
-            .map(|c| open + c)
-            .expect("validated balanced braces");
+        let close = s[open..].find('}').map(|c| open + c).expect("validated balanced braces");
         let key = &s[open + 1..close];
         let value = match key {
             "node" => node_name.to_owned(),
@@ -206,20 +157,14 @@ pub fn expand_name(name: &str, node_name: &str, namespace: &str) -> Result<Strin
                 return Err(invalid(
                     "topic or service name",
                     name,
-                    format!(
-                    "unknown substitution {{{other}}}; allowed: {{node}}, {{ns}}, {{namespace}}"
-                ),
+                    format!("unknown substitution {{{other}}}; allowed: {{node}}, {{ns}}, {{namespace}}"),
                 ))
             }
         };
         s.replace_range(open..=close, &value);
     }
     if !s.starts_with('/') {
-        s = if namespace == "/" {
-            format!("/{s}")
-        } else {
-            format!("{namespace}/{s}")
-        };
+        s = if namespace == "/" { format!("/{s}") } else { format!("{namespace}/{s}") };
     }
     // A substitution can produce "//" (e.g. "{ns}/x" with ns "/"): rcl rejects that too.
     check_absolute_tokens("expanded topic or service name", &s)?;
@@ -240,11 +185,7 @@ impl NodeIdentity {
     /// Applies `__node`/`__name` and `__ns` remaps to the node's defaults, like rcl_node_init:
     /// the node-name rule is matched against the default name, the namespace rule against
     /// the remapped name. An empty default namespace means `/`; a relative one gets a `/`.
-    pub fn new(
-        default_name: &str,
-        default_namespace: &str,
-        args: &RosArgs,
-    ) -> Result<NodeIdentity, NameError> {
+    pub fn new(default_name: &str, default_namespace: &str, args: &RosArgs) -> Result<NodeIdentity, NameError> {
         validate_node_name(default_name)?;
         let mut ns = if default_namespace.is_empty() {
             "/".to_owned()
@@ -271,17 +212,8 @@ impl NodeIdentity {
             ns = to;
         }
         validate_namespace(&ns)?;
-        let name_rules = args
-            .remaps
-            .iter()
-            .filter(|r| matches!(r.kind, RemapKind::Name { .. }) && targets(r, &name))
-            .cloned()
-            .collect();
-        Ok(NodeIdentity {
-            name,
-            namespace: ns,
-            name_rules,
-        })
+        let name_rules = args.remaps.iter().filter(|r| matches!(r.kind, RemapKind::Name { .. }) && targets(r, &name)).cloned().collect();
+        Ok(NodeIdentity { name, namespace: ns, name_rules })
     }
 
     /// `/rig2/talker` (or `/talker` in the root namespace).
@@ -295,13 +227,8 @@ impl NodeIdentity {
 
     /// The ros2-client node name for `Context::new_node`.
     pub fn node_name(&self) -> Result<ros2_client::NodeName, NameError> {
-        ros2_client::NodeName::new(&self.namespace, &self.name).map_err(|e| {
-            invalid(
-                "node name",
-                &self.fully_qualified_name(),
-                format!("ros2-client: {e}"),
-            )
-        })
+        ros2_client::NodeName::new(&self.namespace, &self.name)
+            .map_err(|e| invalid("node name", &self.fully_qualified_name(), format!("ros2-client: {e}")))
     }
 
     /// Expands without remapping.
@@ -339,15 +266,10 @@ impl NodeIdentity {
 /// ros2-client does not prefix the node namespace again.
 pub fn to_ros2_name(fqn: &str) -> Result<ros2_client::Name, NameError> {
     if !fqn.starts_with('/') {
-        return Err(invalid(
-            "fully-qualified name",
-            fqn,
-            "must start with '/'; resolve it first",
-        ));
+        return Err(invalid("fully-qualified name", fqn, "must start with '/'; resolve it first"));
     }
     check_absolute_tokens("fully-qualified name", fqn)?;
-    ros2_client::Name::parse(fqn)
-        .map_err(|e| invalid("fully-qualified name", fqn, format!("ros2-client: {e}")))
+    ros2_client::Name::parse(fqn).map_err(|e| invalid("fully-qualified name", fqn, format!("ros2-client: {e}")))
 }
 
 #[cfg(test)]
@@ -406,14 +328,7 @@ mod tests {
         let id = ident(&["-r", "other:__ns:=/no", "-r", "other:__node:=nope"]);
         assert_eq!(id.fully_qualified_name(), "/talker");
         // __ns rule targets the remapped name, as rcl_node_init does.
-        let id = ident(&[
-            "-r",
-            "__node:=speaker",
-            "-r",
-            "speaker:__ns:=/rig3",
-            "-r",
-            "speaker:x:=/y",
-        ]);
+        let id = ident(&["-r", "__node:=speaker", "-r", "speaker:__ns:=/rig3", "-r", "speaker:x:=/y"]);
         assert_eq!(id.fully_qualified_name(), "/rig3/speaker");
         assert_eq!(id.resolve_topic("x").unwrap(), "/y");
         let id = ident(&["-r", "__name:=alias"]);
@@ -432,13 +347,8 @@ mod tests {
 
     #[test]
     fn invalid_names() {
-        for bad in [
-            "", "1abc", "a//b", "a/", "~abc", "a~", "a b", "a/1b", "{x", "x}", "a-b",
-        ] {
-            assert!(
-                validate_topic_name(bad).is_err(),
-                "{bad:?} should be rejected"
-            );
+        for bad in ["", "1abc", "a//b", "a/", "~abc", "a~", "a b", "a/1b", "{x", "x}", "a-b"] {
+            assert!(validate_topic_name(bad).is_err(), "{bad:?} should be rejected");
         }
         for good in ["a", "~", "~/a", "/a/b_c", "{node}/x", "_hidden"] {
             validate_topic_name(good).unwrap();
@@ -463,10 +373,7 @@ mod tests {
     fn default_namespace_forms() {
         let (args, _) = RosArgs::parse(["p"]).unwrap();
         assert_eq!(NodeIdentity::new("n", "", &args).unwrap().namespace, "/");
-        assert_eq!(
-            NodeIdentity::new("n", "rig", &args).unwrap().namespace,
-            "/rig"
-        );
+        assert_eq!(NodeIdentity::new("n", "rig", &args).unwrap().namespace, "/rig");
         assert!(NodeIdentity::new("n-1", "/", &args).is_err());
     }
 }

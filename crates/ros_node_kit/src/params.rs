@@ -27,18 +27,9 @@ pub enum ParamError {
     #[error("params file {file}: cannot read: {why}")]
     Read { file: String, why: String },
     #[error("params file {file}: line {line}: key `{key}`: {why}")]
-    Yaml {
-        file: String,
-        line: usize,
-        key: String,
-        why: String,
-    },
+    Yaml { file: String, line: usize, key: String, why: String },
     #[error("parameter `{name}`: expected {expected}, got {got}")]
-    Type {
-        name: String,
-        expected: &'static str,
-        got: String,
-    },
+    Type { name: String, expected: &'static str, got: String },
     #[error("parameter `{name}` is not set (no default, not in params files or -p)")]
     Missing { name: String },
 }
@@ -47,33 +38,16 @@ pub enum ParamError {
 
 #[derive(Debug, Clone)]
 enum Node {
-    Scalar {
-        text: String,
-        quoted: bool,
-        str_tag: bool,
-        line: usize,
-    },
-    Seq {
-        items: Vec<Node>,
-        line: usize,
-    },
-    Map {
-        entries: Vec<(Node, Node)>,
-        pending_key: Option<Box<Node>>,
-        line: usize,
-    },
-    Alias {
-        line: usize,
-    },
+    Scalar { text: String, quoted: bool, str_tag: bool, line: usize },
+    Seq { items: Vec<Node>, line: usize },
+    Map { entries: Vec<(Node, Node)>, pending_key: Option<Box<Node>>, line: usize },
+    Alias { line: usize },
 }
 
 impl Node {
     fn line(&self) -> usize {
         match self {
-            Node::Scalar { line, .. }
-            | Node::Seq { line, .. }
-            | Node::Map { line, .. }
-            | Node::Alias { line } => *line,
+            Node::Scalar { line, .. } | Node::Seq { line, .. } | Node::Map { line, .. } | Node::Alias { line } => *line,
         }
     }
 }
@@ -89,11 +63,7 @@ impl TreeBuilder {
         match self.stack.last_mut() {
             Some(Node::Seq { items, .. }) => items.push(n),
             // Keys and values arrive alternately.
-            Some(Node::Map {
-                entries,
-                pending_key,
-                ..
-            }) => match pending_key.take() {
+            Some(Node::Map { entries, pending_key, .. }) => match pending_key.take() {
                 Some(k) => entries.push((*k, n)),
                 None => *pending_key = Some(Box::new(n)),
             },
@@ -107,29 +77,12 @@ impl MarkedEventReceiver for TreeBuilder {
         let line = mark.line();
         match ev {
             Event::Scalar(text, style, _, tag) => {
-                let quoted = matches!(
-                    style,
-                    TScalarStyle::SingleQuoted | TScalarStyle::DoubleQuoted
-                );
-                let str_tag = tag.is_some_and(|t| {
-                    t.suffix == "str" && (t.handle == "!!" || t.handle == "tag:yaml.org,2002:")
-                });
-                self.push_value(Node::Scalar {
-                    text,
-                    quoted,
-                    str_tag,
-                    line,
-                });
+                let quoted = matches!(style, TScalarStyle::SingleQuoted | TScalarStyle::DoubleQuoted);
+                let str_tag = tag.is_some_and(|t| t.suffix == "str" && (t.handle == "!!" || t.handle == "tag:yaml.org,2002:"));
+                self.push_value(Node::Scalar { text, quoted, str_tag, line });
             }
-            Event::SequenceStart(..) => self.stack.push(Node::Seq {
-                items: Vec::new(),
-                line,
-            }),
-            Event::MappingStart(..) => self.stack.push(Node::Map {
-                entries: Vec::new(),
-                pending_key: None,
-                line,
-            }),
+            Event::SequenceStart(..) => self.stack.push(Node::Seq { items: Vec::new(), line }),
+            Event::MappingStart(..) => self.stack.push(Node::Map { entries: Vec::new(), pending_key: None, line }),
             Event::SequenceEnd | Event::MappingEnd => {
                 if let Some(n) = self.stack.pop() {
                     self.push_value(n);
@@ -143,9 +96,7 @@ impl MarkedEventReceiver for TreeBuilder {
 
 fn parse_tree(text: &str) -> Result<Vec<Node>, (usize, String)> {
     let mut b = TreeBuilder::default();
-    Parser::new_from_str(text)
-        .load(&mut b, true)
-        .map_err(|e| (e.marker().line(), e.info().to_owned()))?;
+    Parser::new_from_str(text).load(&mut b, true).map_err(|e| (e.marker().line(), e.info().to_owned()))?;
     Ok(b.docs)
 }
 
@@ -158,14 +109,13 @@ fn c_strtoll(s: &str) -> Option<i64> {
         b'+' => (false, &s[1..]),
         _ => (false, s),
     };
-    let (radix, digits) =
-        if let Some(h) = body.strip_prefix("0x").or_else(|| body.strip_prefix("0X")) {
-            (16, h)
-        } else if body.len() > 1 && body.starts_with('0') {
-            (8, &body[1..])
-        } else {
-            (10, body)
-        };
+    let (radix, digits) = if let Some(h) = body.strip_prefix("0x").or_else(|| body.strip_prefix("0X")) {
+        (16, h)
+    } else if body.len() > 1 && body.starts_with('0') {
+        (8, &body[1..])
+    } else {
+        (10, body)
+    };
     if digits.is_empty() || !digits.chars().all(|c| c.is_digit(radix)) {
         return None;
     }
@@ -195,12 +145,8 @@ fn type_scalar(text: &str, quoted: bool, str_tag: bool) -> ParameterValue {
     if str_tag || quoted {
         return ParameterValue::String(text.to_owned());
     }
-    const TRUE: [&str; 11] = [
-        "Y", "y", "yes", "Yes", "YES", "true", "True", "TRUE", "on", "On", "ON",
-    ];
-    const FALSE: [&str; 11] = [
-        "N", "n", "no", "No", "NO", "false", "False", "FALSE", "off", "Off", "OFF",
-    ];
+    const TRUE: [&str; 11] = ["Y", "y", "yes", "Yes", "YES", "true", "True", "TRUE", "on", "On", "ON"];
+    const FALSE: [&str; 11] = ["N", "n", "no", "No", "NO", "false", "False", "FALSE", "off", "Off", "OFF"];
     if TRUE.contains(&text) {
         return ParameterValue::Boolean(true);
     }
@@ -234,12 +180,7 @@ fn kind_name(v: &ParameterValue) -> &'static str {
 /// A value node (scalar or flat sequence) → typed value; Err is the reason.
 fn value_of(n: &Node) -> Result<ParameterValue, String> {
     match n {
-        Node::Scalar {
-            text,
-            quoted,
-            str_tag,
-            ..
-        } => {
+        Node::Scalar { text, quoted, str_tag, .. } => {
             if text.is_empty() && !quoted {
                 return Err("no value (write '' for an empty string)".into());
             }
@@ -250,11 +191,7 @@ fn value_of(n: &Node) -> Result<ParameterValue, String> {
             for it in items {
                 match it {
                     Node::Scalar { .. } => vals.push(value_of(it)?),
-                    _ => {
-                        return Err(
-                            "sequence elements must be scalars (no nested lists or maps)".into(),
-                        )
-                    }
+                    _ => return Err("sequence elements must be scalars (no nested lists or maps)".into()),
                 }
             }
             let first = vals.first().ok_or("empty sequence: rcl cannot type `[]`")?;
@@ -266,43 +203,17 @@ fn value_of(n: &Node) -> Result<ParameterValue, String> {
                 ));
             }
             Ok(match first {
-                ParameterValue::Boolean(_) => ParameterValue::BooleanArray(
-                    vals.into_iter()
-                        .map(|v| matches!(v, ParameterValue::Boolean(true)))
-                        .collect(),
-                ),
-                ParameterValue::Integer(_) => ParameterValue::IntegerArray(
-                    vals.into_iter()
-                        .map(|v| {
-                            if let ParameterValue::Integer(i) = v {
-                                i
-                            } else {
-                                0
-                            }
-                        })
-                        .collect(),
-                ),
-                ParameterValue::Double(_) => ParameterValue::DoubleArray(
-                    vals.into_iter()
-                        .map(|v| {
-                            if let ParameterValue::Double(d) = v {
-                                d
-                            } else {
-                                0.0
-                            }
-                        })
-                        .collect(),
-                ),
+                ParameterValue::Boolean(_) => {
+                    ParameterValue::BooleanArray(vals.into_iter().map(|v| matches!(v, ParameterValue::Boolean(true))).collect())
+                }
+                ParameterValue::Integer(_) => {
+                    ParameterValue::IntegerArray(vals.into_iter().map(|v| if let ParameterValue::Integer(i) = v { i } else { 0 }).collect())
+                }
+                ParameterValue::Double(_) => {
+                    ParameterValue::DoubleArray(vals.into_iter().map(|v| if let ParameterValue::Double(d) = v { d } else { 0.0 }).collect())
+                }
                 _ => ParameterValue::StringArray(
-                    vals.into_iter()
-                        .map(|v| {
-                            if let ParameterValue::String(s) = v {
-                                s
-                            } else {
-                                String::new()
-                            }
-                        })
-                        .collect(),
+                    vals.into_iter().map(|v| if let ParameterValue::String(s) = v { s } else { String::new() }).collect(),
                 ),
             })
         }
@@ -333,9 +244,7 @@ pub fn validate_node_pattern(p: &str) -> Result<(), String> {
     }
     let body = p.strip_prefix('/').unwrap_or(p);
     if body.is_empty() || body.ends_with('/') || body.contains("//") {
-        return Err(format!(
-            "`{p}` is not a node name: empty part or repeated/trailing '/'"
-        ));
+        return Err(format!("`{p}` is not a node name: empty part or repeated/trailing '/'"));
     }
     for tok in body.split('/') {
         if tok == "*" || tok == "**" {
@@ -369,31 +278,15 @@ pub type NodeSection = (String, Vec<(String, ParameterValue)>);
 
 /// Parses a params file's text; `source` names it in errors.
 pub fn parse_params_yaml(text: &str, source: &str) -> Result<Vec<NodeSection>, ParamError> {
-    let err = |line: usize, key: &str, why: String| ParamError::Yaml {
-        file: source.to_owned(),
-        line,
-        key: key.to_owned(),
-        why,
-    };
-    let docs =
-        parse_tree(text).map_err(|(line, why)| err(line, "", format!("not valid YAML: {why}")))?;
+    let err = |line: usize, key: &str, why: String| ParamError::Yaml { file: source.to_owned(), line, key: key.to_owned(), why };
+    let docs = parse_tree(text).map_err(|(line, why)| err(line, "", format!("not valid YAML: {why}")))?;
     let mut sections = Vec::new();
     for doc in &docs {
         match doc {
             Node::Map { .. } => walk_node_level(doc, "", &mut sections, &err)?,
             // An empty file is an empty document: nothing to apply.
-            Node::Scalar {
-                text,
-                quoted: false,
-                ..
-            } if text.is_empty() => {}
-            other => {
-                return Err(err(
-                    other.line(),
-                    "",
-                    "top level must be a map of node names".into(),
-                ))
-            }
+            Node::Scalar { text, quoted: false, .. } if text.is_empty() => {}
+            other => return Err(err(other.line(), "", "top level must be a map of node names".into())),
         }
     }
     Ok(sections)
@@ -404,66 +297,36 @@ type ErrFn<'a> = dyn Fn(usize, &str, String) -> ParamError + 'a;
 fn key_text<'n>(k: &'n Node, err: &ErrFn, ctx: &str) -> Result<&'n str, ParamError> {
     match k {
         Node::Scalar { text, .. } if !text.is_empty() => Ok(text),
-        other => Err(err(
-            other.line(),
-            ctx,
-            "keys must be non-empty scalars".into(),
-        )),
+        other => Err(err(other.line(), ctx, "keys must be non-empty scalars".into())),
     }
 }
 
-fn walk_node_level(
-    map: &Node,
-    ns: &str,
-    out: &mut Vec<NodeSection>,
-    err: &ErrFn,
-) -> Result<(), ParamError> {
-    let Node::Map { entries, .. } = map else {
-        unreachable!()
-    };
+fn walk_node_level(map: &Node, ns: &str, out: &mut Vec<NodeSection>, err: &ErrFn) -> Result<(), ParamError> {
+    let Node::Map { entries, .. } = map else { unreachable!() };
     for (k, v) in entries {
         let key = key_text(k, err, ns)?;
         if key == "ros__parameters" {
             if ns.is_empty() {
-                return Err(err(
-                    k.line(),
-                    key,
-                    "there is no node name before ros__parameters".into(),
-                ));
+                return Err(err(k.line(), key, "there is no node name before ros__parameters".into()));
             }
             validate_node_pattern(ns).map_err(|why| err(k.line(), ns, why))?;
             let mut params = Vec::new();
             match v {
                 Node::Map { .. } => flatten(v, "", &mut params, err)?,
-                Node::Scalar {
-                    text,
-                    quoted: false,
-                    ..
-                } if text.is_empty() => {}
-                other => {
-                    return Err(err(
-                        other.line(),
-                        ns,
-                        "ros__parameters must be a map".into(),
-                    ))
-                }
+                Node::Scalar { text, quoted: false, .. } if text.is_empty() => {}
+                other => return Err(err(other.line(), ns, "ros__parameters must be a map".into())),
             }
             out.push((ns.to_owned(), params));
         } else {
             // Not yet at ros__parameters: the key is (part of) the node's name.
-            let path = if ns.is_empty() || ns.ends_with('/') {
-                format!("{ns}{key}")
-            } else {
-                format!("{ns}/{key}")
-            };
+            let path = if ns.is_empty() || ns.ends_with('/') { format!("{ns}{key}") } else { format!("{ns}/{key}") };
             match v {
                 Node::Map { .. } => walk_node_level(v, &path, out, err)?,
                 other => {
                     return Err(err(
                         other.line(),
                         &path,
-                        "expected a map holding ros__parameters (a value cannot come before ros__parameters)"
-                            .into(),
+                        "expected a map holding ros__parameters (a value cannot come before ros__parameters)".into(),
                     ))
                 }
             }
@@ -472,22 +335,11 @@ fn walk_node_level(
     Ok(())
 }
 
-fn flatten(
-    map: &Node,
-    prefix: &str,
-    out: &mut Vec<(String, ParameterValue)>,
-    err: &ErrFn,
-) -> Result<(), ParamError> {
-    let Node::Map { entries, .. } = map else {
-        unreachable!()
-    };
+fn flatten(map: &Node, prefix: &str, out: &mut Vec<(String, ParameterValue)>, err: &ErrFn) -> Result<(), ParamError> {
+    let Node::Map { entries, .. } = map else { unreachable!() };
     for (k, v) in entries {
         let key = key_text(k, err, prefix)?;
-        let name = if prefix.is_empty() {
-            key.to_owned()
-        } else {
-            format!("{prefix}.{key}")
-        };
+        let name = if prefix.is_empty() { key.to_owned() } else { format!("{prefix}.{key}") };
         match v {
             Node::Map { .. } => flatten(v, &name, out, err)?,
             _ => {
@@ -509,10 +361,7 @@ fn upsert(list: &mut Vec<(String, ParameterValue)>, name: &str, value: Parameter
 /// Reads and parses one params file.
 pub fn load_params_file(path: &Path) -> Result<Vec<NodeSection>, ParamError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| ParamError::Read {
-        file: file.clone(),
-        why: e.to_string(),
-    })?;
+    let text = std::fs::read_to_string(path).map_err(|e| ParamError::Read { file: file.clone(), why: e.to_string() })?;
     parse_params_yaml(&text, &file)
 }
 
@@ -524,10 +373,7 @@ pub fn resolve_parameters(
     defaults: &[(&str, ParameterValue)],
 ) -> Result<Vec<(String, ParameterValue)>, ParamError> {
     let fqn = node.fully_qualified_name();
-    let mut out: Vec<(String, ParameterValue)> = defaults
-        .iter()
-        .map(|(n, v)| (n.to_string(), v.clone()))
-        .collect();
+    let mut out: Vec<(String, ParameterValue)> = defaults.iter().map(|(n, v)| (n.to_string(), v.clone())).collect();
     for path in &args.params_files {
         for (key, params) in load_params_file(path)? {
             if node_pattern_matches(&key, &fqn) {
@@ -565,63 +411,40 @@ pub fn as_f64(name: &str, v: &ParameterValue) -> Result<f64, ParamError> {
     match v {
         ParameterValue::Double(d) => Ok(*d),
         ParameterValue::Integer(i) if i.unsigned_abs() <= (1u64 << 53) => Ok(*i as f64),
-        other => Err(ParamError::Type {
-            name: name.into(),
-            expected: "a double (e.g. 5.0)",
-            got: describe(other),
-        }),
+        other => Err(ParamError::Type { name: name.into(), expected: "a double (e.g. 5.0)", got: describe(other) }),
     }
 }
 
 pub fn as_i64(name: &str, v: &ParameterValue) -> Result<i64, ParamError> {
     match v {
         ParameterValue::Integer(i) => Ok(*i),
-        other => Err(ParamError::Type {
-            name: name.into(),
-            expected: "an integer",
-            got: describe(other),
-        }),
+        other => Err(ParamError::Type { name: name.into(), expected: "an integer", got: describe(other) }),
     }
 }
 
 pub fn as_bool(name: &str, v: &ParameterValue) -> Result<bool, ParamError> {
     match v {
         ParameterValue::Boolean(b) => Ok(*b),
-        other => Err(ParamError::Type {
-            name: name.into(),
-            expected: "a bool (true/false)",
-            got: describe(other),
-        }),
+        other => Err(ParamError::Type { name: name.into(), expected: "a bool (true/false)", got: describe(other) }),
     }
 }
 
 pub fn as_string(name: &str, v: &ParameterValue) -> Result<String, ParamError> {
     match v {
         ParameterValue::String(s) => Ok(s.clone()),
-        other => Err(ParamError::Type {
-            name: name.into(),
-            expected: "a string",
-            got: describe(other),
-        }),
+        other => Err(ParamError::Type { name: name.into(), expected: "a string", got: describe(other) }),
     }
 }
 
 /// `get` + `as_f64`, failing with [`ParamError::Missing`] when absent.
 pub fn get_f64(params: &[(String, ParameterValue)], name: &str) -> Result<f64, ParamError> {
-    as_f64(
-        name,
-        get(params, name).ok_or_else(|| ParamError::Missing { name: name.into() })?,
-    )
+    as_f64(name, get(params, name).ok_or_else(|| ParamError::Missing { name: name.into() })?)
 }
 
 /// JSON form of a value (for start-up reports); NaN/inf become strings since JSON has none.
 pub fn to_json(v: &ParameterValue) -> serde_json::Value {
     use serde_json::Value as J;
-    let num = |d: f64| {
-        serde_json::Number::from_f64(d)
-            .map(J::Number)
-            .unwrap_or_else(|| J::String(d.to_string()))
-    };
+    let num = |d: f64| serde_json::Number::from_f64(d).map(J::Number).unwrap_or_else(|| J::String(d.to_string()));
     match v {
         ParameterValue::NotSet => J::Null,
         ParameterValue::Boolean(b) => J::Bool(*b),
@@ -671,12 +494,8 @@ mod tests {
         assert_eq!(t("[1, 0x2]"), IntegerArray(vec![1, 2]));
         assert_eq!(t("[1.0, 2.5]"), DoubleArray(vec![1.0, 2.5]));
         assert_eq!(t("[a, 'b']"), StringArray(vec!["a".into(), "b".into()]));
-        assert!(parse_yaml_value("[]")
-            .unwrap_err()
-            .contains("empty sequence"));
-        assert!(parse_yaml_value("[1, a]")
-            .unwrap_err()
-            .contains("same type"));
+        assert!(parse_yaml_value("[]").unwrap_err().contains("empty sequence"));
+        assert!(parse_yaml_value("[1, a]").unwrap_err().contains("same type"));
         assert!(parse_yaml_value("[[1]]").unwrap_err().contains("scalars"));
         assert!(parse_yaml_value("").is_err());
         assert!(parse_yaml_value("[1,").unwrap_err().contains("not YAML"));
@@ -718,28 +537,13 @@ rig2:
     fn file_forms_nesting_and_sections() {
         let s = parse_params_yaml(FILE, "f.yaml").unwrap();
         let keys: Vec<&str> = s.iter().map(|(k, _)| k.as_str()).collect();
-        assert_eq!(
-            keys,
-            [
-                "/**",
-                "talker",
-                "/rig2/talker",
-                "/**/talker",
-                "/*/talker",
-                "/*/*/talker",
-                "rig2/listener",
-                "/rig2/other"
-            ]
-        );
+        assert_eq!(keys, ["/**", "talker", "/rig2/talker", "/**/talker", "/*/talker", "/*/*/talker", "rig2/listener", "/rig2/other"]);
         assert_eq!(
             s[2].1,
             vec![
                 ("gains.kp".to_string(), Double(1.5)),
                 ("gains.inner.ki".to_string(), Integer(2)),
-                (
-                    "names".to_string(),
-                    StringArray(vec!["a".into(), "b".into()])
-                ),
+                ("names".to_string(), StringArray(vec!["a".into(), "b".into()])),
             ]
         );
         assert_eq!(s[6].1, vec![("nested_ns".to_string(), Boolean(true))]);
@@ -774,48 +578,23 @@ rig2:
     fn resolve(argv: &[&str]) -> Vec<(std::string::String, ParameterValue)> {
         let (args, _) = RosArgs::parse(argv.iter().copied()).unwrap();
         let id = NodeIdentity::new("talker", "/", &args).unwrap();
-        resolve_parameters(
-            &args,
-            &id,
-            &[("rate", Double(1.0)), ("untouched", Integer(7))],
-        )
-        .unwrap()
+        resolve_parameters(&args, &id, &[("rate", Double(1.0)), ("untouched", Integer(7))]).unwrap()
     }
 
     #[test]
     fn precedence_and_selection() {
         let f1 = tmp_file("p1.yaml", FILE);
-        let f2 = tmp_file(
-            "p2.yaml",
-            "/rig2/talker:\n  ros__parameters:\n    rate: 20.0\n    mode: two\n",
-        );
+        let f2 = tmp_file("p2.yaml", "/rig2/talker:\n  ros__parameters:\n    rate: 20.0\n    mode: two\n");
         let (f1, f2) = (f1.to_str().unwrap(), f2.to_str().unwrap());
-        let p = resolve(&[
-            "p",
-            "--ros-args",
-            "-r",
-            "__ns:=/rig2",
-            "--params-file",
-            f1,
-            "--params-file",
-            f2,
-        ]);
+        let p = resolve(&["p", "--ros-args", "-r", "__ns:=/rig2", "--params-file", f1, "--params-file", f2]);
         assert_eq!(get(&p, "untouched"), Some(&Integer(7)));
-        assert_eq!(
-            get(&p, "rate"),
-            Some(&Double(20.0)),
-            "second file beats first"
-        );
+        assert_eq!(get(&p, "rate"), Some(&Double(20.0)), "second file beats first");
         assert_eq!(get(&p, "mode"), Some(&String("two".into())));
         assert_eq!(get(&p, "gains.inner.ki"), Some(&Integer(2)));
         assert_eq!(get(&p, "deep"), Some(&Integer(1)));
         assert_eq!(get(&p, "one_level"), Some(&Integer(1)));
         assert_eq!(get(&p, "two_levels"), None);
-        assert_eq!(
-            get(&p, "only_root"),
-            None,
-            "bare `talker:` is the root namespace only"
-        );
+        assert_eq!(get(&p, "only_root"), None, "bare `talker:` is the root namespace only");
         assert_eq!(get(&p, "nested_ns"), None);
         // -p beats every file; node-targeted -p only for matching nodes; later -p wins.
         let p = resolve(&[
@@ -850,27 +629,15 @@ rig2:
     fn file_errors_name_file_key_and_why() {
         let e = |t: &str| parse_params_yaml(t, "bad.yaml").unwrap_err().to_string();
         let m = e("/**:\n  ros__parameters:\n    a: [1, 2.0]\n");
-        assert!(
-            m.contains("bad.yaml")
-                && m.contains("line 3")
-                && m.contains("`a`")
-                && m.contains("same type"),
-            "{m}"
-        );
+        assert!(m.contains("bad.yaml") && m.contains("line 3") && m.contains("`a`") && m.contains("same type"), "{m}");
         let m = e("/**:\n  ros__parameters:\n    g:\n      b: []\n");
         assert!(m.contains("`g.b`") && m.contains("empty sequence"), "{m}");
         let m = e("talker:\n  rate: 5\n");
-        assert!(
-            m.contains("`talker/rate`") && m.contains("before ros__parameters"),
-            "{m}"
-        );
+        assert!(m.contains("`talker/rate`") && m.contains("before ros__parameters"), "{m}");
         let m = e("ros__parameters:\n  a: 1\n");
         assert!(m.contains("no node name"), "{m}");
         let m = e("/bad-name:\n  ros__parameters:\n    a: 1\n");
-        assert!(
-            m.contains("`/bad-name`") && m.contains("not allowed"),
-            "{m}"
-        );
+        assert!(m.contains("`/bad-name`") && m.contains("not allowed"), "{m}");
         let m = e("/**:\n  ros__parameters:\n    a: &x 1\n    b: *x\n");
         assert!(m.contains("`b`") && m.contains("aliases"), "{m}");
         let m = e("/**:\n  ros__parameters:\n    a:\n");
@@ -879,13 +646,8 @@ rig2:
         assert!(m.contains("top level must be a map"), "{m}");
         let m = e("/**: [unclosed\n");
         assert!(m.contains("not valid YAML"), "{m}");
-        let missing = load_params_file(Path::new("/nonexistent/x.yaml"))
-            .unwrap_err()
-            .to_string();
-        assert!(
-            missing.contains("/nonexistent/x.yaml") && missing.contains("cannot read"),
-            "{missing}"
-        );
+        let missing = load_params_file(Path::new("/nonexistent/x.yaml")).unwrap_err().to_string();
+        assert!(missing.contains("/nonexistent/x.yaml") && missing.contains("cannot read"), "{missing}");
         assert!(parse_params_yaml("", "empty.yaml").unwrap().is_empty());
     }
 
@@ -893,30 +655,16 @@ rig2:
     fn typed_getters() {
         assert_eq!(as_f64("rate", &Integer(5)).unwrap(), 5.0);
         assert_eq!(as_f64("rate", &Double(2.5)).unwrap(), 2.5);
-        let e = as_f64("rate", &String("fast".into()))
-            .unwrap_err()
-            .to_string();
-        assert_eq!(
-            e,
-            "parameter `rate`: expected a double (e.g. 5.0), got string \"fast\""
-        );
+        let e = as_f64("rate", &String("fast".into())).unwrap_err().to_string();
+        assert_eq!(e, "parameter `rate`: expected a double (e.g. 5.0), got string \"fast\"");
         assert_eq!(as_i64("n", &Integer(3)).unwrap(), 3);
-        assert!(as_i64("n", &Double(3.0))
-            .unwrap_err()
-            .to_string()
-            .contains("expected an integer, got double 3"));
+        assert!(as_i64("n", &Double(3.0)).unwrap_err().to_string().contains("expected an integer, got double 3"));
         assert!(as_bool("b", &Boolean(true)).unwrap());
         assert!(as_bool("b", &Integer(1)).is_err());
         assert_eq!(as_string("s", &String("x".into())).unwrap(), "x");
         let p = vec![("rate".to_string(), Double(4.0))];
         assert_eq!(get_f64(&p, "rate").unwrap(), 4.0);
-        assert!(get_f64(&p, "nope")
-            .unwrap_err()
-            .to_string()
-            .contains("`nope` is not set"));
-        assert_eq!(
-            to_json(&DoubleArray(vec![1.0, f64::NAN])),
-            serde_json::json!([1.0, "NaN"])
-        );
+        assert!(get_f64(&p, "nope").unwrap_err().to_string().contains("`nope` is not set"));
+        assert_eq!(to_json(&DoubleArray(vec![1.0, f64::NAN])), serde_json::json!([1.0, "NaN"]));
     }
 }

@@ -33,10 +33,7 @@ pub struct ShutdownSignal {
 impl ShutdownSignal {
     /// Registers the handlers now (needs a running tokio runtime).
     pub fn install() -> std::io::Result<ShutdownSignal> {
-        Ok(ShutdownSignal {
-            int: signal(SignalKind::interrupt())?,
-            term: signal(SignalKind::terminate())?,
-        })
+        Ok(ShutdownSignal { int: signal(SignalKind::interrupt())?, term: signal(SignalKind::terminate())? })
     }
 
     /// Resolves on the next SIGINT or SIGTERM.
@@ -70,10 +67,7 @@ pub async fn close_node<E, R>(
     drop(node);
     if let Some(h) = spinner {
         // The spinner holds a Context clone; let it finish so the Context really goes away.
-        if tokio::time::timeout(Duration::from_secs(1), h)
-            .await
-            .is_err()
-        {
+        if tokio::time::timeout(Duration::from_secs(1), h).await.is_err() {
             tracing::warn!("spinner did not stop within 1 s");
         }
     }
@@ -86,14 +80,9 @@ pub async fn close_node<E, R>(
 /// discovery, which otherwise stalls a current-thread control loop for tens of milliseconds
 /// (measured: 30-60 ms stalls in a 1500-period lockstep run, every run). The handle works
 /// with [`close_node`].
-pub fn spawn_spinner(
-    spinner: ros2_client::Spinner,
-) -> tokio::task::JoinHandle<Result<(), String>> {
+pub fn spawn_spinner(spinner: ros2_client::Spinner) -> tokio::task::JoinHandle<Result<(), String>> {
     tokio::task::spawn_blocking(move || {
-        let rt = tokio::runtime::Builder::new_current_thread()
-            .enable_all()
-            .build()
-            .map_err(|e| e.to_string())?;
+        let rt = tokio::runtime::Builder::new_current_thread().enable_all().build().map_err(|e| e.to_string())?;
         rt.block_on(spinner.spin()).map_err(|e| format!("{e:?}"))
     })
 }

@@ -23,9 +23,7 @@ impl ModelConfig {
             let mut node = &mut tree;
             let parts: Vec<&str> = key.split('.').collect();
             for (i, part) in parts.iter().enumerate() {
-                let obj = node
-                    .as_object_mut()
-                    .ok_or_else(|| ConfigError::Parse(format!("unknown key `{key}`")))?;
+                let obj = node.as_object_mut().ok_or_else(|| ConfigError::Parse(format!("unknown key `{key}`")))?;
                 if !obj.contains_key(*part) {
                     return Err(ConfigError::Parse(format!("unknown key `{key}`")));
                 }

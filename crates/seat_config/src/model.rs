@@ -83,14 +83,7 @@ pub struct MrDamper {
 }
 impl Default for MrDamper {
     fn default() -> Self {
-        Self {
-            c1: 750.0,
-            lambda1: 7.5,
-            lambda2: 65.0,
-            passive_yield_force: 1.5e3,
-            max_yield_force: 1.5e3,
-            tau: 0.010,
-        }
+        Self { c1: 750.0, lambda1: 7.5, lambda2: 65.0, passive_yield_force: 1.5e3, max_yield_force: 1.5e3, tau: 0.010 }
     }
 }
 
@@ -314,16 +307,14 @@ impl Default for Numerics {
 impl ModelConfig {
     /// Parses a TOML override file on top of the defaults and validates the result.
     pub fn from_toml_str(text: &str) -> Result<Self, ConfigError> {
-        let cfg: ModelConfig =
-            toml::from_str(text).map_err(|e| ConfigError::Parse(e.message().to_string()))?;
+        let cfg: ModelConfig = toml::from_str(text).map_err(|e| ConfigError::Parse(e.message().to_string()))?;
         cfg.validate()?;
         Ok(cfg)
     }
 
     /// Reads and parses a TOML override file.
     pub fn from_toml_file(path: &std::path::Path) -> Result<Self, ConfigError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ConfigError::Io(format!("{}: {e}", path.display())))?;
+        let text = std::fs::read_to_string(path).map_err(|e| ConfigError::Io(format!("{}: {e}", path.display())))?;
         Self::from_toml_str(&text).map_err(|e| e.in_file(path))
     }
 

@@ -82,12 +82,7 @@ impl ModelConfig {
         positive("crash.run_duration", self.crash.run_duration)?;
         non_negative("vibration.amplitude", self.vibration.amplitude)?;
         non_negative("vibration.settle_time", self.vibration.settle_time)?;
-        check(
-            "vibration.measure_cycles",
-            self.vibration.measure_cycles as f64,
-            self.vibration.measure_cycles >= 1,
-            ">= 1",
-        )?;
+        check("vibration.measure_cycles", self.vibration.measure_cycles as f64, self.vibration.measure_cycles >= 1, ">= 1")?;
         positive("vibration.time_step", self.vibration.time_step)?;
         let dt = self.numerics.time_step;
         check("numerics.time_step", dt, dt > 0.0 && dt <= 1e-3, "(0, 1e-3] s")?;

@@ -4,8 +4,8 @@
 //! with the QoS of [`seat_msgs::qos`], and header stamps.
 
 use ros2_client::{MessageTypeName, Node, ParameterValue};
-use rustdds::Topic;
 use ros_node_kit::NodeIdentity;
+use rustdds::Topic;
 use seat_config::ModelConfig;
 use seat_msgs::builtin_interfaces::Time;
 use seat_msgs::std_msgs::Header;

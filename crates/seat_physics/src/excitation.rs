@@ -38,11 +38,7 @@ impl Excitation {
                 if t <= *ts {
                     let w = PI / ts;
                     let (s, c) = (w * t).sin_cos();
-                    FloorMotion {
-                        position: 0.5 * v0 * (t + s / w),
-                        velocity: 0.5 * v0 * (1.0 + c),
-                        acceleration: -0.5 * v0 * w * s,
-                    }
+                    FloorMotion { position: 0.5 * v0 * (t + s / w), velocity: 0.5 * v0 * (1.0 + c), acceleration: -0.5 * v0 * w * s }
                 } else {
                     FloorMotion { position: 0.5 * v0 * ts, velocity: 0.0, acceleration: 0.0 }
                 }
@@ -62,11 +58,7 @@ impl Excitation {
                 };
                 let (w, wdot) = (2.0 * PI * f, 2.0 * PI * fdot);
                 let (s, c) = phase.sin_cos();
-                FloorMotion {
-                    position: a * s,
-                    velocity: a * w * c,
-                    acceleration: -a * w * w * s + a * wdot * c,
-                }
+                FloorMotion { position: a * s, velocity: a * w * c, acceleration: -a * w * w * s + a * wdot * c }
             }
             Excitation::Table(table) => table.at(t),
         }
@@ -82,9 +74,7 @@ impl Excitation {
         match self {
             Excitation::HalfSine { sink_rate, duration } => PI * sink_rate.abs() / (2.0 * duration),
             Excitation::Sinusoid { amplitude, frequency } => amplitude * (2.0 * PI * frequency).powi(2),
-            Excitation::Sweep { amplitude, f_end, f_start, .. } => {
-                amplitude * (2.0 * PI * f_end.max(*f_start)).powi(2)
-            }
+            Excitation::Sweep { amplitude, f_end, f_start, .. } => amplitude * (2.0 * PI * f_end.max(*f_start)).powi(2),
             Excitation::Table(t) => t.acc.iter().fold(0.0, |m, a| m.max(a.abs())),
         }
     }
@@ -138,11 +128,7 @@ impl FloorTable {
     pub fn from_csv(path: &std::path::Path, initial_velocity: f64) -> Result<Self, ExcitationError> {
         let file = path.display().to_string();
         let err = |msg: String| ExcitationError::Csv { file: file.clone(), msg };
-        let mut rdr = csv::ReaderBuilder::new()
-            .trim(csv::Trim::All)
-            .comment(Some(b'#'))
-            .from_path(path)
-            .map_err(|e| err(e.to_string()))?;
+        let mut rdr = csv::ReaderBuilder::new().trim(csv::Trim::All).comment(Some(b'#')).from_path(path).map_err(|e| err(e.to_string()))?;
         let headers = rdr.headers().map_err(|e| err(e.to_string()))?.clone();
         let col = |name: &str| headers.iter().position(|h| h == name);
         let t_col = col("time_s").ok_or_else(|| err("missing column `time_s`".into()))?;
@@ -153,17 +139,13 @@ impl FloorTable {
         } else if let Some(c) = col("deceleration_g") {
             (c, -seat_config::G)
         } else {
-            return Err(err(
-                "need one of the columns `acceleration_m_s2`, `acceleration_g`, `deceleration_g`".into(),
-            ));
+            return Err(err("need one of the columns `acceleration_m_s2`, `acceleration_g`, `deceleration_g`".into()));
         };
         let (mut time, mut acc) = (Vec::new(), Vec::new());
         for (i, rec) in rdr.records().enumerate() {
             let rec = rec.map_err(|e| err(e.to_string()))?;
             let num = |c: usize, name: &str| -> Result<f64, ExcitationError> {
-                rec.get(c)
-                    .and_then(|s| s.parse::<f64>().ok())
-                    .ok_or_else(|| err(format!("row {}: `{name}` is not a number", i + 2)))
+                rec.get(c).and_then(|s| s.parse::<f64>().ok()).ok_or_else(|| err(format!("row {}: `{name}` is not a number", i + 2)))
             };
             time.push(num(t_col, "time_s")?);
             acc.push(scale * num(a_col, &headers[a_col])?);

@@ -19,16 +19,7 @@ pub fn rk4_step(plant: &Plant, floor: &Excitation, t: f64, y: &State, dt: f64, f
 /// model evaluations and two of the four floor evaluations per step, with identical arithmetic.
 #[inline]
 #[allow(clippy::too_many_arguments)]
-pub fn rk4_step_with(
-    plant: &Plant,
-    floor: &Excitation,
-    t: f64,
-    y: &State,
-    dt: f64,
-    f0: f64,
-    k1: &State,
-    floor_end: &FloorMotion,
-) -> State {
+pub fn rk4_step_with(plant: &Plant, floor: &Excitation, t: f64, y: &State, dt: f64, f0: f64, k1: &State, floor_end: &FloorMotion) -> State {
     let h2 = 0.5 * dt;
     let fm = floor.at(t + h2);
     let k2 = plant.derivative(&fm, &(y + k1 * h2), f0);

@@ -19,7 +19,13 @@ fn main() {
     let el = t0.elapsed();
     for (i, f) in freqs.iter().enumerate() {
         print!("{f:6.2} Hz");
-        for x in &v { let t = x.rows[i].transmissibility; print!(" | {:5.2} {:5.2} {:5.2} {:5.2} {:5.2} s{:.3}", t.seat, t.pelvis, t.upper_torso, t.viscera, t.head, x.rows[i].stroke_amplitude_m); }
+        for x in &v {
+            let t = x.rows[i].transmissibility;
+            print!(
+                " | {:5.2} {:5.2} {:5.2} {:5.2} {:5.2} s{:.3}",
+                t.seat, t.pelvis, t.upper_torso, t.viscera, t.head, x.rows[i].stroke_amplitude_m
+            );
+        }
         println!();
     }
     println!("vibration elapsed {:?}", el);

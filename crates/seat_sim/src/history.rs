@@ -76,7 +76,14 @@ stroke_m,yield_force_command_n,desired_force_n,damper_yield_force_n,end_stop_for
             row.extend(self.position.iter().map(|c| c[i]));
             row.extend(self.velocity.iter().map(|c| c[i]));
             row.extend(self.acceleration.iter().map(|c| c[i]));
-            row.extend([self.stroke[i], self.yield_force_command[i], self.desired_force[i], self.damper_yield_force[i], self.end_stop_force[i], self.neck_compression[i]]);
+            row.extend([
+                self.stroke[i],
+                self.yield_force_command[i],
+                self.desired_force[i],
+                self.damper_yield_force[i],
+                self.end_stop_force[i],
+                self.neck_compression[i],
+            ]);
             let line: Vec<String> = row.iter().map(|x| format!("{x:?}")).collect();
             writeln!(w, "{}", line.join(","))?;
         }

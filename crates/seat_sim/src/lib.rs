@@ -12,5 +12,8 @@ pub mod studies;
 
 pub use history::History;
 pub use measures::{DecelPeak, EndStopHit, ForcesKn, RunMeasures, SegmentPeaks, SEGMENTS};
-pub use run::{controller_params, offline_run, offline_simulation, rclf_params, stamp_seconds, Recording, RunError, RunResult, RunSpec, SeatSample, Simulation};
+pub use run::{
+    controller_params, offline_run, offline_simulation, rclf_params, stamp_seconds, Recording, RunError, RunResult, RunSpec, SeatSample,
+    Simulation,
+};
 pub use seat_physics::Suspension;

@@ -178,7 +178,20 @@ impl Simulation {
         let recorded = ((spec.duration - record_from.max(0.0)) / spec.time_step).max(0.0);
         let n = (recorded as usize).min((periods * steps_per_period) as usize) + 1;
         let floor_now = spec.excitation.at(0.0);
-        Ok(Simulation { spec, plant, y, start, k: 0, periods, steps_per_period, f0, desired: f0, record_from, floor_now, history: History::with_capacity(n) })
+        Ok(Simulation {
+            spec,
+            plant,
+            y,
+            start,
+            k: 0,
+            periods,
+            steps_per_period,
+            f0,
+            desired: f0,
+            record_from,
+            floor_now,
+            history: History::with_capacity(n),
+        })
     }
 
     pub fn spec(&self) -> &RunSpec {
@@ -362,11 +375,8 @@ pub fn offline_run(cfg: &ModelConfig, spec: RunSpec) -> Result<RunResult, RunErr
 /// The same closed loop, returning the finished simulation (its history) without measures.
 pub fn offline_simulation(cfg: &ModelConfig, spec: RunSpec) -> Result<Simulation, RunError> {
     let mut sim = Simulation::new(cfg, spec)?;
-    let mut controller = if sim.spec().suspension.is_controlled() {
-        Some(Controller::new(controller_params(cfg, sim.spec().law))?)
-    } else {
-        None
-    };
+    let mut controller =
+        if sim.spec().suspension.is_controlled() { Some(Controller::new(controller_params(cfg, sim.spec().law))?) } else { None };
     while !sim.is_finished() {
         match controller.as_mut() {
             Some(c) => {

@@ -74,7 +74,16 @@ pub fn sweep(
             let r = offline_run(cfg, RunSpec::crash(cfg, s, v0, duration))?;
             progress();
             let m: RunMeasures = r.measures;
-            Ok((s, SweepRow { sink_rate: v0, forces_kn: m.forces_kn, hic15: m.hic15, max_stroke_m: m.max_stroke_m, end_stop_hit: m.end_stop.hit }))
+            Ok((
+                s,
+                SweepRow {
+                    sink_rate: v0,
+                    forces_kn: m.forces_kn,
+                    hic15: m.hic15,
+                    max_stroke_m: m.max_stroke_m,
+                    end_stop_hit: m.end_stop.hit,
+                },
+            ))
         })
         .collect::<Result<_, RunError>>()?;
     Ok(suspensions
@@ -89,8 +98,16 @@ pub fn sweep(
             let kn = 1e-3;
             let crossings = Crossings {
                 pelvis: cross(rows.iter().map(|r| r.forces_kn.pelvis).collect(), thresholds.pelvis, kn),
-                upper_torso_compression: cross(rows.iter().map(|r| r.forces_kn.upper_torso_compression).collect(), thresholds.upper_torso_compression, kn),
-                upper_torso_tension: cross(rows.iter().map(|r| r.forces_kn.upper_torso_tension).collect(), thresholds.upper_torso_tension, kn),
+                upper_torso_compression: cross(
+                    rows.iter().map(|r| r.forces_kn.upper_torso_compression).collect(),
+                    thresholds.upper_torso_compression,
+                    kn,
+                ),
+                upper_torso_tension: cross(
+                    rows.iter().map(|r| r.forces_kn.upper_torso_tension).collect(),
+                    thresholds.upper_torso_tension,
+                    kn,
+                ),
                 viscera: cross(rows.iter().map(|r| r.forces_kn.viscera).collect(), thresholds.viscera, kn),
                 hic15: cross(rows.iter().map(|r| r.hic15).collect(), thresholds.hic15, 1.0),
             };

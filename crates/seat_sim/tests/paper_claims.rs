@@ -125,7 +125,13 @@ fn no_severe_injury_and_low_hic_over_the_sweep() {
     let th = Thresholds::default();
     for s in sweep() {
         let c = &s.crossings;
-        for (name, x) in [("pelvis", c.pelvis), ("compression", c.upper_torso_compression), ("tension", c.upper_torso_tension), ("viscera", c.viscera), ("hic15", c.hic15)] {
+        for (name, x) in [
+            ("pelvis", c.pelvis),
+            ("compression", c.upper_torso_compression),
+            ("tension", c.upper_torso_tension),
+            ("viscera", c.viscera),
+            ("hic15", c.hic15),
+        ] {
             assert_eq!(x.severe, None, "{}: {name} severe crossing", s.suspension.name());
         }
         assert_eq!(c.upper_torso_tension.moderate, None);

@@ -79,7 +79,10 @@ fn measures(v: &Value, file: &Path) -> Result<RunMeasures, String> {
         hic15_window_s: [n("hic15_window_s.0")?, n("hic15_window_s.1")?],
         max_stroke_m: n("max_stroke_m")?,
         end_stop: EndStopHit {
-            hit: v.pointer("/end_stop/hit").and_then(Value::as_bool).ok_or_else(|| format!("{}: `end_stop.hit` missing", file.display()))?,
+            hit: v
+                .pointer("/end_stop/hit")
+                .and_then(Value::as_bool)
+                .ok_or_else(|| format!("{}: `end_stop.hit` missing", file.display()))?,
             time_s: end_stop_time,
             peak_force_n: n("end_stop.peak_force_n")?,
         },
@@ -197,7 +200,14 @@ pub fn read(cfg: &ModelConfig, dir: &Path, th: &Thresholds, with_history: bool) 
         ));
     };
     Ok(PlantReports {
-        shock: ShockReport { study: "shock", sink_rate: v0, shock_duration: ts, gravity: cfg.crash.gravity, suspensions: BySuspension(entries), runs },
+        shock: ShockReport {
+            study: "shock",
+            sink_rate: v0,
+            shock_duration: ts,
+            gravity: cfg.crash.gravity,
+            suspensions: BySuspension(entries),
+            runs,
+        },
         runs: infos,
     })
 }

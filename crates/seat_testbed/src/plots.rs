@@ -103,11 +103,8 @@ pub fn fig3(r: &VibrationReport, path: &Path) -> Result<(), PlotError> {
         r.frequencies_hz.last().copied().unwrap_or(20.0).max(r.frequencies_hz.first().copied().unwrap_or(0.5) * 1.01),
     );
     for (area, (seg, title)) in panels.iter().zip(segs) {
-        let ymax = r
-            .suspensions
-            .iter()
-            .flat_map(|(_, e)| e.rows.iter().map(move |row| row.transmissibility.as_array()[seg]))
-            .fold(0.0, f64::max);
+        let ymax =
+            r.suspensions.iter().flat_map(|(_, e)| e.rows.iter().map(move |row| row.transmissibility.as_array()[seg])).fold(0.0, f64::max);
         let mut chart = ChartBuilder::on(area)
             .caption(title, (FAMILY, 20))
             .margin(12)
@@ -231,9 +228,7 @@ pub fn fig4(r: &ShockReport, path: &Path) -> Result<(), PlotError> {
         curve!(chart, applied, RGBColor(0, 0, 0), 2, false, "applied yield force F0 = u_pf");
         legend!(chart, SeriesLabelPosition::UpperRight);
     } else {
-        panels[5]
-            .draw(&Text::new("semi-active seat not run", (200, 200), (FAMILY, 18)))
-            .map_err(err)?;
+        panels[5].draw(&Text::new("semi-active seat not run", (200, 200), (FAMILY, 18))).map_err(err)?;
     }
     root.present().map_err(err)?;
     Ok(())
@@ -294,12 +289,14 @@ pub fn fig5(r: &SweepReport, path: &Path) -> Result<(), PlotError> {
             .draw()
             .map_err(err)?;
         for (level, value, color) in [("moderate", moderate, RGBColor(240, 150, 0)), ("severe", severe, RGBColor(210, 0, 0))] {
-            chart
-                .draw_series(DashedLineSeries::new(vec![(x_lo, value), (x_hi, value)], 12, 5, color.stroke_width(2)))
-                .map_err(err)?;
+            chart.draw_series(DashedLineSeries::new(vec![(x_lo, value), (x_hi, value)], 12, 5, color.stroke_width(2))).map_err(err)?;
             let text = if ydesc.starts_with("force") { format!("{level} {value:.1} kN") } else { format!("{level} {value:.0}") };
             chart
-                .draw_series(std::iter::once(Text::new(text, (x_lo + 0.62 * (x_hi - x_lo), value + 0.055 * ymax), (FAMILY, 14).into_font().color(&color))))
+                .draw_series(std::iter::once(Text::new(
+                    text,
+                    (x_lo + 0.62 * (x_hi - x_lo), value + 0.055 * ymax),
+                    (FAMILY, 14).into_font().color(&color),
+                )))
                 .map_err(err)?;
         }
         for s in [Suspension::Hydraulic, Suspension::PassiveMr, Suspension::SemiActive] {

@@ -64,7 +64,14 @@ pub fn shock(cfg: &ModelConfig, v0: f64, ts: f64, which: &[Suspension], th: &Thr
             (r.suspension, ShockEntry { measures: m, injury: injury_table(&m.forces_kn.to_newtons(), m.hic15, th) })
         })
         .collect();
-    Ok(ShockReport { study: "shock", sink_rate: v0, shock_duration: ts, gravity: cfg.crash.gravity, suspensions: BySuspension(entries), runs })
+    Ok(ShockReport {
+        study: "shock",
+        sink_rate: v0,
+        shock_duration: ts,
+        gravity: cfg.crash.gravity,
+        suspensions: BySuspension(entries),
+        runs,
+    })
 }
 
 #[derive(Debug, Clone, serde::Serialize)]
@@ -128,7 +135,15 @@ pub struct SweepReport {
     pub suspensions: BySuspension<SweepEntry>,
 }
 
-pub fn sweep(cfg: &ModelConfig, from: f64, to: f64, step: f64, ts: f64, which: &[Suspension], th: &Thresholds) -> Result<SweepReport, RunError> {
+pub fn sweep(
+    cfg: &ModelConfig,
+    from: f64,
+    to: f64,
+    step: f64,
+    ts: f64,
+    which: &[Suspension],
+    th: &Thresholds,
+) -> Result<SweepReport, RunError> {
     let rates = studies::sink_rates(from, to, step);
     let bar = progress::bar((rates.len() * which.len()) as u64, "sink-rate sweep");
     let series = studies::sweep(cfg, &rates, ts, which, th, &|| bar.inc(1))?;

@@ -23,17 +23,14 @@ fn topic_for(type_name: &str) -> String {
 }
 
 fn main() {
-    let out = std::env::args()
-        .nth(1)
-        .expect("usage: seat_msgs_mcap_sample OUT.mcap");
+    let out = std::env::args().nth(1).expect("usage: seat_msgs_mcap_sample OUT.mcap");
     let mut rec = McapRecorder::create(&out).expect("create");
     let mut k: u64 = 0;
     macro_rules! write {
         ($t:ident, $f:ident) => {
             for (_case, msg) in cases::$f() {
                 k += 1;
-                rec.record(&topic_for(stringify!($t)), &msg, k * 1_000_000)
-                    .expect("record");
+                rec.record(&topic_for(stringify!($t)), &msg, k * 1_000_000).expect("record");
             }
         };
     }

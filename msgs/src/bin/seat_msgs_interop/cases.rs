@@ -13,10 +13,7 @@ pub fn long_utf8() -> String {
 }
 
 fn hdr(sec: i32, nanosec: u32, frame_id: &str) -> Header {
-    Header {
-        stamp: Time { sec, nanosec },
-        frame_id: frame_id.into(),
-    }
+    Header { stamp: Time { sec, nanosec }, frame_id: frame_id.into() }
 }
 
 fn typical_hdr() -> Header {
@@ -24,68 +21,23 @@ fn typical_hdr() -> Header {
 }
 
 fn peak(peak_deceleration: f64, time: f64) -> SegmentPeak {
-    SegmentPeak {
-        peak_deceleration,
-        time,
-    }
+    SegmentPeak { peak_deceleration, time }
 }
 
 fn measure(value: f64, moderate: f64, severe: f64, level: u8) -> InjuryMeasure {
-    InjuryMeasure {
-        value,
-        moderate,
-        severe,
-        level,
-    }
+    InjuryMeasure { value, moderate, severe, level }
 }
 
 pub fn time() -> Vec<(&'static str, Time)> {
-    vec![
-        (
-            "typical",
-            Time {
-                sec: 12,
-                nanosec: 345_678_901,
-            },
-        ),
-        (
-            "awkward",
-            Time {
-                sec: i32::MIN,
-                nanosec: u32::MAX,
-            },
-        ),
-    ]
+    vec![("typical", Time { sec: 12, nanosec: 345_678_901 }), ("awkward", Time { sec: i32::MIN, nanosec: u32::MAX })]
 }
 
 pub fn header() -> Vec<(&'static str, Header)> {
-    vec![
-        ("typical", typical_hdr()),
-        ("awkward", hdr(i32::MAX, 999_999_999, &long_utf8())),
-    ]
+    vec![("typical", typical_hdr()), ("awkward", hdr(i32::MAX, 999_999_999, &long_utf8()))]
 }
 
 pub fn clock() -> Vec<(&'static str, Clock)> {
-    vec![
-        (
-            "typical",
-            Clock {
-                clock: Time {
-                    sec: 1,
-                    nanosec: 500_000_000,
-                },
-            },
-        ),
-        (
-            "awkward",
-            Clock {
-                clock: Time {
-                    sec: -1,
-                    nanosec: 0,
-                },
-            },
-        ),
-    ]
+    vec![("typical", Clock { clock: Time { sec: 1, nanosec: 500_000_000 } }), ("awkward", Clock { clock: Time { sec: -1, nanosec: 0 } })]
 }
 
 pub fn seat_state() -> Vec<(&'static str, SeatState)> {
@@ -150,42 +102,17 @@ pub fn body_accelerations() -> Vec<(&'static str, BodyAccelerations)> {
 
 pub fn yield_force_command() -> Vec<(&'static str, YieldForceCommand)> {
     vec![
-        (
-            "typical",
-            YieldForceCommand {
-                header: typical_hdr(),
-                state_seq: 612,
-                desired_force: 1500.0,
-                yield_force: 1397.3154,
-            },
-        ),
-        (
-            "awkward",
-            YieldForceCommand {
-                header: hdr(0, 1, "x"),
-                state_seq: u64::MAX - 1,
-                desired_force: -0.0,
-                yield_force: f64::NAN,
-            },
-        ),
+        ("typical", YieldForceCommand { header: typical_hdr(), state_seq: 612, desired_force: 1500.0, yield_force: 1397.3154 }),
+        ("awkward", YieldForceCommand { header: hdr(0, 1, "x"), state_seq: u64::MAX - 1, desired_force: -0.0, yield_force: f64::NAN }),
     ]
 }
 
 pub fn segment_peak() -> Vec<(&'static str, SegmentPeak)> {
-    vec![
-        ("typical", peak(28.51, 0.0612)),
-        ("awkward", peak(f64::INFINITY, f64::NAN)),
-    ]
+    vec![("typical", peak(28.51, 0.0612)), ("awkward", peak(f64::INFINITY, f64::NAN))]
 }
 
 pub fn injury_measure() -> Vec<(&'static str, InjuryMeasure)> {
-    vec![
-        ("typical", measure(3123.5, 3800.0, 10000.0, 0)),
-        (
-            "awkward",
-            measure(f64::NAN, f64::NEG_INFINITY, f64::INFINITY, 255),
-        ),
-    ]
+    vec![("typical", measure(3123.5, 3800.0, 10000.0, 0)), ("awkward", measure(f64::NAN, f64::NEG_INFINITY, f64::INFINITY, 255))]
 }
 
 pub fn injury_assessment() -> Vec<(&'static str, InjuryAssessment)> {

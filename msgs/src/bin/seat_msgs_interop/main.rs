@@ -19,9 +19,7 @@ use std::collections::BTreeSet;
 use std::time::{Duration, Instant};
 
 use ros2_client::qos::{Durability, History, Liveliness, Reliability, WhenFull};
-use ros2_client::{
-    Context, ContextOptions, Name, Node, NodeName, NodeOptions, Publisher, QosProfile, Subscription,
-};
+use ros2_client::{Context, ContextOptions, Name, Node, NodeName, NodeOptions, Publisher, QosProfile, Subscription};
 use seat_msgs::{cdr, qos, RosMsg};
 
 /// The QoS of the interop topic for a type: the profile of the real topic carrying it, reliable
@@ -34,9 +32,7 @@ fn qos_for(type_name: &str) -> QosProfile {
         "InjuryAssessment" => qos::INJURY_ASSESSMENT,
         "Clock" => qos::CLOCK,
         _ => QosProfile {
-            reliability: Reliability::Reliable {
-                when_full: WhenFull::Wait(Duration::from_millis(100)),
-            },
+            reliability: Reliability::Reliable { when_full: WhenFull::Wait(Duration::from_millis(100)) },
             durability: Durability::Volatile,
             history: History::KeepLast { depth: 10 },
             deadline: None,
@@ -69,32 +65,12 @@ struct Pair<T: RosMsg> {
 impl<T: RosMsg> Pair<T> {
     fn new(node: &mut Node, name: &'static str, cases: Vec<(&'static str, T)>) -> Self {
         let q = qos_for(name);
-        let out = node
-            .create_topic(
-                &Name::new("/interop/rust_to_peer", name).unwrap(),
-                T::type_name(),
-                &q,
-            )
-            .unwrap();
-        let inp = node
-            .create_topic(
-                &Name::new("/interop/peer_to_rust", name).unwrap(),
-                T::type_name(),
-                &q,
-            )
-            .unwrap();
+        let out = node.create_topic(&Name::new("/interop/rust_to_peer", name).unwrap(), T::type_name(), &q).unwrap();
+        let inp = node.create_topic(&Name::new("/interop/peer_to_rust", name).unwrap(), T::type_name(), &q).unwrap();
         let publisher = node.create_publisher::<T>(&out, None).unwrap();
         let subscription = node.create_subscription::<T>(&inp, None).unwrap();
         let encoded = cases.iter().map(|(_, m)| cdr::encode(m).unwrap()).collect();
-        Pair {
-            name,
-            cases,
-            encoded,
-            publisher,
-            subscription,
-            received: BTreeSet::new(),
-            mismatches: 0,
-        }
+        Pair { name, cases, encoded, publisher, subscription, received: BTreeSet::new(), mismatches: 0 }
     }
 }
 
@@ -122,12 +98,8 @@ impl<T: RosMsg> Check for Pair<T> {
                         }
                         None => {
                             self.mismatches += 1;
-                            let hex: String =
-                                bytes.iter().take(96).map(|b| format!("{b:02x}")).collect();
-                            eprintln!(
-                                "interop: MISMATCH {}: a sample equal to no case: {hex}...",
-                                self.name
-                            );
+                            let hex: String = bytes.iter().take(96).map(|b| format!("{b:02x}")).collect();
+                            eprintln!("interop: MISMATCH {}: a sample equal to no case: {hex}...", self.name);
                         }
                     }
                 }
@@ -144,11 +116,7 @@ impl<T: RosMsg> Check for Pair<T> {
         self.received.len() == self.cases.len()
     }
     fn missing(&self) -> Vec<&'static str> {
-        self.cases
-            .iter()
-            .map(|(c, _)| *c)
-            .filter(|c| !self.received.contains(c))
-            .collect()
+        self.cases.iter().map(|(c, _)| *c).filter(|c| !self.received.contains(c)).collect()
     }
     fn mismatches(&self) -> usize {
         self.mismatches
@@ -156,11 +124,7 @@ impl<T: RosMsg> Check for Pair<T> {
 }
 
 fn arg(args: &[String], key: &str, default: &str) -> String {
-    args.iter()
-        .position(|a| a == key)
-        .and_then(|i| args.get(i + 1))
-        .cloned()
-        .unwrap_or(default.into())
+    args.iter().position(|a| a == key).and_then(|i| args.get(i + 1)).cloned().unwrap_or(default.into())
 }
 
 fn main() {
@@ -168,27 +132,15 @@ fn main() {
     let peer = arg(&args, "--peer", "peer");
     let timeout = Duration::from_secs_f64(arg(&args, "--timeout", "40").parse().unwrap());
     let linger = Duration::from_secs_f64(arg(&args, "--linger", "3").parse().unwrap());
-    let domain: u16 = std::env::var("ROS_DOMAIN_ID")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(0);
+    let domain: u16 = std::env::var("ROS_DOMAIN_ID").ok().and_then(|s| s.parse().ok()).unwrap_or(0);
 
     let ctx = Context::with_options(ContextOptions::new().domain_id(domain)).expect("DDS context");
-    let mut node = ctx
-        .new_node(
-            NodeName::new("/", "seat_msgs_interop").unwrap(),
-            NodeOptions::new(),
-        )
-        .expect("node");
+    let mut node = ctx.new_node(NodeName::new("/", "seat_msgs_interop").unwrap(), NodeOptions::new()).expect("node");
 
     let mut checks: Vec<Box<dyn Check>> = Vec::new();
     macro_rules! add {
         ($t:ident, $f:ident) => {
-            checks.push(Box::new(Pair::<seat_msgs::$t>::new(
-                &mut node,
-                stringify!($t),
-                cases::$f(),
-            )));
+            checks.push(Box::new(Pair::<seat_msgs::$t>::new(&mut node, stringify!($t), cases::$f())));
         };
     }
     for_each_type!(add);
@@ -210,10 +162,7 @@ fn main() {
             c.drain();
         }
         if all_done_at.is_none() && checks.iter().all(|c| c.done()) {
-            println!(
-                "interop: all cases from {peer} received after {:.2} s",
-                start.elapsed().as_secs_f64()
-            );
+            println!("interop: all cases from {peer} received after {:.2} s", start.elapsed().as_secs_f64());
             all_done_at = Some(now);
         }
         if let Some(t) = all_done_at {
@@ -237,11 +186,7 @@ fn main() {
         } else {
             failed += 1;
             ok = false;
-            eprintln!(
-                "interop: {} from {peer}: missing {missing:?}, {} mismatching",
-                c.name(),
-                c.mismatches()
-            );
+            eprintln!("interop: {} from {peer}: missing {missing:?}, {} mismatching", c.name(), c.mismatches());
         }
     }
     println!("interop rust<-{peer}: {passed} types passed, {failed} failed");
