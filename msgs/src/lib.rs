@@ -100,20 +100,21 @@ pub mod builtin_interfaces {
         /// From nanoseconds (since the epoch, or since the start of simulation); negative times get
         /// `sec` rounded down and `nanosec` in [0, 1e9), as rclcpp does.
         pub fn from_nanos(nanos: i64) -> Self {
-            Time { sec: nanos.div_euclid(1_000_000_000) as i32, nanosec: nanos.rem_euclid(1_000_000_000) as u32 }
+            let (sec, nanosec) = sim_time::split(nanos);
+            Time { sec, nanosec }
         }
 
         pub fn to_nanos(&self) -> i64 {
             self.sec as i64 * 1_000_000_000 + self.nanosec as i64
         }
 
-        /// From seconds (simulation time of the model, f64).
+        /// From seconds (simulation time of the model, f64), rounded as [`sim_time::to_nanos`].
         pub fn from_secs_f64(t: f64) -> Self {
-            Self::from_nanos((t * 1e9).round() as i64)
+            Self::from_nanos(sim_time::to_nanos(t))
         }
 
         pub fn as_secs_f64(&self) -> f64 {
-            self.sec as f64 + self.nanosec as f64 * 1e-9
+            sim_time::seconds(self.sec, self.nanosec)
         }
     }
 

@@ -2,15 +2,15 @@
 
 use crate::peaks::SegmentForces;
 use crate::thresholds::{InjuryLevel, Thresholds};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One measure of one run. Forces are in N (`unit = "N"`), HIC is dimensionless (`unit = "-"`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct InjuryRow {
     /// One of `pelvis`, `upper_torso_compression`, `upper_torso_tension`, `viscera`, `hic15`.
-    pub measure: &'static str,
+    pub measure: String,
     pub value: f64,
-    pub unit: &'static str,
+    pub unit: String,
     pub moderate: f64,
     pub severe: f64,
     pub level: InjuryLevel,
@@ -23,9 +23,9 @@ pub fn injury_table(forces: &SegmentForces, hic15: f64, th: &Thresholds) -> Vec<
         .into_iter()
         .zip(values)
         .map(|((measure, t, unit), value)| InjuryRow {
-            measure,
+            measure: measure.into(),
             value,
-            unit,
+            unit: unit.into(),
             moderate: t.moderate,
             severe: t.severe,
             level: t.classify(value),
@@ -43,7 +43,7 @@ fn fmt_value(v: f64, unit: &str) -> String {
 }
 
 fn fmt_cell(r: &InjuryRow) -> String {
-    let v = fmt_value(r.value, r.unit);
+    let v = fmt_value(r.value, &r.unit);
     match r.level {
         InjuryLevel::None => v,
         l => format!("{v} ({l})"),

@@ -65,7 +65,7 @@ mod tests {
         let c = ModelConfig::default();
         let flat = c.flatten();
         assert!(flat.iter().any(|(k, v)| k == "pelvis.mass" && v.as_f64() == Some(29.0)));
-        assert!(flat.iter().any(|(k, v)| k == "crash.gravity" && v.as_str() == Some("none")));
+        assert!(flat.iter().any(|(k, v)| k == "upper_torso.k3_reading" && v.as_str() == Some("stretch_secant")));
         assert!(flat.iter().any(|(k, v)| k == "upper_torso.k3_stiff" && v.as_array().map(|a| a.len()) == Some(3)));
         assert_eq!(c.with_overrides(&flat).unwrap(), c);
         let c2 = c.with_overrides(&[("pelvis.mass".into(), serde_json::json!(30))]).unwrap();
@@ -79,7 +79,7 @@ mod tests {
         assert!(e.contains("pelvis.mas"), "{e}");
         let e = c.with_overrides(&[("head.mass".into(), serde_json::json!(-2.0))]).unwrap_err().to_string();
         assert!(e.contains("head.mass") && e.contains("> 0"), "{e}");
-        let e = c.with_overrides(&[("crash.gravity".into(), serde_json::json!("sideways"))]).unwrap_err().to_string();
-        assert!(e.contains("crash.gravity"), "{e}");
+        let e = c.with_overrides(&[("upper_torso.k3_reading".into(), serde_json::json!("sideways"))]).unwrap_err().to_string();
+        assert!(e.contains("upper_torso.k3_reading"), "{e}");
     }
 }

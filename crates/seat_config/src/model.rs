@@ -3,9 +3,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::validate::ConfigError;
-
-/// The whole model. Every section has `#[serde(default)]`, so a file need only name what it changes.
+/// The physical model: the paper's Table 1 and the values its text gives, nothing else (the
+/// scenario and the numerics are [`crate::Scenario`] and [`crate::Numerics`]). These are the
+/// only quantities exposed as `model.*` ROS parameters. Every section has `#[serde(default)]`, so
+/// a file need only name what it changes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct ModelConfig {
@@ -20,9 +21,6 @@ pub struct ModelConfig {
     pub head: Head,
     pub end_stop: EndStop,
     pub controller: Controller,
-    pub crash: Crash,
-    pub vibration: Vibration,
-    pub numerics: Numerics,
 }
 
 /// Seat mass M1 (Table 1).
@@ -213,118 +211,23 @@ impl Default for EndStop {
     }
 }
 
-/// The RCLF controller (Eqs. 14-30) and how often it runs.
+/// The RCLF controller's robustness gain (Eqs. 14-30). How often the controller runs is a
+/// numerical choice, not the paper's physics: [`crate::Numerics::control_period`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Controller {
     /// δ of Δ1 = Δ2 = δ(|x1| + |x2|) (Eq. 30: 3).
     pub delta_gain: f64,
-    /// Control period (zero-order hold between samples), s.
-    pub control_period: f64,
 }
 impl Default for Controller {
     fn default() -> Self {
-        // 0.1 ms: the closed loop then matches the continuous law to < 0.1% in every reported
-        // peak (seat_sim's convergence test; 1 ms moves the seat peak by 0.8%). The node pair's
-        // real-time mode runs at its own rate (1 kHz by default).
-        Self { delta_gain: 3.0, control_period: 1e-4 }
-    }
-}
-
-/// Whether weight acts on the masses (Eqs. 1-5 contain none); see MODEL-NOTES.md.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Gravity {
-    /// No weight, as Eqs. 1-5 are written (reproduces the paper's shock results).
-    None,
-    /// Weight M_i·g on every mass, starting from static equilibrium, displacements measured from
-    /// that equilibrium (as a rig's sensors are zeroed with the occupant seated).
-    Static,
-}
-
-/// The crash pulse of Eq. 8 and the run it drives.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct Crash {
-    /// v0, initial sink rate, m/s.
-    pub sink_rate: f64,
-    /// t_s, half-sine duration, s.
-    pub duration: f64,
-    /// Length of the simulated run, s.
-    pub run_duration: f64,
-    pub gravity: Gravity,
-}
-impl Default for Crash {
-    fn default() -> Self {
-        Self { sink_rate: 6.71, duration: 0.030, run_duration: 0.15, gravity: Gravity::None }
-    }
-}
-
-/// The sinusoidal vibration study.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct Vibration {
-    /// Displacement amplitude A of z0 = A sin(2πft), m (25.4 mm).
-    pub amplitude: f64,
-    pub gravity: Gravity,
-    /// Time allowed for the start transient to die out before measuring, s (at least 2 cycles).
-    pub settle_time: f64,
-    /// Whole cycles over which the steady-state rms is measured.
-    pub measure_cycles: u32,
-    /// Physics step of vibration runs, s.
-    pub time_step: f64,
-}
-impl Default for Vibration {
-    fn default() -> Self {
-        Self {
-            amplitude: 0.0254,
-            gravity: Gravity::Static,
-            settle_time: 3.0,
-            measure_cycles: 4,
-            // 0.1 ms, as the control period: 0.2 ms would do for the passive seats (< 0.1%
-            // change) but moves the semi-active seat's transmissibility by 1.2% (5 Hz), because
-            // the near-bang-bang law then switches on a coarser grid.
-            time_step: 1e-4,
-        }
-    }
-}
-
-/// Integration of crash runs.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct Numerics {
-    /// Fixed RK4 step of crash runs, s (must divide the control period and t_s).
-    pub time_step: f64,
-}
-impl Default for Numerics {
-    fn default() -> Self {
-        // 0.1 ms: halving it moves no reported 6.71 m/s peak by more than 0.02% (seat_sim's
-        // convergence test), and it divides t_s = 30 ms and the control period.
-        Self { time_step: 1e-4 }
+        Self { delta_gain: 3.0 }
     }
 }
 
 impl ModelConfig {
-    /// Parses a TOML override file on top of the defaults and validates the result.
-    pub fn from_toml_str(text: &str) -> Result<Self, ConfigError> {
-        let cfg: ModelConfig = toml::from_str(text).map_err(|e| ConfigError::Parse(e.message().to_string()))?;
-        cfg.validate()?;
-        Ok(cfg)
-    }
-
-    /// Reads and parses a TOML override file.
-    pub fn from_toml_file(path: &std::path::Path) -> Result<Self, ConfigError> {
-        let text = std::fs::read_to_string(path).map_err(|e| ConfigError::Io(format!("{}: {e}", path.display())))?;
-        Self::from_toml_str(&text).map_err(|e| e.in_file(path))
-    }
-
     /// Total occupant + seat mass M = M1 + ... + M5 used by the reduced controller model (Eq. 17).
     pub fn total_mass(&self) -> f64 {
         self.seat.mass + self.pelvis.mass + self.upper_torso.mass + self.viscera.mass + self.head.mass
-    }
-
-    /// The whole configuration as TOML (what `--dump-config` prints).
-    pub fn to_toml_string(&self) -> String {
-        toml::to_string_pretty(self).expect("config serialises")
     }
 }

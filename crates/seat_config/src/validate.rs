@@ -1,7 +1,11 @@
-//! Range checks: a bad value is refused with the key's dotted name and the allowed range, never
-//! clamped.
+//! Range checks: a bad value is refused with the key's name and the allowed range (from
+//! [`crate::limits`]), never clamped. Quantities that limit each other are checked together, and
+//! the message names both.
 
-use crate::model::ModelConfig;
+use serde_json::Value;
+
+use crate::limits::{self, Limit};
+use crate::{Config, ModelConfig, Numerics, Scenario};
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ConfigError {
@@ -10,7 +14,9 @@ pub enum ConfigError {
     #[error("config: {0}")]
     Io(String),
     #[error("config: `{key}` = {value} is out of range: allowed {allowed}")]
-    OutOfRange { key: String, value: f64, allowed: &'static str },
+    OutOfRange { key: String, value: f64, allowed: String },
+    #[error("config: `{}` and `{}`: {why}", keys[0], keys[1])]
+    Conflict { keys: [String; 2], why: String },
     #[error("config file {file}: {inner}")]
     InFile { file: String, inner: Box<ConfigError> },
 }
@@ -21,80 +27,140 @@ impl ConfigError {
     }
 }
 
-fn check(key: &str, value: f64, ok: bool, allowed: &'static str) -> Result<(), ConfigError> {
-    if value.is_finite() && ok {
-        Ok(())
-    } else {
-        Err(ConfigError::OutOfRange { key: key.to_string(), value, allowed })
+/// A quantity as the caller's user names it (config key, ROS parameter or flag) and its value.
+pub type Named<'a> = (&'a str, f64);
+
+/// The window of one run: `period` a whole multiple (>= 1) of `step`, no longer than `duration`,
+/// and no more than [`limits::MAX_RECORDED_STEPS`] steps in `duration`. Each value's own range is
+/// checked by its [`Limit`]; this checks how they fit together.
+pub fn check_window(duration: Named, step: Named, period: Named) -> Result<(), ConfigError> {
+    let conflict = |a: Named, b: Named, why: String| ConfigError::Conflict { keys: [a.0.into(), b.0.into()], why };
+    for (name, v) in [duration, step, period] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(ConfigError::OutOfRange { key: name.into(), value: v, allowed: "finite, > 0 s".into() });
+        }
     }
+    let ratio = period.1 / step.1;
+    if !(ratio.is_finite() && ratio.round() >= 1.0 && (ratio - ratio.round()).abs() < 1e-6) {
+        return Err(conflict(period, step, format!("{} s must be a whole multiple (>= 1) of {} s", period.1, step.1)));
+    }
+    if period.1 > duration.1 * (1.0 + 1e-9) {
+        return Err(conflict(period, duration, format!("one period of {} s is longer than the run of {} s", period.1, duration.1)));
+    }
+    let steps = duration.1 / step.1;
+    if steps > limits::MAX_RECORDED_STEPS {
+        return Err(conflict(
+            duration,
+            step,
+            format!(
+                "{} s at {} s is {steps:.3e} steps: allowed at most {:.0e} (the run keeps every step in memory)",
+                duration.1,
+                step.1,
+                limits::MAX_RECORDED_STEPS
+            ),
+        ));
+    }
+    Ok(())
 }
-fn positive(key: &str, v: f64) -> Result<(), ConfigError> {
-    check(key, v, v > 0.0, "> 0 and finite")
-}
-fn non_negative(key: &str, v: f64) -> Result<(), ConfigError> {
-    check(key, v, v >= 0.0, ">= 0 and finite")
+
+/// `v` in [0, mr_damper.max_yield_force], naming `name`.
+pub fn check_yield_force(name: &str, v: f64, model: &ModelConfig) -> Result<f64, ConfigError> {
+    limits::YIELD_FORCE.check(name, v)?;
+    let f_max = model.mr_damper.max_yield_force;
+    if v > f_max {
+        return Err(ConfigError::Conflict {
+            keys: [name.into(), "mr_damper.max_yield_force".into()],
+            why: format!("{v} N is above F_max = {f_max} N: allowed [0, F_max]"),
+        });
+    }
+    Ok(v)
 }
 
 impl ModelConfig {
-    /// Checks every value's range. Called by the loaders; call it after editing a config in code.
+    /// Checks every value against its [`limits::MODEL`] entry and F0 <= F_max.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        positive("seat.mass", self.seat.mass)?;
-        non_negative("spring.k1", self.spring.k1)?;
-        non_negative("hydraulic.c1", self.hydraulic.c1)?;
-        let mr = &self.mr_damper;
-        non_negative("mr_damper.c1", mr.c1)?;
-        check("mr_damper.lambda1", mr.lambda1, true, "finite")?;
-        positive("mr_damper.lambda2", mr.lambda2)?;
-        positive("mr_damper.max_yield_force", mr.max_yield_force)?;
-        check(
-            "mr_damper.passive_yield_force",
-            mr.passive_yield_force,
-            (0.0..=mr.max_yield_force).contains(&mr.passive_yield_force),
-            "[0, mr_damper.max_yield_force]",
-        )?;
-        positive("mr_damper.tau", mr.tau)?;
-        positive("cushion.k2c", self.cushion.k2c)?;
-        non_negative("cushion.c2c", self.cushion.c2c)?;
-        positive("pelvis.mass", self.pelvis.mass)?;
-        non_negative("pelvis.k2_coefficient", self.pelvis.k2_coefficient)?;
-        non_negative("pelvis.zeta", self.pelvis.zeta)?;
-        let ut = &self.upper_torso;
-        positive("upper_torso.mass", ut.mass)?;
-        positive("upper_torso.k3_soft", ut.k3_soft)?;
-        for (i, c) in ut.k3_stiff.iter().enumerate() {
-            check(&format!("upper_torso.k3_stiff[{i}]"), *c, true, "finite")?;
+        for (key, value) in self.flatten() {
+            let limit = || limits::model(&key).unwrap_or_else(|| panic!("model key `{key}` has no entry in limits::MODEL"));
+            match value {
+                Value::Number(n) => {
+                    limit().check(&key, n.as_f64().unwrap_or(f64::NAN))?;
+                }
+                Value::Array(a) => {
+                    for (i, x) in a.iter().enumerate() {
+                        limit().check(&format!("{key}[{i}]"), x.as_f64().unwrap_or(f64::NAN))?;
+                    }
+                }
+                // serde_json has no NaN/inf: a non-finite number comes out as null.
+                Value::Null => {
+                    limit().check(&key, f64::NAN)?;
+                }
+                // Enum readings (upper_torso.k3_reading) are checked by serde.
+                _ => {}
+            }
         }
-        positive("upper_torso.k3_threshold", ut.k3_threshold)?;
-        non_negative("upper_torso.zeta", ut.zeta)?;
-        positive("viscera.mass", self.viscera.mass)?;
-        non_negative("viscera.k4", self.viscera.k4)?;
-        non_negative("viscera.zeta", self.viscera.zeta)?;
-        positive("head.mass", self.head.mass)?;
-        non_negative("head.k5", self.head.k5)?;
-        non_negative("head.zeta", self.head.zeta)?;
-        positive("end_stop.free_travel", self.end_stop.free_travel)?;
-        non_negative("end_stop.k_linear", self.end_stop.k_linear)?;
-        non_negative("end_stop.k_cubic", self.end_stop.k_cubic)?;
-        non_negative("controller.delta_gain", self.controller.delta_gain)?;
-        positive("controller.control_period", self.controller.control_period)?;
-        check("crash.sink_rate", self.crash.sink_rate, self.crash.sink_rate.abs() <= 100.0, "[-100, 100] m/s")?;
-        positive("crash.duration", self.crash.duration)?;
-        positive("crash.run_duration", self.crash.run_duration)?;
-        non_negative("vibration.amplitude", self.vibration.amplitude)?;
-        non_negative("vibration.settle_time", self.vibration.settle_time)?;
-        check("vibration.measure_cycles", self.vibration.measure_cycles as f64, self.vibration.measure_cycles >= 1, ">= 1")?;
-        positive("vibration.time_step", self.vibration.time_step)?;
-        let dt = self.numerics.time_step;
-        check("numerics.time_step", dt, dt > 0.0 && dt <= 1e-3, "(0, 1e-3] s")?;
-        let ratio = self.controller.control_period / dt;
-        check(
-            "controller.control_period",
-            self.controller.control_period,
-            (ratio - ratio.round()).abs() < 1e-9 && ratio.round() >= 1.0,
-            "a whole multiple of numerics.time_step",
-        )?;
+        check_yield_force("mr_damper.passive_yield_force", self.mr_damper.passive_yield_force, self)?;
         Ok(())
     }
+}
+
+impl Scenario {
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let (c, v) = (&self.crash, &self.vibration);
+        limits::SINK_RATE.check("crash.sink_rate", c.sink_rate)?;
+        limits::PULSE_DURATION.check("crash.duration", c.duration)?;
+        limits::RUN_DURATION.check("crash.run_duration", c.run_duration)?;
+        limits::VIBRATION_AMPLITUDE.check("vibration.amplitude", v.amplitude)?;
+        limits::SETTLE_TIME.check("vibration.settle_time", v.settle_time)?;
+        limits::MEASURE_CYCLES.check("vibration.measure_cycles", v.measure_cycles as f64)?;
+        Ok(())
+    }
+}
+
+impl Numerics {
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        limits::TIME_STEP.check("numerics.time_step", self.time_step)?;
+        limits::CONTROL_PERIOD.check("numerics.control_period", self.control_period)?;
+        limits::VIBRATION_TIME_STEP.check("numerics.vibration_time_step", self.vibration_time_step)?;
+        Ok(())
+    }
+}
+
+impl Config {
+    /// Every range, then the crash run's window (run length, step, period together).
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        self.model.validate()?;
+        self.scenario.validate()?;
+        self.numerics.validate()?;
+        check_window(
+            ("crash.run_duration", self.scenario.crash.run_duration),
+            ("numerics.time_step", self.numerics.time_step),
+            ("numerics.control_period", self.numerics.control_period),
+        )
+    }
+}
+
+/// Looks up a limit by key among every table (model, scenario, numerics, run settings).
+pub fn limit(key: &str) -> Option<&'static Limit> {
+    use limits::*;
+    const OTHERS: [&Limit; 16] = [
+        &SINK_RATE,
+        &PULSE_DURATION,
+        &RUN_DURATION,
+        &VIBRATION_AMPLITUDE,
+        &SETTLE_TIME,
+        &MEASURE_CYCLES,
+        &VIBRATION_FREQUENCY,
+        &TIME_STEP,
+        &CONTROL_PERIOD,
+        &VIBRATION_TIME_STEP,
+        &REALTIME_PERIOD,
+        &COMMAND_TIMEOUT,
+        &LOCKSTEP_TIMEOUT,
+        &DISCOVERY_SETTLE,
+        &STARTUP_TIMEOUT,
+        &YIELD_FORCE,
+    ];
+    limits::model(key).or_else(|| OTHERS.into_iter().find(|l| l.key == key))
 }
 
 #[cfg(test)]
@@ -104,7 +170,7 @@ mod tests {
     #[test]
     fn defaults_are_table_1_and_valid() {
         let c = ModelConfig::default();
-        c.validate().unwrap();
+        Config::default().validate().unwrap();
         assert_eq!(c.seat.mass, 13.5);
         assert_eq!(c.pelvis.mass, 29.0);
         assert_eq!(c.upper_torso.mass, 21.8);
@@ -121,40 +187,43 @@ mod tests {
     }
 
     #[test]
-    fn a_file_overrides_a_subset() {
-        let c = ModelConfig::from_toml_str("[pelvis]\nmass = 30.0\n[crash]\nsink_rate = 8.0\n").unwrap();
-        assert_eq!(c.pelvis.mass, 30.0);
-        assert_eq!(c.pelvis.zeta, 0.25);
-        assert_eq!(c.crash.sink_rate, 8.0);
-        assert_eq!(c.head, ModelConfig::default().head);
-    }
-
-    #[test]
-    fn unknown_key_is_refused_by_name() {
-        let e = ModelConfig::from_toml_str("[pelvis]\nmas = 30.0\n").unwrap_err().to_string();
-        assert!(e.contains("mas"), "{e}");
-        let e = ModelConfig::from_toml_str("[pelvic]\nmass = 30.0\n").unwrap_err().to_string();
-        assert!(e.contains("pelvic"), "{e}");
+    fn every_model_key_has_one_limit() {
+        let keys: Vec<String> = ModelConfig::default().flatten().into_iter().map(|(k, _)| k).collect();
+        for k in &keys {
+            if k != "upper_torso.k3_reading" {
+                assert!(limits::model(k).is_some(), "{k} has no limit");
+            }
+        }
+        for l in limits::MODEL {
+            assert!(keys.iter().any(|k| k == l.key), "limit {} names no model key", l.key);
+        }
     }
 
     #[test]
     fn bad_values_name_key_and_range() {
-        let e = ModelConfig::from_toml_str("[head]\nmass = -1.0\n").unwrap_err().to_string();
-        assert!(e.contains("head.mass") && e.contains("> 0"), "{e}");
-        let e = ModelConfig::from_toml_str("[mr_damper]\ntau = 0.0\n").unwrap_err().to_string();
-        assert!(e.contains("mr_damper.tau"), "{e}");
-        let e = ModelConfig::from_toml_str("[spring]\nk1 = nan\n").unwrap_err().to_string();
-        assert!(e.contains("spring.k1") && e.contains("NaN"), "{e}");
-        let e = ModelConfig::from_toml_str("[controller]\ncontrol_period = 7.5e-5\n").unwrap_err().to_string();
-        assert!(e.contains("whole multiple"), "{e}");
-        let e = ModelConfig::from_toml_str("[mr_damper]\npassive_yield_force = 2000.0\n").unwrap_err().to_string();
-        assert!(e.contains("passive_yield_force"), "{e}");
+        for (text, expect) in [
+            ("[head]\nmass = -1.0\n", &["head.mass", "> 0 kg"][..]),
+            ("[mr_damper]\ntau = 0.0\n", &["mr_damper.tau"]),
+            ("[spring]\nk1 = nan\n", &["spring.k1", "NaN"]),
+            ("[numerics]\ncontrol_period = 7.5e-5\n", &["numerics.control_period", "numerics.time_step", "whole multiple"]),
+            ("[mr_damper]\npassive_yield_force = 2000.0\n", &["passive_yield_force", "max_yield_force"]),
+            ("[crash]\nsink_rate = -5.0\n", &["crash.sink_rate", "(0, 100] m/s"]),
+            ("[upper_torso]\nk3_stiff = [1.0, inf, 0.0]\n", &["upper_torso.k3_stiff[1]"]),
+        ] {
+            let e = Config::from_toml_str(text).unwrap_err().to_string();
+            assert!(expect.iter().all(|x| e.contains(x)), "{text}: {e}");
+        }
     }
 
     #[test]
-    fn round_trips_through_toml() {
-        let c = ModelConfig::default();
-        let back = ModelConfig::from_toml_str(&c.to_toml_string()).unwrap();
-        assert_eq!(c, back);
+    fn a_window_too_big_to_record_names_both_keys() {
+        let e = Config::from_toml_str("[crash]\nrun_duration = 3600.0\n[numerics]\ntime_step = 1e-6\ncontrol_period = 1e-4\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("crash.run_duration") && e.contains("numerics.time_step") && e.contains("at most"), "{e}");
+        // Each value alone is in range.
+        assert!(limits::RUN_DURATION.contains(3600.0) && limits::TIME_STEP.contains(1e-6));
+        assert!(check_window(("d", 0.15), ("s", 1e-4), ("p", 1e-3)).is_ok());
+        assert!(check_window(("d", 0.15), ("s", 1e-4), ("p", 0.2)).unwrap_err().to_string().contains("longer than the run"));
     }
 }

@@ -1,19 +1,13 @@
-//! Runs of the seat model: one [`Simulation`] steps the plant one control period at a time with
-//! the yield-force magnitude F0 held (zero-order hold), so the same stepping serves the offline
-//! closed loop here and the DDS plant node (which gets F0 from the wire instead of from
-//! [`mr_control`] in-process). On top of it: the measures of one run ([`RunMeasures`]) and the
-//! paper's three studies — the 6.71 m/s crash (Fig. 4), the sink-rate sweep (Fig. 5) and the
-//! vibration transmissibility (Fig. 3).
+//! One run of the seat model, the plant only: a [`Simulation`] steps the plant one control
+//! period at a time with the yield-force magnitude F0 held (zero-order hold) and records every
+//! step in a [`History`]; [`RunMeasures`] are what the paper reports of a run. Who chooses F0 is
+//! outside: the offline closed loop (`seat_studies`), or seat_plant_node with F0 from the wire.
 
 mod history;
 mod measures;
 mod run;
-pub mod studies;
 
-pub use history::History;
+pub use history::{History, HistoryRow};
 pub use measures::{DecelPeak, EndStopHit, ForcesKn, RunMeasures, SegmentPeaks, SEGMENTS};
-pub use run::{
-    controller_params, offline_run, offline_simulation, rclf_params, stamp_seconds, Recording, RunError, RunResult, RunSpec, SeatSample,
-    Simulation,
-};
+pub use run::{vibration_window, Recording, RunError, RunResult, RunSpec, SeatSample, Simulation};
 pub use seat_physics::Suspension;

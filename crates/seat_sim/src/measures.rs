@@ -3,7 +3,7 @@
 use injury::{hic15, peak_abs, peak_force, upper_torso_split, Hic, SegmentForces};
 use seat_config::{ModelConfig, G};
 use seat_physics::Plant;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::history::History;
 
@@ -11,14 +11,14 @@ use crate::history::History;
 pub const SEGMENTS: [&str; 5] = ["seat", "pelvis", "upper_torso", "viscera", "head"];
 
 /// Peak deceleration of one body: max |z̈| in g and when it happened.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct DecelPeak {
     pub decel_g: f64,
     pub time_s: f64,
 }
 
 /// Peak deceleration of each body.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SegmentPeaks {
     pub seat: DecelPeak,
     pub pelvis: DecelPeak,
@@ -34,7 +34,7 @@ impl SegmentPeaks {
 }
 
 /// Peak segment forces (mass × max |deceleration|) in kN.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ForcesKn {
     pub pelvis: f64,
     pub upper_torso_compression: f64,
@@ -55,7 +55,7 @@ impl ForcesKn {
 }
 
 /// Whether and when the stroke first went beyond the free travel z_st (Eq. 13).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct EndStopHit {
     pub hit: bool,
     pub time_s: Option<f64>,
@@ -63,7 +63,7 @@ pub struct EndStopHit {
     pub peak_force_n: f64,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RunMeasures {
     pub peaks: SegmentPeaks,
     #[serde(rename = "forces_kN")]

@@ -1,7 +1,7 @@
-//! One run: the plant stepped one control period at a time with F0 held.
+//! One run: the plant stepped one control period at a time with F0 held. Who chooses F0 (an
+//! in-process law, a controller across DDS, a fixed current) is not this module's business.
 
-use mr_control::{ControlLaw, Controller, ControllerParams, Measured, RclfParams};
-use seat_config::{Gravity, ModelConfig};
+use seat_config::{check_window, Config, ConfigError, Gravity, ModelConfig};
 use seat_physics::{rk4_step_with, Excitation, FloorMotion, Forces, Plant, State, Suspension};
 
 use crate::history::History;
@@ -19,8 +19,6 @@ pub struct RunSpec {
     pub time_step: f64,
     /// Control period: F0 is held this long, s (a whole multiple of `time_step`).
     pub control_period: f64,
-    /// The semi-active seat's law (ignored by the passive seats).
-    pub law: ControlLaw,
     /// Samples before this time are not kept in the history, s (0: keep everything). The
     /// measures then cover only the recorded part.
     pub record_from: f64,
@@ -41,36 +39,35 @@ pub enum Recording {
 
 impl RunSpec {
     /// The paper's crash: half-sine pulse of sink rate v0 and duration t_s (Eq. 8), gravity and
-    /// run length from `cfg.crash`, the RCLF law for the semi-active seat.
-    pub fn crash(cfg: &ModelConfig, suspension: Suspension, sink_rate: f64, duration: f64) -> Self {
+    /// run length from the scenario's crash, step and period from the numerics.
+    pub fn crash(cfg: &Config, suspension: Suspension, sink_rate: f64, duration: f64) -> Self {
         RunSpec {
             suspension,
             excitation: Excitation::HalfSine { sink_rate, duration },
-            gravity: cfg.crash.gravity,
-            duration: cfg.crash.run_duration,
+            gravity: cfg.scenario.crash.gravity,
+            duration: cfg.scenario.crash.run_duration,
             time_step: cfg.numerics.time_step,
-            control_period: cfg.controller.control_period,
-            law: ControlLaw::Rclf(rclf_params(cfg)),
+            control_period: cfg.numerics.control_period,
             record_from: 0.0,
             recording: Recording::Full,
         }
     }
 
     /// Sinusoidal vibration z0 = A sin(2πft) from rest: settle, then `measure_cycles` cycles.
-    pub fn vibration(cfg: &ModelConfig, suspension: Suspension, frequency: f64) -> Self {
-        let v = &cfg.vibration;
+    pub fn vibration(cfg: &Config, suspension: Suspension, frequency: f64) -> Self {
+        let v = &cfg.scenario.vibration;
+        let step = cfg.numerics.vibration_time_step;
         let (settle, total) = vibration_window(cfg, frequency);
         RunSpec {
             suspension,
             excitation: Excitation::Sinusoid { amplitude: v.amplitude, frequency },
             gravity: v.gravity,
             duration: total,
-            time_step: v.time_step,
-            control_period: cfg.controller.control_period.max(v.time_step),
-            law: ControlLaw::Rclf(rclf_params(cfg)),
+            time_step: step,
+            control_period: cfg.numerics.control_period.max(step),
             // Only the steady state is measured; not storing the transient saves most of the
             // memory traffic of a long low-frequency run.
-            record_from: settle - 0.5 * v.time_step,
+            record_from: settle - 0.5 * step,
             recording: Recording::Accelerations,
         }
     }
@@ -78,58 +75,38 @@ impl RunSpec {
 
 /// (start of the measured steady state, end of the run) for a vibration run, s: the settle time
 /// rounded up to whole cycles (at least two), then `measure_cycles` whole cycles.
-pub(crate) fn vibration_window(cfg: &ModelConfig, frequency: f64) -> (f64, f64) {
+pub fn vibration_window(cfg: &Config, frequency: f64) -> (f64, f64) {
+    let v = &cfg.scenario.vibration;
     let period = 1.0 / frequency;
-    let settle_cycles = (cfg.vibration.settle_time / period).ceil().max(2.0);
+    let settle_cycles = (v.settle_time / period).ceil().max(2.0);
     let settle = settle_cycles * period;
-    (settle, settle + cfg.vibration.measure_cycles as f64 * period)
-}
-
-/// The RCLF parameters of Eq. 30 from the model configuration (the one source of truth).
-pub fn rclf_params(cfg: &ModelConfig) -> RclfParams {
-    RclfParams::from_model(cfg)
-}
-
-/// Controller parameters (law, F_max clip, lag τ) from the model configuration.
-pub fn controller_params(cfg: &ModelConfig, law: ControlLaw) -> ControllerParams {
-    ControllerParams::from_model(cfg, law)
+    (settle, settle + v.measure_cycles as f64 * period)
 }
 
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum RunError {
-    #[error("control_period {control_period} s must be a whole multiple (>= 1) of time_step {time_step} s")]
-    Period { control_period: f64, time_step: f64 },
-    #[error("duration {0} s must be positive and finite")]
-    Duration(f64),
+    /// The run's window (length, step, period) does not fit together.
+    #[error("run: {0}")]
+    Window(#[from] ConfigError),
     #[error("yield force {0} N must be finite and >= 0")]
     YieldForce(f64),
     #[error("controller: {0}")]
-    Control(#[from] mr_control::ControlError),
+    Control(String),
 }
 
-/// What a controller sees at the start of control period `seq` (the SeatState message).
+/// What a controller sees at the start of control period `seq`: the motion of the floor and the
+/// seat (the SeatState message without its accelerations, which [`Simulation::accelerations`]
+/// gives when wanted).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SeatSample {
     pub seq: u64,
+    /// s.
     pub time: f64,
     pub floor: FloorMotion,
     /// z1 from the start position, m.
     pub seat_position: f64,
+    /// ż1, m/s.
     pub seat_velocity: f64,
-    /// z̈1 with the F0 currently held (the previous command), m/s².
-    pub seat_acceleration: f64,
-}
-
-impl SeatSample {
-    /// The controller's input x = [z1, ż1], w = [z0, ż0].
-    pub fn measured(&self) -> Measured {
-        Measured {
-            seat_position: self.seat_position,
-            seat_velocity: self.seat_velocity,
-            floor_position: self.floor.position,
-            floor_velocity: self.floor.velocity,
-        }
-    }
 }
 
 /// A run in progress.
@@ -155,14 +132,8 @@ pub struct Simulation {
 
 impl Simulation {
     pub fn new(cfg: &ModelConfig, spec: RunSpec) -> Result<Self, RunError> {
-        let ratio = spec.control_period / spec.time_step;
-        if !(ratio.is_finite() && ratio.round() >= 1.0 && (ratio - ratio.round()).abs() < 1e-6) {
-            return Err(RunError::Period { control_period: spec.control_period, time_step: spec.time_step });
-        }
-        if !(spec.duration.is_finite() && spec.duration > 0.0) {
-            return Err(RunError::Duration(spec.duration));
-        }
-        let steps_per_period = ratio.round() as u64;
+        check_window(("duration", spec.duration), ("time_step", spec.time_step), ("control_period", spec.control_period))?;
+        let steps_per_period = (spec.control_period / spec.time_step).round() as u64;
         let period = steps_per_period as f64 * spec.time_step;
         let periods = (spec.duration / period).round().max(1.0) as u64;
         let plant = Plant::new(cfg, spec.suspension, spec.gravity);
@@ -233,32 +204,14 @@ impl Simulation {
         self.plant.accelerations_from(&self.plant.forces(&self.floor_now, &self.y, self.f0))
     }
 
-    /// The controller's input now (x = [z1, ż1], w = [z0, ż0]) and the time: what
-    /// [`Simulation::seat_state`] gives, without computing the accelerations.
-    pub fn controller_input(&self) -> (f64, Measured) {
-        let t = self.time();
-        let floor = self.floor_now;
-        let m = Measured {
-            seat_position: self.y[0] - self.start[0],
-            seat_velocity: self.y[5],
-            floor_position: floor.position,
-            floor_velocity: floor.velocity,
-        };
-        (t, m)
-    }
-
-    /// The state a controller (or the SeatState topic) sees now.
-    pub fn seat_state(&self) -> SeatSample {
-        let t = self.time();
-        let floor = self.floor_now;
-        let a = self.accelerations();
+    /// The sample a controller (or the SeatState topic) sees now.
+    pub fn sample_now(&self) -> SeatSample {
         SeatSample {
             seq: self.k,
-            time: t,
-            floor,
+            time: self.time(),
+            floor: self.floor_now,
             seat_position: self.y[0] - self.start[0],
             seat_velocity: self.y[5],
-            seat_acceleration: a[0],
         }
     }
 
@@ -356,39 +309,3 @@ pub struct RunResult {
     pub rest_stroke: f64,
 }
 
-/// A time as a ROS 2 header stamp carries it (whole nanoseconds, as builtin_interfaces/Time
-/// {sec, nanosec}) and as a receiver reads it back in seconds. The controller is always given
-/// stamp times, offline too, so that the DDS node pair reproduces the offline run bit for bit.
-pub fn stamp_seconds(t: f64) -> f64 {
-    let nanos = (t * 1e9).round() as i64;
-    let sec = nanos.div_euclid(1_000_000_000) as i32;
-    let nanosec = nanos.rem_euclid(1_000_000_000) as u32;
-    sec as f64 + nanosec as f64 * 1e-9
-}
-
-/// The offline closed loop: the controller samples the seat state at the start of every control
-/// period and its filtered command is held over the period (zero-order hold).
-pub fn offline_run(cfg: &ModelConfig, spec: RunSpec) -> Result<RunResult, RunError> {
-    Ok(offline_simulation(cfg, spec)?.finish(cfg))
-}
-
-/// The same closed loop, returning the finished simulation (its history) without measures.
-pub fn offline_simulation(cfg: &ModelConfig, spec: RunSpec) -> Result<Simulation, RunError> {
-    let mut sim = Simulation::new(cfg, spec)?;
-    let mut controller =
-        if sim.spec().suspension.is_controlled() { Some(Controller::new(controller_params(cfg, sim.spec().law))?) } else { None };
-    while !sim.is_finished() {
-        match controller.as_mut() {
-            Some(c) => {
-                let (t, m) = sim.controller_input();
-                let out = c.step(stamp_seconds(t), &m)?;
-                sim.advance(out.yield_force, out.desired_force)?;
-            }
-            None => {
-                let f0 = sim.passive_yield_force();
-                sim.advance(f0, f0)?;
-            }
-        }
-    }
-    Ok(sim)
-}

@@ -1,8 +1,9 @@
 //! Numerical accuracy of the fixed-step engine: halving the RK4 step, or shrinking the control
 //! period toward the continuous law, must not move any reported peak by more than 0.1%.
 
-use seat_config::ModelConfig;
-use seat_sim::{offline_run, RunMeasures, RunSpec, Suspension};
+use seat_config::Config;
+use seat_sim::{RunMeasures, RunSpec, Suspension};
+use seat_studies::offline_run;
 
 fn reported(m: &RunMeasures) -> Vec<(&'static str, f64)> {
     let p = m.peaks;
@@ -20,7 +21,7 @@ fn reported(m: &RunMeasures) -> Vec<(&'static str, f64)> {
     ]
 }
 
-fn run(cfg: &ModelConfig, s: Suspension, v0: f64) -> RunMeasures {
+fn run(cfg: &Config, s: Suspension, v0: f64) -> RunMeasures {
     offline_run(cfg, RunSpec::crash(cfg, s, v0, 0.030)).unwrap().measures
 }
 
@@ -33,7 +34,7 @@ fn assert_close(a: &RunMeasures, b: &RunMeasures, tol: f64, what: &str) {
 
 #[test]
 fn halving_the_step_moves_no_peak_by_more_than_0_1_percent() {
-    let base = ModelConfig::default();
+    let base = Config::default();
     for v0 in [6.71, 12.2] {
         for s in Suspension::ALL {
             let mut half = base.clone();
@@ -46,10 +47,10 @@ fn halving_the_step_moves_no_peak_by_more_than_0_1_percent() {
 #[test]
 fn default_control_period_matches_the_continuous_law() {
     // "Continuous": the law and lag sampled every 10 µs (ten times finer than the default).
-    let base = ModelConfig::default();
+    let base = Config::default();
     let mut fine = base.clone();
     fine.numerics.time_step = 1e-5;
-    fine.controller.control_period = 1e-5;
+    fine.numerics.control_period = 1e-5;
     for v0 in [6.71, 9.0, 12.2] {
         let s = Suspension::SemiActive;
         assert_close(&run(&base, s, v0), &run(&fine, s, v0), 1e-3, &format!("semi-active at {v0} m/s"));
@@ -60,9 +61,9 @@ fn default_control_period_matches_the_continuous_law() {
 fn a_1_ms_control_period_is_measurably_coarser() {
     // The real-time node's 1 kHz default: the seat peak moves by ~0.8%, so the offline default
     // (0.1 ms) is what reproduces the continuous law; this test keeps that contrast visible.
-    let base = ModelConfig::default();
+    let base = Config::default();
     let mut coarse = base.clone();
-    coarse.controller.control_period = 1e-3;
+    coarse.numerics.control_period = 1e-3;
     let (a, b) = (run(&base, Suspension::SemiActive, 6.71), run(&coarse, Suspension::SemiActive, 6.71));
     let rel = (a.peaks.seat.decel_g - b.peaks.seat.decel_g).abs() / a.peaks.seat.decel_g;
     assert!((0.002..0.02).contains(&rel), "1 ms period moves the seat peak by {rel}");
@@ -70,7 +71,7 @@ fn a_1_ms_control_period_is_measurably_coarser() {
 
 #[test]
 fn a_run_is_reproducible_bit_for_bit() {
-    let cfg = ModelConfig::default();
+    let cfg = Config::default();
     let a = offline_run(&cfg, RunSpec::crash(&cfg, Suspension::SemiActive, 6.71, 0.03)).unwrap();
     let b = offline_run(&cfg, RunSpec::crash(&cfg, Suspension::SemiActive, 6.71, 0.03)).unwrap();
     assert_eq!(a.history.len(), b.history.len());

@@ -1,14 +1,14 @@
 //! Claim 3 (vibration, Fig. 3), which the paper's model reproduces only in part: the tests
 //! assert what this model does, band by band; README "Where the model departs" gives the numbers.
 
-use seat_config::ModelConfig;
-use seat_sim::studies::{self, VibrationSeries};
+use seat_config::Config;
+use seat_studies::studies::{self, VibrationSeries};
 use seat_sim::Suspension;
 
 /// Frequencies on a log grid, 0.5-20 Hz, 24 points (every run is independent and short).
 fn study() -> (Vec<f64>, Vec<VibrationSeries>) {
     let f = studies::log_frequencies(0.5, 20.0, 24);
-    let v = studies::vibration(&ModelConfig::default(), &f, &Suspension::ALL, &|| {}).unwrap();
+    let v = studies::vibration(&Config::default(), &f, &Suspension::ALL, &|| {}).unwrap();
     (f, v)
 }
 
@@ -78,7 +78,7 @@ fn vibration_bands() {
     assert!((0.3..0.8).contains(&sb), "semi-active best at {sb}");
 }
 
-fn max_rel_change(base: &ModelConfig, other: &ModelConfig, s: Suspension, freqs: &[f64]) -> (f64, String) {
+fn max_rel_change(base: &Config, other: &Config, s: Suspension, freqs: &[f64]) -> (f64, String) {
     let mut worst = (0.0, String::new());
     for &f in freqs {
         let a = studies::vibration_point(base, s, f).unwrap().transmissibility.as_array();
@@ -95,9 +95,9 @@ fn max_rel_change(base: &ModelConfig, other: &ModelConfig, s: Suspension, freqs:
 
 #[test]
 fn vibration_step_halving_moves_transmissibility_by_less_than_0_1_percent() {
-    let base = ModelConfig::default();
+    let base = Config::default();
     let mut half = base.clone();
-    half.vibration.time_step = base.vibration.time_step / 2.0;
+    half.numerics.vibration_time_step = base.numerics.vibration_time_step / 2.0;
     for s in [Suspension::Hydraulic, Suspension::PassiveMr] {
         let (rel, at) = max_rel_change(&base, &half, s, &[1.0, 2.2, 5.0, 15.0]);
         assert!(rel < 1e-3, "{at}");
@@ -114,10 +114,10 @@ fn vibration_control_period_halving_moves_transmissibility_by_less_than_1_percen
     // The semi-active law switches almost bang-bang several times a cycle, so the seat's rms
     // acceleration depends on the switching instants: halving the 0.1 ms period moves it by up
     // to ~0.7% (5 Hz, seat); the occupant's segments move far less.
-    let base = ModelConfig::default();
+    let base = Config::default();
     let mut half = base.clone();
-    half.vibration.time_step = base.vibration.time_step / 2.0;
-    half.controller.control_period = base.controller.control_period / 2.0;
+    half.numerics.vibration_time_step = base.numerics.vibration_time_step / 2.0;
+    half.numerics.control_period = base.numerics.control_period / 2.0;
     half.numerics.time_step = base.numerics.time_step / 2.0;
     let (rel, at) = max_rel_change(&base, &half, Suspension::SemiActive, &[1.0, 2.2, 5.0, 15.0]);
     assert!(rel < 1e-2, "{at}");

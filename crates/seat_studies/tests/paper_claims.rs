@@ -3,12 +3,12 @@
 //! model departs from the paper").
 
 use injury::Thresholds;
-use seat_config::ModelConfig;
-use seat_sim::studies::{self, sink_rates};
+use seat_config::Config;
+use seat_studies::studies::{self, sink_rates};
 use seat_sim::{RunResult, Suspension};
 
 fn shock_671() -> Vec<RunResult> {
-    studies::shock(&ModelConfig::default(), 6.71, 0.030, &Suspension::ALL).unwrap()
+    studies::shock(&Config::default(), 6.71, 0.030, &Suspension::ALL).unwrap()
 }
 
 fn by(runs: &[RunResult], s: Suspension) -> &RunResult {
@@ -91,7 +91,7 @@ fn semi_active_is_about_passive_mr_in_shock() {
 }
 
 fn sweep() -> Vec<studies::SweepSeries> {
-    let cfg = ModelConfig::default();
+    let cfg = Config::default();
     studies::sweep(&cfg, &sink_rates(6.1, 12.2, 0.1), 0.030, &Suspension::ALL, &Thresholds::default(), &|| {}).unwrap()
 }
 

@@ -4,16 +4,15 @@
 
 use injury::{first_crossing, rms_over, Thresholds};
 use rayon::prelude::*;
-use seat_config::ModelConfig;
+use seat_config::Config;
+use seat_sim::{ForcesKn, RunError, RunMeasures, RunResult, RunSpec, Suspension};
 use serde::Serialize;
 
-use crate::measures::{ForcesKn, RunMeasures};
-use crate::run::{offline_run, offline_simulation, RunError, RunResult, RunSpec};
-use crate::Suspension;
+use crate::closed_loop::{offline_run, offline_simulation};
 
 /// Fig. 4: one crash per suspension. Sequential: three sub-millisecond runs finish sooner on
 /// one thread than handed to a pool (measured 0.9 ms vs 1.3 ms on a busy 2-core machine).
-pub fn shock(cfg: &ModelConfig, sink_rate: f64, duration: f64, suspensions: &[Suspension]) -> Result<Vec<RunResult>, RunError> {
+pub fn shock(cfg: &Config, sink_rate: f64, duration: f64, suspensions: &[Suspension]) -> Result<Vec<RunResult>, RunError> {
     suspensions.iter().map(|&s| offline_run(cfg, RunSpec::crash(cfg, s, sink_rate, duration))).collect()
 }
 
@@ -60,7 +59,7 @@ pub fn sink_rates(from: f64, to: f64, step: f64) -> Vec<f64> {
 /// Fig. 5: peak forces and HIC15 per sink rate per suspension, with the threshold crossings.
 /// `progress` is called once per finished run (from any thread).
 pub fn sweep(
-    cfg: &ModelConfig,
+    cfg: &Config,
     rates: &[f64],
     duration: f64,
     suspensions: &[Suspension],
@@ -158,14 +157,14 @@ pub fn log_frequencies(from: f64, to: f64, points: usize) -> Vec<f64> {
 }
 
 /// One vibration run's steady-state transmissibilities.
-pub fn vibration_point(cfg: &ModelConfig, s: Suspension, f: f64) -> Result<VibrationRow, RunError> {
+pub fn vibration_point(cfg: &Config, s: Suspension, f: f64) -> Result<VibrationRow, RunError> {
     let sim = offline_simulation(cfg, RunSpec::vibration(cfg, s, f))?;
     let rest = sim.plant().rest_stroke();
     let h = sim.history();
     // The history starts at the end of the settling time (RunSpec::vibration's record_from).
     let floor = rms_over(&h.time, &h.floor_acceleration, h.time[0]);
     let tr = |i: usize| rms_over(&h.time, &h.acceleration[i], h.time[0]) / floor;
-    let z_st = cfg.end_stop.free_travel;
+    let z_st = cfg.model.end_stop.free_travel;
     Ok(VibrationRow {
         frequency_hz: f,
         transmissibility: Transmissibility { seat: tr(0), pelvis: tr(1), upper_torso: tr(2), viscera: tr(3), head: tr(4) },
@@ -176,7 +175,7 @@ pub fn vibration_point(cfg: &ModelConfig, s: Suspension, f: f64) -> Result<Vibra
 
 /// Fig. 3: transmissibility per segment per suspension.
 pub fn vibration(
-    cfg: &ModelConfig,
+    cfg: &Config,
     frequencies: &[f64],
     suspensions: &[Suspension],
     progress: &(dyn Fn() + Sync),

@@ -1,0 +1,104 @@
+//! Lockstep: deterministic sim time. Send state k, wait for the command answering k
+//! (semi-active only), integrate one period with it, repeat; a lockstep run equals the offline
+//! engine's run with the same period, bit for bit.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use seat_sim::{RunError, Simulation};
+
+use crate::link::CommandLink;
+use crate::supervisor::{Offer, Supervisor};
+use crate::{send_sample, LoopSettings, Outcome};
+
+/// A state whose answer is overdue is re-sent every 5 ms (best-effort samples can be lost; the
+/// controller repeats its answer to a repeated state without stepping its lag twice). No answer
+/// within `lockstep_timeout` (wall clock) is a missing command and engages the fallback, after
+/// which each state only takes what has already arrived, so a dead controller cannot stall the
+/// run.
+pub fn lockstep(
+    mut sim: Simulation,
+    mut sup: Supervisor,
+    s: &LoopSettings,
+    link: &mut dyn CommandLink,
+    stop: &AtomicBool,
+) -> Result<Outcome, RunError> {
+    let controlled = sim.spec().suspension.is_controlled();
+    let timeout = Duration::from_secs_f64(s.lockstep_timeout);
+    let resend = Duration::from_millis(5).min(timeout / 2);
+    let why = format!("no valid yield-force command for {} s", s.lockstep_timeout);
+    let mut interrupted = false;
+    while !sim.is_finished() {
+        if stop.load(Ordering::SeqCst) {
+            interrupted = true;
+            break;
+        }
+        let sample = send_sample(&sim, &mut sup, link);
+        let t = sim_time::stamp_seconds(sample.time);
+        let (f0, desired) = if controlled {
+            let answer = if sup.in_fallback() {
+                drain_answers(&mut sup, link, sample.seq, t)
+            } else {
+                wait_for_answer(&mut sup, link, sample.seq, t, timeout, resend)
+            };
+            match answer {
+                Some(fd) => fd,
+                None => {
+                    sup.counters.commands_missing += 1;
+                    let f = sup.fall_back(t, None, &why, link);
+                    (f, f)
+                }
+            }
+        } else {
+            let f = sim.passive_yield_force();
+            (f, f)
+        };
+        sim.advance(f0, desired)?;
+    }
+    Ok(Outcome { sim, supervisor: sup, interrupted })
+}
+
+/// Takes every command already received, without waiting; the newest valid one wins.
+pub(crate) fn drain_answers(sup: &mut Supervisor, link: &mut dyn CommandLink, seq: u64, t: f64) -> Option<(f64, f64)> {
+    let mut newest = None;
+    while let Some(cmd) = link.read(None) {
+        if let Some(fd) = sup.take(&cmd, seq, t, link).forces() {
+            newest = Some(fd);
+        }
+    }
+    newest
+}
+
+/// Waits (at most `wait`) for the command answering state `seq`, re-sending the state every
+/// `resend`. Valid late commands are counted (and end a fallback) but not applied.
+pub(crate) fn wait_for_answer(
+    sup: &mut Supervisor,
+    link: &mut dyn CommandLink,
+    seq: u64,
+    t: f64,
+    wait: Duration,
+    resend: Duration,
+) -> Option<(f64, f64)> {
+    let deadline = Instant::now() + wait;
+    let mut resend_at = Instant::now() + resend;
+    loop {
+        match link.read(Some(deadline.min(resend_at))) {
+            Some(cmd) => {
+                let offer = sup.take(&cmd, seq, t, link);
+                if matches!(offer, Offer::Current { .. }) {
+                    return offer.forces();
+                }
+            }
+            None => {
+                let now = Instant::now();
+                if now >= deadline {
+                    return None;
+                }
+                if now >= resend_at {
+                    link.resend();
+                    resend_at = now + resend;
+                }
+            }
+        }
+    }
+}

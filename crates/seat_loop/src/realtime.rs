@@ -1,0 +1,106 @@
+//! Real time: a wall-clock loop at the control period, the physics substepped inside; applies
+//! the newest valid command (zero-order hold), counts late and missing commands, falls back when
+//! none has been valid for `command_timeout`.
+//!
+//! The loop runs on its own OS thread and sleeps with the OS timer (tens of µs of slack), once
+//! per tick; commands are taken without blocking.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use seat_sim::{RunError, Simulation};
+
+use crate::link::{CommandLink, Level};
+use crate::lockstep::wait_for_answer;
+use crate::supervisor::{Offer, Supervisor};
+use crate::{send_sample, LoopSettings, Outcome};
+
+pub fn realtime(
+    mut sim: Simulation,
+    mut sup: Supervisor,
+    s: &LoopSettings,
+    link: &mut dyn CommandLink,
+    stop: &AtomicBool,
+) -> Result<Outcome, RunError> {
+    let controlled = sim.spec().suspension.is_controlled();
+    let period = Duration::from_secs_f64(sim.spec().control_period);
+    let timeout = Duration::from_secs_f64(s.command_timeout);
+    let why = format!("no valid yield-force command for {} s", s.command_timeout);
+    let mut held = sim.passive_yield_force();
+    let mut desired = held;
+    let mut last_valid_wall = Instant::now();
+    let mut sample = send_sample(&sim, &mut sup, link);
+    let mut answered = false;
+    if controlled {
+        // Handshake before the clock starts: the first exchange on fresh DDS endpoints takes
+        // 5-30 ms here (measured), which would trip a 20 ms watchdog at t = 0. Wait for the
+        // answer to state 0 as lockstep does (bounded by lockstep_timeout), then start.
+        let t0 = Instant::now();
+        let t = sim_time::stamp_seconds(sample.time);
+        match wait_for_answer(&mut sup, link, sample.seq, t, Duration::from_secs_f64(s.lockstep_timeout), Duration::from_millis(5)) {
+            Some((y, d)) => {
+                (held, desired, answered) = (y, d, true);
+                let ms = t0.elapsed().as_secs_f64() * 1e3;
+                link.notice(Level::Info, &format!("real-time clock started: state 0 answered in {ms:.1} ms"));
+            }
+            None => link.notice(Level::Warn, &format!("real-time clock started without an answer to state 0 within {} s", s.lockstep_timeout)),
+        }
+        last_valid_wall = Instant::now();
+    }
+    let mut interrupted = false;
+    let mut next_tick = Instant::now() + period;
+    while !sim.is_finished() {
+        if stop.load(Ordering::SeqCst) {
+            interrupted = true;
+            break;
+        }
+        // Wait for the next tick, taking commands as they come.
+        let tick = next_tick;
+        let t = sim_time::stamp_seconds(sample.time);
+        loop {
+            while let Some(cmd) = link.read(None) {
+                let offer = sup.take(&cmd, sample.seq, t, link);
+                answered |= matches!(offer, Offer::Current { .. });
+                if let Some((y, d)) = offer.forces() {
+                    (held, desired) = (y, d);
+                    last_valid_wall = Instant::now();
+                }
+            }
+            let now = Instant::now();
+            if now >= tick {
+                if now - tick > period / 2 {
+                    sup.counters.overruns += 1;
+                }
+                // Ticks stay on the fixed grid: after a stall the missed periods are integrated
+                // back to back (their commands count as missing), so sim time = wall time on
+                // average, as for the physical seat a rig would be. The watchdog runs on the
+                // wall clock (`wall_latency_s` in the report).
+                next_tick = tick + period;
+                break;
+            }
+            // One sleep to the tick, then one more pass over the commands: polling in between
+            // only takes CPU from the DDS threads that carry the samples (measured: more lost
+            // states with a 50 µs poll).
+            std::thread::sleep(tick - now);
+        }
+        let f0 = if controlled {
+            if !answered {
+                sup.counters.commands_missing += 1;
+            }
+            let quiet = last_valid_wall.elapsed();
+            if quiet > timeout {
+                sup.fall_back(t, Some(quiet.as_secs_f64()), &why, link)
+            } else {
+                held
+            }
+        } else {
+            held
+        };
+        sim.advance(f0, if sup.in_fallback() { f0 } else { desired })?;
+        if !sim.is_finished() {
+            sample = send_sample(&sim, &mut sup, link);
+        }
+        answered = false;
+    }
+    Ok(Outcome { sim, supervisor: sup, interrupted })
+}

@@ -1,0 +1,101 @@
+//! The report of one plant run: written by seat_plant_node (stdout line and
+//! `<suspension>_report.json`), read back by `seat-testbed report` and the tests. One type, so
+//! writer and readers cannot disagree on a key.
+
+use injury::{injury_table, InjuryRow, Thresholds};
+use seat_physics::Excitation;
+use seat_sim::{RunMeasures, RunResult};
+use serde::{Deserialize, Serialize};
+
+use crate::supervisor::{Counters, FallbackTimes};
+use crate::{Mode, Outcome};
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunReport {
+    /// Always `report` (the stdout line's event tag).
+    pub event: String,
+    /// `hydraulic`, `passive-mr` or `semi-active`.
+    pub suspension: String,
+    /// `lockstep` or `realtime`.
+    pub mode: String,
+    /// `crash`, `vibration` or `floor_csv`.
+    pub scenario: String,
+    /// v0 of a half-sine crash, m/s (null for other excitations).
+    pub sink_rate: Option<f64>,
+    /// t_s of a half-sine crash, s (null for other excitations).
+    pub shock_duration: Option<f64>,
+    pub control_period: f64,
+    pub physics_step: f64,
+    /// The same measures `seat-testbed shock --format json` gives per suspension.
+    #[serde(flatten)]
+    pub measures: RunMeasures,
+    pub injury: Vec<InjuryRow>,
+    pub counters: Counters,
+    pub fallback_active_at_end: bool,
+    /// Stopped early by SIGINT/SIGTERM.
+    pub interrupted: bool,
+    pub fallback_times: FallbackTimes,
+    pub wall_time_s: f64,
+    /// Sim time reached, s.
+    pub sim_time_s: f64,
+}
+
+/// What the report says besides the run itself.
+pub struct RunInfo<'a> {
+    pub mode: Mode,
+    pub scenario: &'a str,
+    pub wall_time_s: f64,
+}
+
+impl RunReport {
+    /// The report of a finished run (`result` is `outcome.sim` finished).
+    pub fn new(info: &RunInfo, outcome: &OutcomeSummary, result: &RunResult) -> Self {
+        let (sink_rate, shock_duration) = match result.spec.excitation {
+            Excitation::HalfSine { sink_rate, duration } => (Some(sink_rate), Some(duration)),
+            _ => (None, None),
+        };
+        let m = result.measures;
+        RunReport {
+            event: "report".into(),
+            suspension: result.suspension.name().into(),
+            mode: info.mode.name().into(),
+            scenario: info.scenario.into(),
+            sink_rate,
+            shock_duration,
+            control_period: result.spec.control_period,
+            physics_step: result.spec.time_step,
+            measures: m,
+            injury: injury_table(&m.forces_kn.to_newtons(), m.hic15, &Thresholds::default()),
+            counters: outcome.counters,
+            fallback_active_at_end: outcome.fallback_active_at_end,
+            interrupted: outcome.interrupted,
+            fallback_times: outcome.fallback_times.clone(),
+            wall_time_s: info.wall_time_s,
+            sim_time_s: outcome.sim_time_s,
+        }
+    }
+}
+
+/// What an [`Outcome`] says of the loop, kept when its simulation is finished into a result.
+#[derive(Debug, Clone)]
+pub struct OutcomeSummary {
+    pub counters: Counters,
+    pub fallback_active_at_end: bool,
+    pub interrupted: bool,
+    pub fallback_times: FallbackTimes,
+    pub sim_time_s: f64,
+}
+
+impl Outcome {
+    /// The loop's summary and the finished run with its measures.
+    pub fn finish(self, model: &seat_config::ModelConfig) -> (OutcomeSummary, RunResult) {
+        let summary = OutcomeSummary {
+            counters: self.supervisor.counters,
+            fallback_active_at_end: self.supervisor.in_fallback(),
+            interrupted: self.interrupted,
+            fallback_times: self.supervisor.fallback_times.clone(),
+            sim_time_s: self.sim.time(),
+        };
+        (summary, self.sim.finish(model))
+    }
+}

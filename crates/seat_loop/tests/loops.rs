@@ -1,0 +1,138 @@
+//! Both timing modes against an in-memory link, no DDS: the loop logic alone.
+
+use std::sync::atomic::AtomicBool;
+
+use seat_config::Config;
+use seat_loop::{run, Command, Level, LoopSettings, MemoryLink, Mode};
+use seat_sim::{History, RunSpec, Suspension};
+use seat_studies::{offline_simulation, RclfController, SeatController};
+
+/// The paper's controller answering in memory, quiet from sim time `quiet_from` on.
+fn controller(cfg: &Config, quiet_from: f64) -> MemoryLink {
+    let mut c = RclfController::from_model(&cfg.model).unwrap();
+    MemoryLink::new(Box::new(move |s| {
+        let (yield_force, desired_force) = c.command(s).ok()?;
+        (s.time < quiet_from).then_some(Command { state_seq: s.seq, yield_force, desired_force })
+    }))
+}
+
+fn settings(mode: Mode) -> LoopSettings {
+    LoopSettings { mode, lockstep_timeout: 0.5, command_timeout: 0.02, fallback_yield_force: 0.0 }
+}
+
+fn assert_same_history(a: &History, b: &History) {
+    assert_eq!(a.len(), b.len());
+    for i in 0..a.len() {
+        // Debug of f64 is its shortest round-trip form: equal strings = equal bits.
+        assert_eq!(format!("{:?}", a.row(i)), format!("{:?}", b.row(i)), "step {i}");
+    }
+}
+
+#[test]
+fn lockstep_in_memory_equals_the_offline_engine_bit_for_bit() {
+    let cfg = Config::default();
+    for s in Suspension::ALL {
+        let spec = RunSpec::crash(&cfg, s, 6.71, 0.03);
+        let mut link = controller(&cfg, f64::INFINITY);
+        let out = run(&cfg.model, spec.clone(), &settings(Mode::Lockstep), &mut link, &AtomicBool::new(false)).unwrap();
+        let offline = offline_simulation(&cfg, spec).unwrap();
+        assert_same_history(out.sim.history(), offline.history());
+        let c = out.supervisor.counters;
+        assert_eq!(c.states_published, 1500);
+        let answered = if s.is_controlled() { 1500 } else { 0 };
+        assert_eq!((c.commands_received, c.commands_missing, c.fallback_activations), (answered, 0, 0), "{s:?}");
+        assert_eq!(link.sent.len(), 1500);
+        assert_eq!(link.received.len() as u64, answered);
+    }
+}
+
+#[test]
+fn lockstep_falls_back_when_the_controller_goes_quiet() {
+    let cfg = Config::default();
+    let spec = RunSpec::crash(&cfg, Suspension::SemiActive, 6.71, 0.03);
+    let mut link = controller(&cfg, 0.05);
+    let mut s = settings(Mode::Lockstep);
+    (s.lockstep_timeout, s.fallback_yield_force) = (0.004, 250.0);
+    let out = run(&cfg.model, spec, &s, &mut link, &AtomicBool::new(false)).unwrap();
+    let (sum, result) = out.finish(&cfg.model);
+    let c = sum.counters;
+    // States 0..=499 (t < 50 ms) are answered; the 1000 after are missing and on the fallback.
+    assert_eq!((c.commands_received, c.commands_missing, c.fallback_periods, c.fallback_activations), (500, 1000, 1000, 1));
+    assert!(sum.fallback_active_at_end);
+    let first = sum.fallback_times.first_fallback_s.unwrap();
+    assert!((first - 0.05).abs() < 1e-9, "{first}");
+    assert!((sum.fallback_times.last_valid_before_fallback_s.unwrap() - 0.0499).abs() < 1e-9);
+    let h = &result.history;
+    assert!(h.time.iter().zip(&h.yield_force_command).all(|(t, f)| *t < 0.05 - 1e-9 || *f == 250.0));
+    assert!(link.notices.iter().any(|(l, m)| *l == Level::Warn && m.contains("fail-safe") && m.contains("250 N")), "{:?}", link.notices);
+}
+
+#[test]
+fn lockstep_rejects_a_nan_command_and_counts_it() {
+    let cfg = Config::default();
+    let spec = RunSpec::crash(&cfg, Suspension::SemiActive, 6.71, 0.03);
+    let mut inner = controller(&cfg, f64::INFINITY);
+    let mut link = MemoryLink::new(Box::new(move |s| {
+        inner.write(s, &[0.0; 5]);
+        let mut c = inner.read(None)?;
+        if s.seq == 10 {
+            c.yield_force = f64::NAN;
+        }
+        Some(c)
+    }));
+    let mut s = settings(Mode::Lockstep);
+    s.lockstep_timeout = 0.004;
+    let out = run(&cfg.model, spec, &s, &mut link, &AtomicBool::new(false)).unwrap();
+    let c = out.supervisor.counters;
+    assert_eq!((c.commands_rejected, c.commands_missing, c.fallback_activations), (1, 1, 1));
+    // The next valid answer (state 11) ends the fallback: closed loop again.
+    assert!(!out.supervisor.in_fallback());
+    let rejected: Vec<_> = link.notices.iter().filter(|(_, m)| m.contains("rejected")).collect();
+    assert!(rejected.len() == 1 && rejected[0].1.contains("`yield_force` = NaN N is out of range: allowed [0, 1500] N"), "{rejected:?}");
+}
+
+use seat_loop::CommandLink;
+
+#[test]
+fn realtime_in_memory_equals_the_offline_engine_at_the_same_period() {
+    // An in-memory answer arrives before the next tick, so every period applies the answer to
+    // its own state: the real-time loop must then equal the offline loop at 1 ms exactly.
+    let mut cfg = Config::default();
+    cfg.scenario.crash.run_duration = 0.06;
+    cfg.numerics.control_period = 1e-3;
+    let spec = RunSpec::crash(&cfg, Suspension::SemiActive, 6.71, 0.03);
+    let mut link = controller(&cfg, f64::INFINITY);
+    let mut s = settings(Mode::Realtime);
+    // A loaded CI machine may stall a tick by tens of ms; that is not what this test is about.
+    s.command_timeout = 5.0;
+    let t0 = std::time::Instant::now();
+    let out = run(&cfg.model, spec.clone(), &s, &mut link, &AtomicBool::new(false)).unwrap();
+    let wall = t0.elapsed().as_secs_f64();
+    assert!(wall >= 0.059, "60 periods of 1 ms took {wall} s: not paced by the wall clock");
+    let c = out.supervisor.counters;
+    assert_eq!((c.states_published, c.commands_missing, c.fallback_activations), (60, 0, 0));
+    assert_same_history(out.sim.history(), offline_simulation(&cfg, spec).unwrap().history());
+}
+
+#[test]
+fn realtime_falls_back_within_the_command_timeout_of_the_last_command() {
+    let mut cfg = Config::default();
+    cfg.scenario.crash.run_duration = 0.1;
+    cfg.numerics.control_period = 1e-3;
+    let spec = RunSpec::crash(&cfg, Suspension::SemiActive, 6.71, 0.03);
+    let mut link = controller(&cfg, 0.03);
+    let mut s = settings(Mode::Realtime);
+    s.command_timeout = 0.01;
+    let out = run(&cfg.model, spec, &s, &mut link, &AtomicBool::new(false)).unwrap();
+    let (sum, _) = out.finish(&cfg.model);
+    let t = &sum.fallback_times;
+    let (first, wall) = (t.first_fallback_s.unwrap(), t.wall_latency_s.unwrap());
+    // Last answer to the state at 29 ms, taken at once (wall clock ~29 ms). Period k is decided
+    // at the tick ending it (wall ~k + 1 ms), so the watchdog (> 10 ms quiet) trips for the
+    // period starting at 38 ms on an idle machine, later (never earlier) on a busy one.
+    assert_eq!(t.last_valid_before_fallback_s, Some(0.029));
+    assert!(wall > 0.01 && first >= 0.038 - 1e-9, "fallback at {first} s after {wall} s quiet");
+    assert_eq!(sum.counters.fallback_activations, 1);
+    assert!(sum.fallback_active_at_end);
+    assert_eq!(sum.counters.commands_missing, 70);
+}

@@ -1,0 +1,66 @@
+//! The offline closed loop: the controller samples the seat at the start of every control
+//! period and its filtered command is held over the period (zero-order hold).
+
+use mr_control::{ControlLaw, Controller, ControllerParams, Measured, RclfParams};
+use seat_config::{Config, ModelConfig};
+use seat_sim::{RunError, RunResult, RunSpec, SeatSample, Simulation};
+
+/// Whatever chooses the semi-active seat's F0 from a sample.
+pub trait SeatController {
+    /// (F0 to hold over the period starting at `sample`, the unfiltered desired force u_p).
+    fn command(&mut self, sample: &SeatSample) -> Result<(f64, f64), RunError>;
+}
+
+/// The paper's controller (`mr_control`: law, clip to [0, F_max], lag τ), fed stamp times as the
+/// DDS controller node gets them, so the node pair reproduces an offline run bit for bit.
+pub struct RclfController(Controller);
+
+impl RclfController {
+    pub fn new(params: ControllerParams) -> Result<Self, RunError> {
+        Controller::new(params).map(RclfController).map_err(|e| RunError::Control(e.to_string()))
+    }
+
+    /// The RCLF law with every parameter from the model (Eq. 30, F_max, τ).
+    pub fn from_model(model: &ModelConfig) -> Result<Self, RunError> {
+        Self::new(ControllerParams::from_model(model, ControlLaw::Rclf(RclfParams::from_model(model))))
+    }
+}
+
+/// The controller's input x = [z1, ż1], w = [z0, ż0].
+pub fn measured(s: &SeatSample) -> Measured {
+    Measured { seat_position: s.seat_position, seat_velocity: s.seat_velocity, floor_position: s.floor.position, floor_velocity: s.floor.velocity }
+}
+
+impl SeatController for RclfController {
+    fn command(&mut self, s: &SeatSample) -> Result<(f64, f64), RunError> {
+        let out = self.0.step(sim_time::stamp_seconds(s.time), &measured(s)).map_err(|e| RunError::Control(e.to_string()))?;
+        Ok((out.yield_force, out.desired_force))
+    }
+}
+
+/// Steps `spec` to its end; the semi-active seat asks `controller` every period, the passive
+/// seats hold their own F0.
+pub fn closed_loop(model: &ModelConfig, spec: RunSpec, controller: &mut dyn SeatController) -> Result<Simulation, RunError> {
+    let mut sim = Simulation::new(model, spec)?;
+    let controlled = sim.spec().suspension.is_controlled();
+    while !sim.is_finished() {
+        let (f0, desired) = if controlled {
+            controller.command(&sim.sample_now())?
+        } else {
+            let f0 = sim.passive_yield_force();
+            (f0, f0)
+        };
+        sim.advance(f0, desired)?;
+    }
+    Ok(sim)
+}
+
+/// The closed loop with the paper's law, returning the finished simulation (its history).
+pub fn offline_simulation(cfg: &Config, spec: RunSpec) -> Result<Simulation, RunError> {
+    closed_loop(&cfg.model, spec, &mut RclfController::from_model(&cfg.model)?)
+}
+
+/// The closed loop with the paper's law and the run's measures.
+pub fn offline_run(cfg: &Config, spec: RunSpec) -> Result<RunResult, RunError> {
+    Ok(offline_simulation(cfg, spec)?.finish(&cfg.model))
+}
