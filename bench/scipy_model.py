@@ -263,7 +263,7 @@ def vibration_point(cfg, susp, f, opts):
     period = 1.0 / f
     settle = max(math.ceil(v["settle_time"] / period), 2) * period
     total = settle + v["measure_cycles"] * period
-    dt = max(cfg["controller"]["control_period"], v["time_step"])
+    dt = max(cfg["numerics"]["control_period"], cfg["numerics"]["vibration_time_step"])
     n = round(total / dt)
     grid = np.arange(n + 1) * dt
     floor_at = sinusoid(v["amplitude"], f)

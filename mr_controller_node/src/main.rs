@@ -11,72 +11,20 @@
 //! (TOML), `use_sim_time`, and the law's model parameters `model.*` (K1, C1, the five masses,
 //! λ1, λ2, F_max, τ, δ; defaults: Table 1). Changes apply from the next run (seq 0).
 
+mod params;
 mod responder;
 
 use std::error::Error;
 use std::process::ExitCode;
 
-use mr_control::{ControlLaw, ControllerParams};
-use ros2_client::ParameterValue;
 use ros_node_kit::{close_node, make_context, node_options, rosout, LogLevel, ShutdownSignal};
-use seat_config::ModelConfig;
 use seat_msgs::msg::{SeatState, YieldForceCommand};
 use seat_msgs::rosgraph_msgs::Clock;
-use seat_msgs::topics;
+use seat_msgs::topics::typed;
+
+use params::{controller_params, defaults};
 
 use responder::{Responder, Response};
-
-/// The model keys the law reads (Eq. 30 and the clip/lag); only these are parameters here.
-const LAW_KEYS: [&str; 12] = [
-    "spring.k1",
-    "mr_damper.c1",
-    "mr_damper.lambda1",
-    "mr_damper.lambda2",
-    "mr_damper.max_yield_force",
-    "mr_damper.tau",
-    "controller.delta_gain",
-    "seat.mass",
-    "pelvis.mass",
-    "upper_torso.mass",
-    "viscera.mass",
-    "head.mass",
-];
-
-type Params = Vec<(String, ParameterValue)>;
-
-fn defaults(cfg: &ModelConfig, file: &str) -> Params {
-    let mut d: Params = vec![
-        ("law".into(), ParameterValue::String("rclf".into())),
-        ("constant_force".into(), ParameterValue::Double(cfg.mr_damper.passive_yield_force)),
-        ("model_config_file".into(), ParameterValue::String(file.into())),
-        ("use_sim_time".into(), ParameterValue::Boolean(false)),
-    ];
-    d.extend(seat_node::model_parameters(cfg, Some(&LAW_KEYS)));
-    d
-}
-
-/// The controller's parameters from the node's parameters; errors name the parameter.
-fn controller_params(base: &ModelConfig, p: &Params) -> Result<ControllerParams, String> {
-    let cfg = seat_node::config_from_parameters(base, p).map_err(|e| e.to_string())?;
-    let law = match seat_node::param_string(p, "law").map_err(|e| e.to_string())?.as_str() {
-        "rclf" => ControlLaw::Rclf(mr_control::RclfParams::from_model(&cfg)),
-        "constant" => {
-            let f = seat_node::param_f64(
-                p,
-                "constant_force",
-                |f| (0.0..=cfg.mr_damper.max_yield_force).contains(&f),
-                "[0, model.mr_damper.max_yield_force] N",
-            )
-            .map_err(|e| e.to_string())?;
-            ControlLaw::Constant(f)
-        }
-        "off" => ControlLaw::Off,
-        other => return Err(format!("parameter `law` = `{other}`: allowed rclf, constant, off")),
-    };
-    let params = ControllerParams::from_model(&cfg, law);
-    params.validate().map_err(|e| e.to_string())?;
-    Ok(params)
-}
 
 #[tokio::main(flavor = "current_thread")]
 async fn main() -> ExitCode {
@@ -93,28 +41,25 @@ async fn run() -> Result<(), Box<dyn Error>> {
     let mut stop = ShutdownSignal::install()?;
     let seat_node::Startup { ros, dds, id, base, params } =
         seat_node::startup("mr_controller_node", "ROS 2 node: the MR seat's semi-active yield-force controller", defaults)?;
-    let mut responder = Responder::new(controller_params(&base, &params).map_err(|e| e.to_string())?)?;
+    let mut responder = Responder::new(controller_params(&base.model, &params).map_err(|e| e.to_string())?)?;
     let use_sim_time = seat_node::param_bool(&params, "use_sim_time")?;
 
     // Parameter services: a change is validated against the whole set, then applied at the
     // next run.
     let store = seat_node::ParameterStore::new(&params);
-    let vbase = base.clone();
+    let vbase = base.model.clone();
     let options = store.hooks(
         node_options(&ros, &params),
-        |name| {
-            (name == "model_config_file" || name == "use_sim_time")
-                .then(|| format!("`{name}` is read at start-up only; restart the node to change it"))
-        },
+        params::refusal,
         move |p| controller_params(&vbase, &p.to_vec()).map(|_| ()),
     );
 
     let context = make_context(&dds)?;
     let mut node = context.new_node(id.node_name()?, options)?;
     let spinner = ros_node_kit::spawn_spinner(node.spinner()?);
-    let (state_topic, state_name) = seat_node::create_topic(&node, &id, topics::SEAT_STATE, "seat_msgs", "SeatState")?;
-    let (cmd_topic, cmd_name) = seat_node::create_topic(&node, &id, topics::YIELD_FORCE_COMMAND, "seat_msgs", "YieldForceCommand")?;
-    let (clock_topic, _) = seat_node::create_topic(&node, &id, topics::CLOCK, "rosgraph_msgs", "Clock")?;
+    let (state_topic, state_name) = seat_node::create_topic(&node, &id, &typed::SEAT_STATE)?;
+    let (cmd_topic, cmd_name) = seat_node::create_topic(&node, &id, &typed::YIELD_FORCE_COMMAND)?;
+    let (clock_topic, _) = seat_node::create_topic(&node, &id, &typed::CLOCK)?;
     let states = node.create_subscription::<SeatState>(&state_topic, None)?;
     let commands = node.create_publisher::<YieldForceCommand>(&cmd_topic, None)?;
     let clock = node.create_subscription::<Clock>(&clock_topic, None)?;
@@ -144,7 +89,7 @@ async fn run() -> Result<(), Box<dyn Error>> {
                 let Ok((state, _info)) = r else { continue };
                 if store.take_changed() {
                     let p = store.snapshot();
-                    match controller_params(&base, &p) {
+                    match controller_params(&base.model, &p) {
                         Ok(cp) => { let _ = responder.set_params(cp); rosout(&node, LogLevel::Info, "parameters changed: effective from the next run"); }
                         Err(e) => rosout(&node, LogLevel::Warn, &format!("parameters not applied: {e}")),
                     }

@@ -13,6 +13,45 @@ pub const INJURY_ASSESSMENT: &str = "seat/injury_assessment";
 /// rosgraph_msgs/Clock, absolute: ROS 2 sim time is always `/clock`.
 pub const CLOCK: &str = "/clock";
 
+/// One topic of the pair: its name, its QoS (both ends use the same, so they always match) and
+/// its message type, taken from the type's own description. Both nodes create their endpoints
+/// from these, never from a string type name.
+pub struct Topic<M> {
+    /// Relative name (or absolute for `/clock`), as the constants above.
+    pub name: &'static str,
+    pub qos: ros2_client::QosProfile,
+    message: std::marker::PhantomData<fn() -> M>,
+}
+
+impl<M: crate::RosMsg> Topic<M> {
+    const fn new(name: &'static str, qos: ros2_client::QosProfile) -> Self {
+        Topic { name, qos, message: std::marker::PhantomData }
+    }
+
+    /// The ROS type (`seat_msgs/msg/SeatState`) for `Node::create_topic`.
+    pub fn type_name(&self) -> ros2_client::MessageTypeName {
+        M::type_name()
+    }
+
+    pub fn desc(&self) -> &'static crate::MsgDesc {
+        M::desc()
+    }
+}
+
+/// The table of the pair's topics.
+pub mod typed {
+    use super::Topic;
+    use crate::msg::{BodyAccelerations, InjuryAssessment, SeatState, YieldForceCommand};
+    use crate::qos;
+    use crate::rosgraph_msgs::Clock;
+
+    pub const SEAT_STATE: Topic<SeatState> = Topic::new(super::SEAT_STATE, qos::SEAT_STATE);
+    pub const BODY_ACCELERATIONS: Topic<BodyAccelerations> = Topic::new(super::BODY_ACCELERATIONS, qos::BODY_ACCELERATIONS);
+    pub const YIELD_FORCE_COMMAND: Topic<YieldForceCommand> = Topic::new(super::YIELD_FORCE_COMMAND, qos::YIELD_FORCE_COMMAND);
+    pub const INJURY_ASSESSMENT: Topic<InjuryAssessment> = Topic::new(super::INJURY_ASSESSMENT, qos::INJURY_ASSESSMENT);
+    pub const CLOCK: Topic<Clock> = Topic::new(super::CLOCK, qos::CLOCK);
+}
+
 /// The absolute ROS name of `name` for a node in namespace `ns` ("/" or "/lab1"). Create topics
 /// with this, not with the relative name: ros2-client 0.12.1 maps a relative name in the root
 /// namespace to `rt//seat/state` (double slash), which no ROS 2 peer matches.
@@ -48,6 +87,15 @@ mod tests {
         assert_eq!(dds_topic_name("/lab1/rig2/", SEAT_STATE), "rt/lab1/rig2/seat/state");
         // /clock is absolute: a namespace does not move it.
         assert_eq!(dds_topic_name("/lab1", CLOCK), "rt/clock");
+    }
+
+    #[test]
+    fn the_table_names_each_topic_with_its_type_and_qos() {
+        assert_eq!(typed::SEAT_STATE.type_name().dds_msg_type(), "seat_msgs::msg::dds_::SeatState_");
+        assert_eq!(typed::YIELD_FORCE_COMMAND.desc().full_name(), "seat_msgs/msg/YieldForceCommand");
+        assert_eq!(typed::CLOCK.desc().full_name(), "rosgraph_msgs/msg/Clock");
+        assert_eq!(typed::INJURY_ASSESSMENT.qos, crate::qos::INJURY_ASSESSMENT);
+        assert_eq!(typed::BODY_ACCELERATIONS.name, BODY_ACCELERATIONS);
     }
 
     #[test]

@@ -10,23 +10,29 @@
 //! Every setting is a declared ROS parameter (see `settings.rs`); `ros2 param set` changes the
 //! scenario for the next run (`start_run := true` starts one), model parameters are refused
 //! while a run is in progress.
+//!
+//! The shell only: the loop itself (pacing, command gate, fail-safe, report) is `seat_loop`,
+//! run on its own OS thread over [`dds_link::DdsLink`]; this thread keeps the ROS side (signals,
+//! parameters, rosout, the latched assessment).
 
-mod gate;
-mod io;
-mod loops;
+mod dds_link;
 mod report;
 mod settings;
 
 use std::error::Error;
+use std::path::Path;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
-use ros2_client::ParameterValue;
+use ros2_client::{ParameterValue, Publisher};
 use ros_node_kit::{close_node, make_context, node_options, rosout, LogLevel, ShutdownSignal};
+use seat_loop::{Level, RunInfo, RunReport};
+use seat_msgs::msg::InjuryAssessment;
 
-use settings::{Mode, RunSettings};
+use dds_link::DdsLink;
+use settings::RunSettings;
 
 #[tokio::main(flavor = "current_thread")]
 async fn main() -> ExitCode {
@@ -36,6 +42,14 @@ async fn main() -> ExitCode {
             eprintln!("seat_plant_node: error: {e}");
             ExitCode::from(2)
         }
+    }
+}
+
+fn log_level(l: Level) -> LogLevel {
+    match l {
+        Level::Info => LogLevel::Info,
+        Level::Warn => LogLevel::Warn,
+        Level::Error => LogLevel::Error,
     }
 }
 
@@ -54,39 +68,34 @@ async fn run() -> Result<ExitCode, Box<dyn Error>> {
     let (vbase, vrunning) = (base.clone(), running.clone());
     let options = store.hooks(
         node_options(&ros, &params),
-        move |name| {
-            if name == "model_config_file" {
-                Some("`model_config_file` is read at start-up only; set `model.*` parameters or restart the node".into())
-            } else if vrunning.load(Ordering::SeqCst) && settings::is_model_parameter(name) {
-                Some(format!("`{name}` is a model parameter and a run is in progress: refused (set it between runs)"))
-            } else {
-                None
-            }
-        },
+        move |name| settings::refusal(name, vrunning.load(Ordering::SeqCst)),
         move |p| settings::run_settings(&vbase, &p.to_vec()).map(|_| ()).map_err(|e| e.to_string()),
     );
 
     let context = make_context(&dds)?;
     let mut node = context.new_node(id.node_name()?, options)?;
     let spinner = ros_node_kit::spawn_spinner(node.spinner()?);
-    let mut io = io::Io::create(&mut node, &id)?;
+    let (link, injury) = DdsLink::create(&mut node, &id)?;
     println!(
         "{}",
-        serde_json::json!({"event": "start", "node": id.fully_qualified_name(), "topics": io.names, "domain_id": dds.domain_id, "localhost_only": dds.localhost_only})
+        serde_json::json!({"event": "start", "node": id.fully_qualified_name(), "topics": link.names, "domain_id": dds.domain_id, "localhost_only": dds.localhost_only})
     );
     rosout(&node, LogLevel::Info, &format!("{} up", id.fully_qualified_name()));
 
     // SIGINT/SIGTERM: stop the current run at the next period (it still reports), then exit 0.
     let stop = Arc::new(AtomicBool::new(false));
+    let stopped = Arc::new(tokio::sync::Notify::new());
     let stop_task = {
-        let stop = stop.clone();
+        let (stop, stopped) = (stop.clone(), stopped.clone());
         tokio::spawn(async move {
             let s = stop_signal.recv().await;
             stop.store(true, Ordering::SeqCst);
+            stopped.notify_one();
             s
         })
     };
 
+    let mut link = Some(link);
     let mut first_run = true;
     let mut exit = ExitCode::SUCCESS;
     loop {
@@ -97,7 +106,11 @@ async fn run() -> Result<ExitCode, Box<dyn Error>> {
         let start_requested = matches!(ros_node_kit::params::get(&p, "start_run"), Some(ParameterValue::Boolean(true)));
         let autostart = seat_node::param_bool(&p, "autostart").unwrap_or(true);
         if !(start_requested || (first_run && autostart)) {
-            tokio::time::sleep(Duration::from_millis(50)).await;
+            // A run starts on `start_run := true`: wait for a parameter change (or a signal).
+            tokio::select! {
+                _ = store.notify.notified() => {}
+                _ = stopped.notified() => {}
+            }
             continue;
         }
         first_run = false;
@@ -115,43 +128,57 @@ async fn run() -> Result<ExitCode, Box<dyn Error>> {
                 continue;
             }
         };
+        let Some(l) = link.take() else { break };
         running.store(true, Ordering::SeqCst);
-        let result = one_run(&node, &mut io, &s, &stop).await;
+        let (back, result) = one_run(&node, l, &injury, &s, &stop).await;
         running.store(false, Ordering::SeqCst);
+        link = back;
         if let Err(e) = result {
             rosout(&node, LogLevel::Error, &format!("run failed: {e}"));
             exit = ExitCode::from(1);
         }
-        if s.exit_after_run {
+        if s.exit_after_run || link.is_none() {
             break;
         }
     }
     stop_task.abort();
-    let io::Io { clock, state, body, injury, commands, .. } = io;
-    close_node((clock, state, body, injury, commands), node, Some(spinner), context).await;
+    if let Some(DdsLink { clock, state, body, commands, .. }) = link {
+        close_node((clock, state, body, commands, injury), node, Some(spinner), context).await;
+    } else {
+        close_node(injury, node, Some(spinner), context).await;
+    }
     Ok(exit)
 }
 
-async fn one_run(node: &ros2_client::Node, io: &mut io::Io, s: &RunSettings, stop: &AtomicBool) -> Result<(), Box<dyn Error>> {
-    io.publish_clock = s.publish_clock;
+/// One run: match the controller, run the loop on its own thread, report. Gives the link back
+/// (None only if the loop thread died).
+async fn one_run(
+    node: &ros2_client::Node,
+    mut link: DdsLink,
+    injury: &Publisher<InjuryAssessment>,
+    s: &RunSettings,
+    stop: &Arc<AtomicBool>,
+) -> (Option<DdsLink>, Result<(), Box<dyn Error>>) {
+    link.publish_clock = s.publish_clock;
     if !s.output_dir.is_empty() {
-        std::fs::create_dir_all(&s.output_dir)?;
-        let path = std::path::Path::new(&s.output_dir).join(format!("{}.mcap", s.suspension.name()));
-        io.recorder = Some(seat_msgs::McapRecorder::create(&path)?);
+        let path = Path::new(&s.output_dir).join(format!("{}.mcap", s.suspension.name()));
+        let made = std::fs::create_dir_all(&s.output_dir)
+            .map_err(|e| format!("output_dir {}: {e}", s.output_dir).into())
+            .and_then(|_| seat_msgs::McapRecorder::create(&path).map_err(Box::<dyn Error>::from));
+        match made {
+            Ok(r) => link.recorder = Some(r),
+            Err(e) => return (Some(link), Err(e)),
+        }
     }
     if s.suspension.is_controlled() {
         // Wait (bounded) until a controller is there both ways, so the first state is not lost
         // to discovery; without one the run still goes ahead and the watchdog takes over.
         let wait = async {
-            io.state.wait_for_subscription(node).await;
-            io.commands.wait_for_publisher(node).await;
+            link.state.wait_for_subscription(node).await;
+            link.commands.wait_for_publisher(node).await;
         };
         if tokio::time::timeout(Duration::from_secs_f64(s.startup_timeout), wait).await.is_err() {
-            rosout(
-                node,
-                LogLevel::Warn,
-                &format!("no controller matched within startup_timeout = {} s: running anyway (fallback will engage)", s.startup_timeout),
-            );
+            rosout(node, LogLevel::Warn, &format!("no controller matched within startup_timeout = {} s: running anyway (fallback will engage)", s.startup_timeout));
         } else {
             // Matching comes early in discovery; the rest of it (both participants' endpoints,
             // ros_discovery_info) briefly keeps the DDS threads busy enough to delay samples by
@@ -159,73 +186,87 @@ async fn one_run(node: &ros2_client::Node, io: &mut io::Io, s: &RunSettings, sto
             tokio::time::sleep(Duration::from_secs_f64(s.discovery_settle)).await;
         }
     }
-    rosout(node, LogLevel::Info, &format!("run: {} {} {:?}, period {} s", s.suspension.name(), s.scenario, s.mode, s.spec.control_period));
+    rosout(node, LogLevel::Info, &format!("run: {} {} {}, period {} s", s.suspension.name(), s.scenario, s.pacing.mode.name(), s.spec.control_period));
+
+    // The loop on its own OS thread; its notices come back here for rosout.
     let t0 = std::time::Instant::now();
-    let outcome = match s.mode {
-        Mode::Lockstep => loops::lockstep(node, io, s, stop).await?,
-        Mode::Realtime => loops::realtime(node, io, s, stop).await?,
-    };
-    let wall = t0.elapsed().as_secs_f64();
-    let fallback_at_end = outcome.gate.in_fallback();
-    let counters = outcome.gate.counters;
-    let end_time = outcome.sim.time();
-    let result = outcome.sim.finish(&s.cfg);
-    let msg = report::assessment(s, &result, &counters, fallback_at_end, end_time);
-    io.record(&io.names.injury.clone(), &msg, end_time);
-    io.injury.async_publish(msg).await.map_err(|e| format!("publish injury assessment: {e:?}"))?;
-    let mut rep = serde_json::to_value(report::Report {
-        event: "report",
-        suspension: s.suspension.name(),
-        mode: match s.mode {
-            Mode::Lockstep => "lockstep",
-            Mode::Realtime => "realtime",
-        },
-        scenario: &s.scenario,
-        sink_rate: msg_sink_rate(s),
-        shock_duration: match s.spec.excitation {
-            seat_physics::Excitation::HalfSine { duration, .. } => duration,
-            _ => f64::NAN,
-        },
-        control_period: s.spec.control_period,
-        physics_step: s.spec.time_step,
-        measures: result.measures,
-        injury: report::rows(&result.measures),
-        counters,
-        fallback_active_at_end: fallback_at_end,
-    })?;
-    rep["interrupted"] = outcome.interrupted.into();
-    rep["fallback_times"] = serde_json::to_value(&outcome.fallback_times)?;
-    rep["wall_time_s"] = wall.into();
-    rep["sim_time_s"] = end_time.into();
-    println!("{rep}");
-    if !s.output_dir.is_empty() {
-        let dir = std::path::Path::new(&s.output_dir);
-        std::fs::write(dir.join(format!("{}_report.json", s.suspension.name())), serde_json::to_string_pretty(&rep)?)?;
-        let csv = std::fs::File::create(dir.join(format!("{}.csv", s.suspension.name())))?;
-        result.history.write_csv(std::io::BufWriter::new(csv), 1)?;
-        if let Some(r) = io.recorder.take() {
-            r.finish()?;
-        }
+    let (done_tx, mut done_rx) = tokio::sync::oneshot::channel();
+    let (note_tx, mut note_rx) = tokio::sync::mpsc::unbounded_channel();
+    let (model, spec, pacing, stop_flag) = (s.model.clone(), s.spec.clone(), s.pacing, stop.clone());
+    let spawned = std::thread::Builder::new().name("plant-loop".into()).spawn(move || {
+        let out = match link.attach(note_tx) {
+            Ok(()) => seat_loop::run(&model, spec, &pacing, &mut link, &stop_flag).map_err(|e| e.to_string()),
+            Err(e) => Err(format!("loop runtime: {e}")),
+        };
+        link.detach();
+        let _ = done_tx.send((link, out));
+    });
+    if let Err(e) = spawned {
+        return (None, Err(format!("loop thread: {e}").into()));
     }
-    if counters.fallback_activations > 0 {
-        rosout(
-            node,
-            LogLevel::Warn,
-            &format!(
-                "run finished with {} fallback activation(s), {} periods on fallback",
-                counters.fallback_activations, counters.fallback_periods
-            ),
-        );
+    let (mut link, outcome) = loop {
+        tokio::select! {
+            Some((level, text)) = note_rx.recv() => rosout(node, log_level(level), &text),
+            done = &mut done_rx => match done {
+                Ok(d) => break d,
+                Err(_) => return (None, Err("the plant loop thread died".into())),
+            },
+        }
+    };
+    while let Ok((level, text)) = note_rx.try_recv() {
+        rosout(node, log_level(level), &text);
+    }
+    let outcome = match outcome {
+        Ok(o) => o,
+        Err(e) => return (Some(link), Err(e.into())),
+    };
+    let (summary, result) = outcome.finish(&s.model);
+    let info = RunInfo { mode: s.pacing.mode, scenario: &s.scenario, wall_time_s: t0.elapsed().as_secs_f64() };
+    let rep = RunReport::new(&info, &summary, &result);
+    let msg = report::assessment(&rep);
+    link.record(&link.names.injury.clone(), &msg, rep.sim_time_s);
+    let published = injury.async_publish(msg).await.map_err(|e| format!("publish injury assessment: {e:?}"));
+    match serde_json::to_string(&rep) {
+        Ok(line) => println!("{line}"),
+        Err(e) => eprintln!("seat_plant_node: report: {e}"),
+    }
+    let mut failed: Vec<String> = Vec::new();
+    if !s.output_dir.is_empty() {
+        failed = write_outputs(Path::new(&s.output_dir), &rep, &result, link.recorder.take());
+    }
+    if rep.counters.fallback_activations > 0 {
+        let c = rep.counters;
+        rosout(node, LogLevel::Warn, &format!("run finished with {} fallback activation(s), {} periods on fallback", c.fallback_activations, c.fallback_periods));
     }
     // Give the reliable, latched assessment a moment to reach late subscribers' first
     // handshake before a possible exit (publishing is asynchronous).
     tokio::time::sleep(Duration::from_millis(100)).await;
-    Ok(())
+    if let Err(e) = published {
+        failed.push(e);
+    }
+    let result = if failed.is_empty() { Ok(()) } else { Err(failed.join("; ").into()) };
+    (Some(link), result)
 }
 
-fn msg_sink_rate(s: &RunSettings) -> f64 {
-    match s.spec.excitation {
-        seat_physics::Excitation::HalfSine { sink_rate, .. } => sink_rate,
-        _ => f64::NAN,
+/// Writes the report JSON, the CSV history and finishes the MCAP. Every file is attempted even
+/// if an earlier one failed; each failure names its file.
+fn write_outputs(dir: &Path, rep: &RunReport, result: &seat_sim::RunResult, recorder: Option<seat_msgs::McapRecorder>) -> Vec<String> {
+    let name = &rep.suspension;
+    let mut failed = Vec::new();
+    let report_path = dir.join(format!("{name}_report.json"));
+    let text = serde_json::to_string_pretty(rep).expect("a report serialises");
+    if let Err(e) = std::fs::write(&report_path, text) {
+        failed.push(format!("{}: {e}", report_path.display()));
     }
+    let csv_path = dir.join(format!("{name}.csv"));
+    let csv = std::fs::File::create(&csv_path).map_err(csv::Error::from).and_then(|f| result.history.write_csv(std::io::BufWriter::new(f), 1));
+    if let Err(e) = csv {
+        failed.push(format!("{}: {e}", csv_path.display()));
+    }
+    if let Some(r) = recorder {
+        if let Err(e) = r.finish() {
+            failed.push(format!("{}: {e}", dir.join(format!("{name}.mcap")).display()));
+        }
+    }
+    failed
 }

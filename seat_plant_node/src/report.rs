@@ -1,32 +1,8 @@
-//! The end of a run: the injury assessment message, the JSON report (the same measures
-//! `seat-testbed shock --format json` gives per suspension), and the CSV time histories.
+//! The end of a run as the InjuryAssessment message (the JSON report is `seat_loop::RunReport`).
 
-use injury::{injury_table, InjuryLevel, InjuryRow, Thresholds};
+use injury::InjuryLevel;
+use seat_loop::RunReport;
 use seat_msgs::msg::{InjuryAssessment, InjuryMeasure, SegmentPeak};
-use seat_sim::{RunMeasures, RunResult};
-use serde::Serialize;
-
-use crate::gate::Counters;
-use crate::settings::RunSettings;
-
-/// The report printed on stdout (one JSON line, `"event": "report"`) and written to
-/// `<output_dir>/<suspension>_report.json`.
-#[derive(Debug, Serialize)]
-pub struct Report<'a> {
-    pub event: &'static str,
-    pub suspension: &'static str,
-    pub mode: &'static str,
-    pub scenario: &'a str,
-    pub sink_rate: f64,
-    pub shock_duration: f64,
-    pub control_period: f64,
-    pub physics_step: f64,
-    #[serde(flatten)]
-    pub measures: RunMeasures,
-    pub injury: Vec<InjuryRow>,
-    pub counters: Counters,
-    pub fallback_active_at_end: bool,
-}
 
 fn level(l: InjuryLevel) -> u8 {
     match l {
@@ -36,27 +12,20 @@ fn level(l: InjuryLevel) -> u8 {
     }
 }
 
-pub fn rows(m: &RunMeasures) -> Vec<InjuryRow> {
-    injury_table(&m.forces_kn.to_newtons(), m.hic15, &Thresholds::default())
-}
-
-pub fn assessment(s: &RunSettings, r: &RunResult, c: &Counters, fallback_at_end: bool, end_time: f64) -> InjuryAssessment {
+/// The latched `seat/injury_assessment` of a run, stamped at its end.
+pub fn assessment(r: &RunReport) -> InjuryAssessment {
     let m = &r.measures;
     let peak = |p: seat_sim::DecelPeak| SegmentPeak { peak_deceleration: p.decel_g, time: p.time_s };
-    let rows = rows(m);
     let measure = |name: &str| {
-        let row = rows.iter().find(|x| x.measure == name).expect("row");
+        let row = r.injury.iter().find(|x| x.measure == name).expect("row");
         InjuryMeasure { value: row.value, moderate: row.moderate, severe: row.severe, level: level(row.level) }
     };
-    let (sink_rate, ts) = match s.spec.excitation {
-        seat_physics::Excitation::HalfSine { sink_rate, duration } => (sink_rate, duration),
-        _ => (f64::NAN, f64::NAN),
-    };
+    let c = &r.counters;
     InjuryAssessment {
-        header: seat_node::header(end_time),
-        suspension: s.suspension.name().into(),
-        sink_rate,
-        shock_duration: ts,
+        header: seat_node::header(r.sim_time_s),
+        suspension: r.suspension.clone(),
+        sink_rate: r.sink_rate.unwrap_or(f64::NAN),
+        shock_duration: r.shock_duration.unwrap_or(f64::NAN),
         seat: peak(m.peaks.seat),
         pelvis: peak(m.peaks.pelvis),
         upper_torso: peak(m.peaks.upper_torso),
@@ -77,6 +46,6 @@ pub fn assessment(s: &RunSettings, r: &RunResult, c: &Counters, fallback_at_end:
         commands_late: c.commands_late,
         commands_missing: c.commands_missing,
         fallback_activations: c.fallback_activations,
-        fallback_active_at_end: fallback_at_end,
+        fallback_active_at_end: r.fallback_active_at_end,
     }
 }

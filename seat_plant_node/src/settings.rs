@@ -1,46 +1,57 @@
-//! The plant's ROS parameters: their names, defaults (the paper's values, from the model
-//! configuration) and the typed settings of one run built from them. Errors name the parameter
-//! and its allowed range.
+//! The plant's ROS parameters: their names, defaults (from the configuration: the paper's
+//! values, or `model_config_file`) and the typed settings of one run built from them. Every
+//! quantity has one parameter, checked against its one range in `seat_config::limits`; errors
+//! name the parameter and its allowed range.
 
 use ros2_client::ParameterValue;
-use seat_config::ModelConfig;
+use seat_config::{check_pulse, check_window, check_yield_force, limits, Config, Gravity, ModelConfig};
+use seat_loop::{LoopSettings, Mode};
 use seat_node::{param_bool, param_f64, param_string, NodeError};
 use seat_physics::{Excitation, FloorTable, Suspension};
 use seat_sim::RunSpec;
 
 pub type Params = Vec<(String, ParameterValue)>;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Mode {
-    /// Deterministic sim time: publish state k, wait for its command, integrate, repeat.
-    Lockstep,
-    /// A wall-clock loop at `realtime_period`, applying the newest command.
-    Realtime,
-}
-
 /// Parameters that define the model: refused while a run is in progress (a run must stay
 /// one model from start to end).
 pub fn is_model_parameter(name: &str) -> bool {
-    name.starts_with(seat_node::MODEL_PREFIX) || name == "model_config_file" || name == "physics_step"
+    name.starts_with(seat_node::MODEL_PREFIX) || name == "physics_step"
+}
+
+/// Why a parameter cannot be set now (None: it can). `running`: a run is in progress.
+pub fn refusal(name: &str, running: bool) -> Option<String> {
+    match name {
+        "model_config_file" => {
+            Some("`model_config_file` is read at start-up only; set `model.*` parameters or restart the node".into())
+        }
+        "autostart" => Some("`autostart` is read at start-up only; set `start_run` to start a run".into()),
+        _ if running && is_model_parameter(name) => {
+            Some(format!("`{name}` is a model parameter and a run is in progress: refused (set it between runs)"))
+        }
+        _ => None,
+    }
 }
 
 /// Every parameter with its default.
-pub fn defaults(cfg: &ModelConfig, model_config_file: &str) -> Params {
+pub fn defaults(cfg: &Config, model_config_file: &str) -> Params {
     let s = |v: &str| ParameterValue::String(v.into());
     let d = ParameterValue::Double;
     let b = ParameterValue::Boolean;
+    let (crash, vib, num) = (&cfg.scenario.crash, &cfg.scenario.vibration, &cfg.numerics);
     let mut p: Params = vec![
         ("mode".into(), s("lockstep")),
         ("suspension".into(), s("semi-active")),
         ("scenario".into(), s("crash")),
-        ("sink_rate".into(), d(cfg.crash.sink_rate)),
-        ("shock_duration".into(), d(cfg.crash.duration)),
+        ("sink_rate".into(), d(crash.sink_rate)),
+        ("shock_duration".into(), d(crash.duration)),
         ("vibration_frequency".into(), d(5.0)),
+        ("vibration_amplitude".into(), d(vib.amplitude)),
+        ("gravity".into(), s("auto")),
         ("floor_csv".into(), s("")),
-        ("run_duration".into(), d(cfg.crash.run_duration)),
-        ("control_period".into(), d(cfg.controller.control_period)),
+        ("run_duration".into(), d(crash.run_duration)),
+        ("control_period".into(), d(num.control_period)),
         ("realtime_period".into(), d(0.001)),
-        ("physics_step".into(), d(cfg.numerics.time_step)),
+        ("physics_step".into(), d(num.time_step)),
         ("command_timeout".into(), d(0.02)),
         ("lockstep_timeout".into(), d(0.5)),
         ("discovery_settle".into(), d(0.5)),
@@ -53,27 +64,28 @@ pub fn defaults(cfg: &ModelConfig, model_config_file: &str) -> Params {
         ("publish_clock".into(), b(true)),
         ("model_config_file".into(), s(model_config_file)),
     ];
-    p.extend(seat_node::model_parameters(cfg, None));
+    let plant_keys: Vec<String> =
+        cfg.model.flatten().into_iter().map(|(k, _)| k).filter(|k| !CONTROLLER_ONLY.contains(&k.as_str())).collect();
+    let keys: Vec<&str> = plant_keys.iter().map(String::as_str).collect();
+    p.extend(seat_node::model_parameters(&cfg.model, Some(&keys)));
     p
 }
 
+/// Model quantities only the controller reads (the lag τ of Eq. 32, δ of Eq. 30): parameters
+/// of mr_controller_node, not of the plant, where setting them would change nothing.
+pub const CONTROLLER_ONLY: [&str; 2] = ["mr_damper.tau", "controller.delta_gain"];
+
 /// One run's settings.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct RunSettings {
-    pub cfg: ModelConfig,
-    pub mode: Mode,
+    pub model: ModelConfig,
     pub suspension: Suspension,
     pub scenario: String,
     pub spec: RunSpec,
-    /// Real time: fall back when no valid command came for this long (wall clock), s.
-    pub command_timeout: f64,
-    /// Lockstep: how long to wait for the answer to one state (wall clock; sim time is frozen
-    /// meanwhile) before counting it missing and falling back, s.
-    pub lockstep_timeout: f64,
+    pub pacing: LoopSettings,
     /// After the controller matched, wait this long for discovery traffic to die down, s.
     pub discovery_settle: f64,
     pub startup_timeout: f64,
-    pub fallback_yield_force: f64,
     pub output_dir: String,
     pub exit_after_run: bool,
     pub publish_clock: bool,
@@ -83,110 +95,257 @@ fn err(name: &str, why: String) -> NodeError {
     NodeError::Param { name: name.into(), why }
 }
 
-/// Builds (and so validates) a run from the parameters.
-pub fn run_settings(base: &ModelConfig, p: &Params) -> Result<RunSettings, NodeError> {
-    let mut cfg = seat_node::config_from_parameters(base, p)?;
-    let mode = match param_string(p, "mode")?.as_str() {
-        "lockstep" => Mode::Lockstep,
-        "realtime" => Mode::Realtime,
-        other => return Err(err("mode", format!("`{other}`: allowed lockstep, realtime"))),
-    };
+/// Builds (and so validates) a run from the parameters. Every parameter's range is checked
+/// whatever the scenario, so a bad value is refused when it is set, not when a later run needs it.
+pub fn run_settings(base: &Config, p: &Params) -> Result<RunSettings, NodeError> {
+    let model = seat_node::config_from_parameters(&base.model, p)?;
+    let mode_name = param_string(p, "mode")?;
+    let mode = Mode::from_name(&mode_name).ok_or_else(|| err("mode", format!("`{mode_name}`: allowed lockstep, realtime")))?;
     let sus_name = param_string(p, "suspension")?;
     let suspension = Suspension::from_name(&sus_name)
         .ok_or_else(|| err("suspension", format!("`{sus_name}`: allowed hydraulic, passive-mr, semi-active")))?;
-    let step = param_f64(p, "physics_step", |v| v > 0.0 && v <= 1e-3, "(0, 0.001] s")?;
-    let period = match mode {
-        Mode::Lockstep => param_f64(p, "control_period", |v| v > 0.0 && v <= 0.1, "(0, 0.1] s")?,
-        Mode::Realtime => param_f64(p, "realtime_period", |v| (1e-4..=0.1).contains(&v), "[0.0001, 0.1] s")?,
+    let step = param_f64(p, "physics_step", &limits::TIME_STEP)?;
+    let lockstep_period = param_f64(p, "control_period", &limits::CONTROL_PERIOD)?;
+    let realtime_period = param_f64(p, "realtime_period", &limits::REALTIME_PERIOD)?;
+    let (period_name, period) = match mode {
+        Mode::Lockstep => ("control_period", lockstep_period),
+        Mode::Realtime => ("realtime_period", realtime_period),
     };
-    let ratio = period / step;
-    if (ratio - ratio.round()).abs() > 1e-6 || ratio.round() < 1.0 {
-        let name = if mode == Mode::Lockstep { "control_period" } else { "realtime_period" };
-        return Err(err(name, format!("{period} s must be a whole multiple of physics_step {step} s")));
-    }
-    cfg.numerics.time_step = step;
-    cfg.controller.control_period = period;
-    let duration = param_f64(p, "run_duration", |v| v > 0.0 && v <= 3600.0, "(0, 3600] s")?;
-    let sink_rate = param_f64(p, "sink_rate", |v| v > 0.0 && v <= 100.0, "(0, 100] m/s")?;
-    let ts = param_f64(p, "shock_duration", |v| v > 0.0 && v <= 1.0, "(0, 1] s")?;
+    let duration = param_f64(p, "run_duration", &limits::RUN_DURATION)?;
+    check_window(("run_duration", duration), ("physics_step", step), (period_name, period))?;
+    let sink_rate = param_f64(p, "sink_rate", &limits::SINK_RATE)?;
+    let ts = param_f64(p, "shock_duration", &limits::PULSE_DURATION)?;
+    let frequency = param_f64(p, "vibration_frequency", &limits::VIBRATION_FREQUENCY)?;
+    let amplitude = param_f64(p, "vibration_amplitude", &limits::VIBRATION_AMPLITUDE)?;
+    let gravity_name = param_string(p, "gravity")?;
+    let gravity = match gravity_name.as_str() {
+        "auto" => None,
+        g => Some(Gravity::from_name(g).ok_or_else(|| {
+            err("gravity", format!("`{g}`: allowed auto (the scenario's: crash none, vibration static), none, static"))
+        })?),
+    };
     let scenario = param_string(p, "scenario")?;
+    let floor_csv = param_string(p, "floor_csv")?;
+
+    let mut cfg = base.clone();
+    cfg.model = model;
+    (cfg.numerics.time_step, cfg.numerics.control_period) = (step, period);
+    cfg.scenario.crash.run_duration = duration;
     let mut spec = RunSpec::crash(&cfg, suspension, sink_rate, ts);
     match scenario.as_str() {
-        "crash" => {}
+        "crash" => check_pulse(("shock_duration", ts), ("run_duration", duration))?,
         "vibration" => {
-            let f = param_f64(p, "vibration_frequency", |v| v > 0.0 && v <= 100.0, "(0, 100] Hz")?;
-            spec.excitation = Excitation::Sinusoid { amplitude: cfg.vibration.amplitude, frequency: f };
-            spec.gravity = cfg.vibration.gravity;
+            spec.excitation = Excitation::Sinusoid { amplitude, frequency };
+            spec.gravity = cfg.scenario.vibration.gravity;
         }
         "floor_csv" => {
-            let path = param_string(p, "floor_csv")?;
-            if path.is_empty() {
+            if floor_csv.is_empty() {
                 return Err(err("floor_csv", "scenario floor_csv needs a CSV path".into()));
             }
-            let table = FloorTable::from_csv(std::path::Path::new(&path), sink_rate).map_err(|e| err("floor_csv", e.to_string()))?;
+            let table = FloorTable::from_csv(std::path::Path::new(&floor_csv), sink_rate).map_err(|e| err("floor_csv", e.to_string()))?;
             spec.excitation = Excitation::Table(table);
         }
         other => return Err(err("scenario", format!("`{other}`: allowed crash, vibration, floor_csv"))),
     }
-    spec.duration = duration;
-    spec.time_step = step;
-    spec.control_period = period;
-    let fallback = param_f64(
-        p,
-        "fallback_yield_force",
-        |v| (0.0..=cfg.mr_damper.max_yield_force).contains(&v),
-        "[0, model.mr_damper.max_yield_force] N",
-    )?;
-    Ok(RunSettings {
+    if let Some(g) = gravity {
+        spec.gravity = g;
+    }
+    let pacing = LoopSettings {
         mode,
+        lockstep_timeout: param_f64(p, "lockstep_timeout", &limits::LOCKSTEP_TIMEOUT)?,
+        command_timeout: param_f64(p, "command_timeout", &limits::COMMAND_TIMEOUT)?,
+        fallback_yield_force: check_yield_force("fallback_yield_force", ros_node_kit::params::get_f64(p, "fallback_yield_force").map_err(|e| NodeError::Kit(e.to_string()))?, &cfg.model)?,
+    };
+    Ok(RunSettings {
         suspension,
         scenario,
         spec,
-        command_timeout: param_f64(p, "command_timeout", |v| v > 0.0 && v <= 60.0, "(0, 60] s")?,
-        lockstep_timeout: param_f64(p, "lockstep_timeout", |v| v > 0.0 && v <= 60.0, "(0, 60] s")?,
-        discovery_settle: param_f64(p, "discovery_settle", |v| (0.0..=60.0).contains(&v), "[0, 60] s")?,
-        startup_timeout: param_f64(p, "startup_timeout", |v| (0.0..=3600.0).contains(&v), "[0, 3600] s")?,
-        fallback_yield_force: fallback,
+        pacing,
+        discovery_settle: param_f64(p, "discovery_settle", &limits::DISCOVERY_SETTLE)?,
+        startup_timeout: param_f64(p, "startup_timeout", &limits::STARTUP_TIMEOUT)?,
         output_dir: param_string(p, "output_dir")?,
         exit_after_run: param_bool(p, "exit_after_run")?,
         publish_clock: param_bool(p, "publish_clock")?,
-        cfg,
+        model: cfg.model,
     })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use seat_studies::{closed_loop, RclfController};
 
     fn set(p: &mut Params, name: &str, v: ParameterValue) {
-        p.iter_mut().find(|(n, _)| n == name).unwrap().1 = v;
+        p.iter_mut().find(|(n, _)| n == name).unwrap_or_else(|| panic!("{name} not declared")).1 = v;
+    }
+
+    fn history_of(s: &RunSettings, suspension: Suspension) -> Vec<f64> {
+        let mut spec = s.spec.clone();
+        spec.suspension = suspension;
+        // The controller is another node with its own parameters: the paper's, fixed here.
+        let mut c = RclfController::from_model(&ModelConfig::default()).unwrap();
+        let sim = closed_loop(&s.model, spec, &mut c).unwrap();
+        let h = sim.history();
+        h.time.iter().chain(&h.stroke).chain(h.acceleration.iter().flatten()).copied().collect()
+    }
+
+    /// Another valid value of a parameter, and the (parameter, value) pairs that make it matter
+    /// (a vibration frequency only matters in a vibration run).
+    fn another(name: &str, v: &ParameterValue, csv: [&str; 2]) -> (ParameterValue, Vec<(&'static str, ParameterValue)>) {
+        let s = |x: &str| ParameterValue::String(x.into());
+        let none = Vec::new();
+        match (name, v) {
+            ("mode", _) => (s("realtime"), none),
+            ("suspension", _) => (s("hydraulic"), none),
+            ("scenario", _) => (s("vibration"), none),
+            ("gravity", _) => (s("static"), none),
+            ("floor_csv", _) => (s(csv[1]), vec![("scenario", s("floor_csv")), ("floor_csv", s(csv[0]))]),
+            ("output_dir", _) => (s("/tmp/elsewhere"), none),
+            ("model.upper_torso.k3_reading", _) => (s("compression_secant"), none),
+            ("control_period", _) => (ParameterValue::Double(2e-4), none),
+            ("realtime_period", _) => (ParameterValue::Double(2e-3), vec![("mode", s("realtime"))]),
+            ("physics_step", _) => (ParameterValue::Double(5e-5), none),
+            ("fallback_yield_force", _) => (ParameterValue::Double(100.0), none),
+            ("command_timeout", _) => (ParameterValue::Double(0.05), vec![("mode", s("realtime"))]),
+            ("vibration_frequency" | "vibration_amplitude", ParameterValue::Double(x)) => {
+                (ParameterValue::Double(x * 0.9), vec![("scenario", s("vibration"))])
+            }
+            ("model.mr_damper.max_yield_force", ParameterValue::Double(x)) => (ParameterValue::Double(x * 1.1), none),
+            // The spine is never stretched past the threshold in the paper's crash: the stiff
+            // branch of Eq. 10 matters when read on compression.
+            ("model.upper_torso.k3_threshold", ParameterValue::Double(x)) => {
+                (ParameterValue::Double(x * 0.9), vec![("model.upper_torso.k3_reading", s("compression_secant"))])
+            }
+            ("model.upper_torso.k3_stiff", ParameterValue::DoubleArray(a)) => (
+                ParameterValue::DoubleArray(a.iter().map(|x| x * 0.9).collect()),
+                vec![("model.upper_torso.k3_reading", s("compression_secant"))],
+            ),
+            (_, ParameterValue::Double(x)) => (ParameterValue::Double(if *x == 0.0 { 1.0 } else { x * 0.9 }), none),
+            (_, ParameterValue::DoubleArray(a)) => (ParameterValue::DoubleArray(a.iter().map(|x| x * 0.9).collect()), none),
+            (_, ParameterValue::Boolean(b)) => (ParameterValue::Boolean(!b), none),
+            (_, other) => panic!("{name}: no other value for {other:?}"),
+        }
+    }
+
+    /// Parameters that feed the simulated physics: changing one must change the time history.
+    /// (`model.mr_damper.max_yield_force` is the command gate's F_max here: it changes which
+    /// commands are applied, tested in seat_loop's supervisor, not the physics.)
+    fn feeds_the_physics(name: &str) -> bool {
+        (name.starts_with("model.") && name != "model.mr_damper.max_yield_force")
+            || matches!(
+                name,
+                "suspension"
+                    | "scenario"
+                    | "gravity"
+                    | "floor_csv"
+                    | "sink_rate"
+                    | "shock_duration"
+                    | "vibration_frequency"
+                    | "vibration_amplitude"
+                    | "run_duration"
+                    | "control_period"
+                    | "realtime_period"
+                    | "physics_step"
+                    | "mode"
+            )
+    }
+
+    #[test]
+    fn every_parameter_changes_the_run_or_is_refused_with_a_reason() {
+        let dir = std::env::temp_dir().join(format!("plant-params-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // 30 and 40 ms, 6.71 m/s half-sines written as measured pulses.
+        let csv = [0.03, 0.04].map(|ts: f64| {
+            let path = dir.join(format!("pulse_{ts}.csv"));
+            let mut text = String::from("time_s,acceleration_m_s2\n");
+            for k in 0..=(ts / 1e-4).round() as u32 {
+                let t = k as f64 * 1e-4;
+                text += &format!("{t},{}\n", -6.71 * std::f64::consts::PI / (2.0 * ts) * (std::f64::consts::PI * t / ts).sin());
+            }
+            std::fs::write(&path, text).unwrap();
+            path.display().to_string()
+        });
+        let cfg = Config::default();
+        let defaults = defaults(&cfg, "");
+        assert!(defaults.iter().all(|(n, _)| !n.starts_with("model.crash") && !n.starts_with("model.numerics") && !n.starts_with("model.vibration")));
+        assert!(CONTROLLER_ONLY.iter().all(|k| defaults.iter().all(|(n, _)| n != &format!("model.{k}"))));
+        let mut refused = Vec::new();
+        for (name, value) in &defaults {
+            if name == "start_run" {
+                // The trigger: not a setting of the run but the start of one (main.rs; over DDS
+                // in tests/driver/test_parameters.py). It must never be refused.
+                assert_eq!(refusal(name, true), None);
+                continue;
+            }
+            if let Some(why) = refusal(name, false) {
+                assert!(why.contains(name.as_str()) && why.contains("start-up"), "{name}: {why}");
+                refused.push(name.clone());
+                continue;
+            }
+            let (other, context) = another(name, value, [&csv[0], &csv[1]]);
+            let mut before = defaults.clone();
+            for (k, v) in &context {
+                set(&mut before, k, v.clone());
+            }
+            let mut after = before.clone();
+            set(&mut after, name, other.clone());
+            let a = run_settings(&cfg, &before).unwrap_or_else(|e| panic!("{name} context: {e}"));
+            let b = run_settings(&cfg, &after).unwrap_or_else(|e| panic!("{name} = {other:?} refused: {e}"));
+            assert_ne!(a, b, "{name}: setting it to {other:?} changes nothing");
+            if feeds_the_physics(name) {
+                let changed = if name == "suspension" {
+                    history_of(&a, a.suspension) != history_of(&b, b.suspension)
+                } else {
+                    Suspension::ALL.iter().any(|&s| history_of(&a, s) != history_of(&b, s))
+                };
+                assert!(changed, "{name}: accepted, but no suspension's time history changes");
+            }
+        }
+        assert_eq!(refused, ["autostart", "model_config_file"]);
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
     fn defaults_make_the_papers_crash() {
-        let cfg = ModelConfig::default();
+        let cfg = Config::default();
         let r = run_settings(&cfg, &defaults(&cfg, "")).unwrap();
-        assert_eq!(r.mode, Mode::Lockstep);
+        assert_eq!(r.pacing.mode, Mode::Lockstep);
         assert_eq!(r.suspension, Suspension::SemiActive);
         assert_eq!(r.spec, RunSpec::crash(&cfg, Suspension::SemiActive, 6.71, 0.03));
     }
 
     #[test]
-    fn bad_parameters_are_named() {
-        let cfg = ModelConfig::default();
+    fn bad_parameters_are_named_with_their_range() {
+        let cfg = Config::default();
         for (name, v, expect) in [
-            ("suspension", ParameterValue::String("air".into()), "hydraulic, passive-mr"),
-            ("sink_rate", ParameterValue::Double(f64::NAN), "(0, 100]"),
-            ("control_period", ParameterValue::Double(1.5e-4), "whole multiple"),
-            ("fallback_yield_force", ParameterValue::Double(-5.0), "fallback_yield_force"),
-            ("model.head.mass", ParameterValue::Double(0.0), "head.mass"),
-            ("mode", ParameterValue::String("fast".into()), "lockstep, realtime"),
+            ("suspension", ParameterValue::String("air".into()), &["hydraulic, passive-mr"][..]),
+            ("sink_rate", ParameterValue::Double(f64::NAN), &["sink_rate", "(0, 100] m/s"]),
+            ("control_period", ParameterValue::Double(1.5e-4), &["control_period", "physics_step", "whole multiple"]),
+            ("fallback_yield_force", ParameterValue::Double(-5.0), &["fallback_yield_force", ">= 0 N"]),
+            ("fallback_yield_force", ParameterValue::Double(2000.0), &["fallback_yield_force", "max_yield_force"]),
+            ("model.head.mass", ParameterValue::Double(0.0), &["head.mass", "> 0 kg"]),
+            ("mode", ParameterValue::String("fast".into()), &["lockstep, realtime"]),
+            ("vibration_frequency", ParameterValue::Double(500.0), &["vibration_frequency", "(0, 100] Hz"]),
+            ("shock_duration", ParameterValue::Double(0.2), &["shock_duration", "run_duration"]),
+            ("gravity", ParameterValue::String("up".into()), &["gravity", "auto", "static"]),
         ] {
             let mut p = defaults(&cfg, "");
             set(&mut p, name, v);
             let e = run_settings(&cfg, &p).unwrap_err().to_string();
-            assert!(e.contains(expect), "{name}: {e}");
+            assert!(expect.iter().all(|x| e.contains(x)), "{name}: {e}");
         }
         assert!(is_model_parameter("model.pelvis.mass") && !is_model_parameter("sink_rate"));
+        assert!(refusal("model.pelvis.mass", true).is_some() && refusal("model.pelvis.mass", false).is_none());
+    }
+
+    #[test]
+    fn a_run_too_long_to_record_is_refused_naming_both_parameters() {
+        // Each value alone is in range; together they would need 3.6e9 steps of history.
+        let cfg = Config::default();
+        let mut p = defaults(&cfg, "");
+        set(&mut p, "physics_step", ParameterValue::Double(1e-6));
+        set(&mut p, "run_duration", ParameterValue::Double(3600.0));
+        let e = run_settings(&cfg, &p).unwrap_err().to_string();
+        assert!(e.contains("run_duration") && e.contains("physics_step") && e.contains("at most"), "{e}");
     }
 }

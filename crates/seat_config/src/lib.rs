@@ -26,7 +26,7 @@ pub use limits::{Bound, Limit};
 pub use model::*;
 pub use numerics::Numerics;
 pub use scenario::{Crash, Gravity, Scenario, Vibration};
-pub use validate::{check_window, check_yield_force, limit, ConfigError, Named};
+pub use validate::{check_pulse, check_window, check_yield_force, limit, ConfigError, Named};
 
 /// Standard gravity, m/s² (the g of every deceleration reported in g).
 pub const G: f64 = 9.80665;

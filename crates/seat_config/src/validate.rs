@@ -63,6 +63,18 @@ pub fn check_window(duration: Named, step: Named, period: Named) -> Result<(), C
     Ok(())
 }
 
+/// A half-sine pulse shorter than the run it drives (else the measures would see half a pulse).
+pub fn check_pulse(pulse: Named, run: Named) -> Result<(), ConfigError> {
+    if pulse.1 < run.1 {
+        Ok(())
+    } else {
+        Err(ConfigError::Conflict {
+            keys: [pulse.0.into(), run.0.into()],
+            why: format!("the {} s pulse must end within the {} s run", pulse.1, run.1),
+        })
+    }
+}
+
 /// `v` in [0, mr_damper.max_yield_force], naming `name`.
 pub fn check_yield_force(name: &str, v: f64, model: &ModelConfig) -> Result<f64, ConfigError> {
     limits::YIELD_FORCE.check(name, v)?;
@@ -112,7 +124,7 @@ impl Scenario {
         limits::VIBRATION_AMPLITUDE.check("vibration.amplitude", v.amplitude)?;
         limits::SETTLE_TIME.check("vibration.settle_time", v.settle_time)?;
         limits::MEASURE_CYCLES.check("vibration.measure_cycles", v.measure_cycles as f64)?;
-        Ok(())
+        check_pulse(("crash.duration", c.duration), ("crash.run_duration", c.run_duration))
     }
 }
 

@@ -1,12 +1,13 @@
 //! What seat_plant_node and mr_controller_node share, kept out of both binaries so each stays a
-//! thin shell: the model configuration exposed as ROS parameters (`model.<section>.<key>`, the
-//! paper's Table 1 as their defaults, a `model_config_file` TOML in between), topic creation
-//! with the QoS of [`seat_msgs::qos`], and header stamps.
+//! thin shell: the physical model exposed as ROS parameters (`model.<section>.<key>`, the
+//! paper's Table 1 as their defaults, a `model_config_file` TOML in between), range-checked
+//! run parameters from [`seat_config::limits`], topic creation from the [`seat_msgs::topics`]
+//! table, and header stamps.
 
-use ros2_client::{MessageTypeName, Node, ParameterValue};
+use ros2_client::{Node, ParameterValue};
 use ros_node_kit::NodeIdentity;
 use rustdds::Topic;
-use seat_config::ModelConfig;
+use seat_config::{Config, Limit, ModelConfig};
 use seat_msgs::builtin_interfaces::Time;
 use seat_msgs::std_msgs::Header;
 use serde_json::Value;
@@ -47,12 +48,12 @@ pub fn model_parameters(cfg: &ModelConfig, only: Option<&[&str]>) -> Vec<(String
         .collect()
 }
 
-/// Loads the base config: Table 1, or the TOML file named by `model_config_file` ("" = none).
-pub fn base_config(model_config_file: &str) -> Result<ModelConfig, NodeError> {
+/// Loads the base config: the paper's, or the TOML file named by `model_config_file` ("" = none).
+pub fn base_config(model_config_file: &str) -> Result<Config, NodeError> {
     if model_config_file.is_empty() {
-        Ok(ModelConfig::default())
+        Ok(Config::default())
     } else {
-        Ok(ModelConfig::from_toml_file(std::path::Path::new(model_config_file))?)
+        Ok(Config::from_toml_file(std::path::Path::new(model_config_file))?)
     }
 }
 
@@ -78,14 +79,11 @@ pub fn param_string(params: &[(String, ParameterValue)], name: &str) -> Result<S
     }
 }
 
-/// Reads a number parameter and checks it lies in `range` (inclusive), naming both on error.
-pub fn param_f64(params: &[(String, ParameterValue)], name: &str, ok: impl Fn(f64) -> bool, allowed: &str) -> Result<f64, NodeError> {
+/// Reads a number parameter and checks it against its [`Limit`] (errors name the parameter and
+/// the range).
+pub fn param_f64(params: &[(String, ParameterValue)], name: &str, limit: &Limit) -> Result<f64, NodeError> {
     let v = ros_node_kit::params::get_f64(params, name).map_err(|e| NodeError::Kit(e.to_string()))?;
-    if v.is_finite() && ok(v) {
-        Ok(v)
-    } else {
-        Err(NodeError::Param { name: name.into(), why: format!("{v} is out of range: allowed {allowed}") })
-    }
+    Ok(limit.check(name, v)?)
 }
 
 /// Reads a bool parameter.
@@ -96,17 +94,15 @@ pub fn param_bool(params: &[(String, ParameterValue)], name: &str) -> Result<boo
     }
 }
 
-/// Creates the topic `name` (relative names resolved and remapped for this node) of seat_msgs
-/// type `type_name`, with the QoS of [`seat_msgs::qos::for_topic`]. Returns the topic and its
-/// resolved name.
-pub fn create_topic(node: &Node, id: &NodeIdentity, name: &str, package: &str, type_name: &str) -> Result<(Topic, String), NodeError> {
-    let qos = seat_msgs::qos::for_topic(name).ok_or_else(|| NodeError::Kit(format!("no QoS for topic {name}")))?;
-    let resolved = id.resolve_topic(name).map_err(|e| NodeError::Kit(e.to_string()))?;
+/// Creates a topic of the [`seat_msgs::topics::typed`] table (relative names resolved and
+/// remapped for this node), with its type and QoS. Returns the topic and its resolved name.
+pub fn create_topic<M: seat_msgs::RosMsg>(node: &Node, id: &NodeIdentity, topic: &seat_msgs::topics::Topic<M>) -> Result<(Topic, String), NodeError> {
+    let resolved = id.resolve_topic(topic.name).map_err(|e| NodeError::Kit(e.to_string()))?;
     let ros_name = ros_node_kit::to_ros2_name(&resolved).map_err(|e| NodeError::Kit(e.to_string()))?;
-    let topic = node
-        .create_topic(&ros_name, MessageTypeName::new(package, type_name), &qos)
+    let dds_topic = node
+        .create_topic(&ros_name, topic.type_name(), &topic.qos)
         .map_err(|e| NodeError::Kit(format!("create topic {resolved}: {e:?}")))?;
-    Ok((topic, resolved))
+    Ok((dds_topic, resolved))
 }
 
 /// A seat_msgs header at time `t` (s).
@@ -125,15 +121,11 @@ mod tests {
 
     #[test]
     fn stamps_match_the_offline_quantisation() {
-        // The offline engine hands the controller seat_sim-style stamp times; the nodes get them
-        // from the header. They must be the same f64 for lockstep == offline, bit for bit.
+        // The offline engine hands the controller sim_time stamp times; the nodes get them from
+        // the header. They must be the same f64 for lockstep == offline, bit for bit.
         for k in 0..20000u64 {
             let t = k as f64 * 1e-4;
-            let q = {
-                let nanos = (t * 1e9).round() as i64;
-                (nanos.div_euclid(1_000_000_000) as i32) as f64 + (nanos.rem_euclid(1_000_000_000) as u32) as f64 * 1e-9
-            };
-            assert_eq!(stamp_seconds(&header(t)).to_bits(), q.to_bits(), "at {t}");
+            assert_eq!(stamp_seconds(&header(t)).to_bits(), sim_time::stamp_seconds(t).to_bits(), "at {t}");
         }
     }
 
@@ -141,8 +133,9 @@ mod tests {
     fn model_parameters_round_trip() {
         let cfg = ModelConfig::default();
         let p = model_parameters(&cfg, None);
+        assert!(p.iter().all(|(k, _)| !k.starts_with("model.crash") && !k.starts_with("model.numerics")), "{p:?}");
         assert!(p.iter().any(|(k, v)| k == "model.pelvis.mass" && *v == ParameterValue::Double(29.0)));
-        assert!(p.iter().any(|(k, v)| k == "model.vibration.measure_cycles" && matches!(v, ParameterValue::Integer(_))));
+        assert!(p.iter().any(|(k, v)| k == "model.upper_torso.k3_reading" && matches!(v, ParameterValue::String(_))));
         assert_eq!(config_from_parameters(&cfg, &p).unwrap(), cfg);
         let bad = vec![("model.head.mass".to_string(), ParameterValue::Double(-1.0))];
         let e = config_from_parameters(&cfg, &bad).unwrap_err().to_string();
@@ -157,8 +150,8 @@ pub struct Startup {
     pub ros: ros_node_kit::RosArgs,
     pub dds: ros_node_kit::DdsEnv,
     pub id: NodeIdentity,
-    /// Table 1, or the `model_config_file` named by the parameters.
-    pub base: ModelConfig,
+    /// The paper's configuration, or the `model_config_file` named by the parameters.
+    pub base: Config,
     /// Every parameter with its start-up value: defaults < model_config_file < params files < -p.
     pub params: Vec<(String, ParameterValue)>,
 }
@@ -169,7 +162,7 @@ pub struct Startup {
 pub fn startup(
     node_name: &'static str,
     about: &'static str,
-    defaults: impl Fn(&ModelConfig, &str) -> Vec<(String, ParameterValue)>,
+    defaults: impl Fn(&Config, &str) -> Vec<(String, ParameterValue)>,
 ) -> Result<Startup, Box<dyn std::error::Error>> {
     let (ros, rest) = ros_node_kit::RosArgs::from_env()?;
     // Exits by itself: 0 for --help, 2 with a usage message for anything unknown.
@@ -183,7 +176,7 @@ pub fn startup(
     };
     // model_config_file is itself a parameter: resolve once with Table 1 to find it, then again
     // with its values as the defaults, so files and -p still win over it.
-    let first = resolve(defaults(&ModelConfig::default(), ""))?;
+    let first = resolve(defaults(&Config::default(), ""))?;
     let file = param_string(&first, "model_config_file")?;
     let base = base_config(&file)?;
     let params = resolve(defaults(&base, &file))?;
@@ -197,6 +190,8 @@ pub fn startup(
 pub struct ParameterStore {
     pub values: std::sync::Arc<std::sync::Mutex<Vec<(String, ParameterValue)>>>,
     pub changed: std::sync::Arc<std::sync::atomic::AtomicBool>,
+    /// Raised on every accepted change (a node waits on it instead of polling).
+    pub notify: std::sync::Arc<tokio::sync::Notify>,
 }
 
 impl ParameterStore {
@@ -204,6 +199,7 @@ impl ParameterStore {
         ParameterStore {
             values: std::sync::Arc::new(std::sync::Mutex::new(params.to_vec())),
             changed: std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false)),
+            notify: std::sync::Arc::new(tokio::sync::Notify::new()),
         }
     }
 
@@ -224,7 +220,7 @@ impl ParameterStore {
         refuse: impl Fn(&str) -> Option<String> + Send + Sync + 'static,
         check: impl Fn(&[(String, ParameterValue)]) -> Result<(), String> + Send + Sync + 'static,
     ) -> ros2_client::NodeOptions {
-        let (vstore, sstore, changed) = (self.values.clone(), self.values.clone(), self.changed.clone());
+        let (vstore, sstore, changed, notify) = (self.values.clone(), self.values.clone(), self.changed.clone(), self.notify.clone());
         options
             .parameter_validator(Box::new(move |name, value| {
                 let mut candidate = vstore.lock().unwrap().clone();
@@ -245,6 +241,7 @@ impl ParameterStore {
                     if slot.1 != *value {
                         slot.1 = value.clone();
                         changed.store(true, std::sync::atomic::Ordering::SeqCst);
+                        notify.notify_one();
                     }
                 }
                 Ok(())

@@ -6,8 +6,9 @@
 use std::time::Instant;
 
 use injury::Thresholds;
-use seat_config::ModelConfig;
-use seat_sim::{studies, Suspension};
+use seat_config::Config;
+use seat_sim::Suspension;
+use seat_studies::studies;
 
 fn median_ms(n: usize, mut f: impl FnMut()) -> (f64, Vec<f64>) {
     f(); // warm-up: rayon's pool and the page cache, which a CLI run pays once too
@@ -24,10 +25,10 @@ fn median_ms(n: usize, mut f: impl FnMut()) -> (f64, Vec<f64>) {
 
 fn main() {
     let n: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(11).max(1);
-    let cfg = ModelConfig::default();
+    let cfg = Config::default();
     let th = Thresholds::default();
     let all = Suspension::ALL;
-    let ts = cfg.crash.duration;
+    let ts = cfg.scenario.crash.duration;
     let (shock, _) = median_ms(n, || {
         studies::shock(&cfg, 6.71, ts, &all).expect("shock");
     });

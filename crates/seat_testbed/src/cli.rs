@@ -5,6 +5,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use seat_config::{limits, Limit};
 use seat_sim::Suspension;
 
 #[derive(Debug, Parser)]
@@ -96,7 +97,7 @@ pub struct ShockArgs {
     /// Initial sink rate v0, m/s, in (0, 100] [default: crash.sink_rate of the config, 6.71]
     #[arg(long, value_name = "M_S", value_parser = parse_sink_rate)]
     pub v0: Option<f64>,
-    /// Half-sine pulse duration t_s, s, > 0 [default: crash.duration of the config, 0.030]
+    /// Half-sine pulse duration t_s, s, in (0, 1] and shorter than crash.run_duration [default: crash.duration of the config, 0.030]
     #[arg(long, value_name = "S", value_parser = parse_duration)]
     pub ts: Option<f64>,
     #[arg(long, value_enum, default_value_t = SuspensionArg::All)]
@@ -130,10 +131,10 @@ pub struct SweepArgs {
 // Lets `--ts -0.01` reach the range check (and its message) instead of reading as a flag.
 #[command(allow_negative_numbers = true)]
 pub struct VibrationArgs {
-    /// Lowest frequency, Hz, > 0
+    /// Lowest frequency, Hz, in (0, 100]
     #[arg(long, value_name = "HZ", default_value_t = 0.5, value_parser = parse_frequency)]
     pub from: f64,
-    /// Highest frequency, Hz, > 0, >= --from
+    /// Highest frequency, Hz, in (0, 100], >= --from
     #[arg(long, value_name = "HZ", default_value_t = 20.0, value_parser = parse_frequency)]
     pub to: f64,
     /// Number of frequencies, log-spaced, >= 2
@@ -165,23 +166,22 @@ fn parse_f64(s: &str) -> Result<f64, String> {
     s.trim().parse::<f64>().map_err(|_| format!("`{s}` is not a number"))
 }
 
-fn parse_sink_rate(s: &str) -> Result<f64, String> {
+/// A value checked against its one range in `seat_config::limits` (clap names the flag).
+fn parse_limited(s: &str, limit: &Limit) -> Result<f64, String> {
     let v = parse_f64(s)?;
-    if v.is_finite() && v > 0.0 && v <= 100.0 {
+    if limit.contains(v) {
         Ok(v)
     } else {
-        Err(format!("{v} m/s is out of range: allowed finite, in (0, 100] m/s"))
+        Err(format!("{v} {} is out of range: allowed {} ({})", limit.unit, limit.allowed(), limit.key))
     }
 }
 
+fn parse_sink_rate(s: &str) -> Result<f64, String> {
+    parse_limited(s, &limits::SINK_RATE)
+}
+
 fn parse_duration(s: &str) -> Result<f64, String> {
-    let v = parse_f64(s)?;
-    // An upper bound keeps a typo (30 instead of 0.030) from silently simulating nothing useful.
-    if v.is_finite() && v > 0.0 && v <= 1.0 {
-        Ok(v)
-    } else {
-        Err(format!("{v} s is out of range: allowed finite, in (0, 1] s"))
-    }
+    parse_limited(s, &limits::PULSE_DURATION)
 }
 
 fn parse_step(s: &str) -> Result<f64, String> {
@@ -194,12 +194,7 @@ fn parse_step(s: &str) -> Result<f64, String> {
 }
 
 fn parse_frequency(s: &str) -> Result<f64, String> {
-    let v = parse_f64(s)?;
-    if v.is_finite() && v > 0.0 && v <= 1000.0 {
-        Ok(v)
-    } else {
-        Err(format!("{v} Hz is out of range: allowed finite, in (0, 1000] Hz"))
-    }
+    parse_limited(s, &limits::VIBRATION_FREQUENCY)
 }
 
 fn parse_points(s: &str) -> Result<usize, String> {

@@ -23,7 +23,7 @@ use std::process::ExitCode;
 
 use clap::{CommandFactory, Parser};
 use injury::Thresholds;
-use seat_config::ModelConfig;
+use seat_config::{check_pulse, limits, Config};
 
 use cli::{check_range, Cli, Command, Format};
 
@@ -56,8 +56,8 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> Result<(), Failure> {
     let cfg = match &cli.common.config {
-        Some(path) => ModelConfig::from_toml_file(path).map_err(|e| Failure::Usage(format!("--config: {e}")))?,
-        None => ModelConfig::default(),
+        Some(path) => Config::from_toml_file(path).map_err(|e| Failure::Usage(format!("--config: {e}")))?,
+        None => Config::default(),
     };
     if cli.dump_config || matches!(cli.command, Some(Command::Config)) {
         print!("{}", cfg.to_toml_string());
@@ -75,8 +75,8 @@ fn run(cli: Cli) -> Result<(), Failure> {
     }
     match command {
         Command::Shock(a) => {
-            let v0 = a.v0.unwrap_or(cfg.crash.sink_rate);
-            let ts = a.ts.unwrap_or(cfg.crash.duration);
+            let v0 = a.v0.unwrap_or(cfg.scenario.crash.sink_rate);
+            let ts = a.ts.unwrap_or(cfg.scenario.crash.duration);
             check_crash(&cfg, v0, ts)?;
             let r = report::shock(&cfg, v0, ts, &a.suspension.list(), &th).map_err(run_err("shock run"))?;
             emit(format, || output::table::shock(&r), &r);
@@ -86,7 +86,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
         }
         Command::Sweep(a) => {
             check_range(a.from, a.to, Some(a.step), "m/s").map_err(Failure::Usage)?;
-            let ts = a.ts.unwrap_or(cfg.crash.duration);
+            let ts = a.ts.unwrap_or(cfg.scenario.crash.duration);
             check_crash(&cfg, a.from, ts)?;
             let r = report::sweep(&cfg, a.from, a.to, a.step, ts, &a.suspension.list(), &th).map_err(run_err("sweep run"))?;
             emit(format, || output::table::sweep(&r, a.table_step), &r);
@@ -106,8 +106,8 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let Some(dir) = out else {
                 return Err(Failure::Usage("figures needs --out DIR (where the PNG, CSV and JSON files go)".into()));
             };
-            let v0 = a.v0.unwrap_or(cfg.crash.sink_rate);
-            let ts = a.ts.unwrap_or(cfg.crash.duration);
+            let v0 = a.v0.unwrap_or(cfg.scenario.crash.sink_rate);
+            let ts = a.ts.unwrap_or(cfg.scenario.crash.duration);
             check_crash(&cfg, v0, ts)?;
             let all = seat_sim::Suspension::ALL;
             let shock = report::shock(&cfg, v0, ts, &all, &th).map_err(run_err("shock run"))?;
@@ -147,17 +147,11 @@ fn run(cli: Cli) -> Result<(), Failure> {
 
 /// Re-checks v0 and t_s when they come from the config file (clap checked the flags), and that
 /// the pulse fits in the simulated run (else the measures would see half a pulse).
-fn check_crash(cfg: &ModelConfig, v0: f64, ts: f64) -> Result<(), Failure> {
-    if !(v0.is_finite() && v0 > 0.0 && v0 <= 100.0) {
-        return Err(Failure::Usage(format!("--v0 (or crash.sink_rate) = {v0} m/s is out of range: allowed finite, in (0, 100] m/s")));
-    }
-    if !(ts.is_finite() && ts > 0.0 && ts < cfg.crash.run_duration) {
-        return Err(Failure::Usage(format!(
-            "--ts (or crash.duration) = {ts} s is out of range: allowed finite, in (0, crash.run_duration = {} s)",
-            cfg.crash.run_duration
-        )));
-    }
-    Ok(())
+fn check_crash(cfg: &Config, v0: f64, ts: f64) -> Result<(), Failure> {
+    let usage = |e: seat_config::ConfigError| Failure::Usage(e.to_string());
+    limits::SINK_RATE.check("--v0 (or crash.sink_rate)", v0).map_err(usage)?;
+    limits::PULSE_DURATION.check("--ts (or crash.duration)", ts).map_err(usage)?;
+    check_pulse(("--ts (or crash.duration)", ts), ("crash.run_duration", cfg.scenario.crash.run_duration)).map_err(usage)
 }
 
 fn emit<T: serde::Serialize>(format: Format, table: impl FnOnce() -> String, value: &T) {

@@ -246,7 +246,7 @@ pub fn fig5(r: &SweepReport, path: &Path) -> Result<(), PlotError> {
     let root = root.titled(&title, (FAMILY, 20)).map_err(err)?;
     let panels = root.split_evenly((3, 2));
     let th = r.thresholds;
-    type Pick = fn(&seat_sim::studies::SweepRow) -> f64;
+    type Pick = fn(&seat_studies::studies::SweepRow) -> f64;
     let measures: [(&str, &str, Pick, f64, f64); 5] = [
         ("a) Pelvis force", "force (kN)", |x| x.forces_kn.pelvis, th.pelvis.moderate / 1e3, th.pelvis.severe / 1e3),
         (

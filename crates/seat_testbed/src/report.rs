@@ -2,8 +2,8 @@
 //! formats cannot disagree: each is a view of one report.
 
 use injury::{injury_table, InjuryRow, Thresholds};
-use seat_config::{Gravity, ModelConfig};
-use seat_sim::studies::{self, Crossings, SweepRow, VibrationRow};
+use seat_config::{Config, Gravity};
+use seat_studies::studies::{self, Crossings, SweepRow, VibrationRow};
 use seat_sim::{RunError, RunMeasures, RunResult, Suspension};
 use serde::ser::{Serialize, SerializeMap, Serializer};
 
@@ -55,7 +55,7 @@ pub struct ShockReport {
     pub runs: Vec<RunResult>,
 }
 
-pub fn shock(cfg: &ModelConfig, v0: f64, ts: f64, which: &[Suspension], th: &Thresholds) -> Result<ShockReport, RunError> {
+pub fn shock(cfg: &Config, v0: f64, ts: f64, which: &[Suspension], th: &Thresholds) -> Result<ShockReport, RunError> {
     let runs = studies::shock(cfg, v0, ts, which)?;
     let entries = runs
         .iter()
@@ -68,7 +68,7 @@ pub fn shock(cfg: &ModelConfig, v0: f64, ts: f64, which: &[Suspension], th: &Thr
         study: "shock",
         sink_rate: v0,
         shock_duration: ts,
-        gravity: cfg.crash.gravity,
+        gravity: cfg.scenario.crash.gravity,
         suspensions: BySuspension(entries),
         runs,
     })
@@ -136,7 +136,7 @@ pub struct SweepReport {
 }
 
 pub fn sweep(
-    cfg: &ModelConfig,
+    cfg: &Config,
     from: f64,
     to: f64,
     step: f64,
@@ -182,7 +182,7 @@ pub struct VibrationReport {
     pub suspensions: BySuspension<VibrationEntry>,
 }
 
-pub fn vibration(cfg: &ModelConfig, from: f64, to: f64, points: usize, which: &[Suspension]) -> Result<VibrationReport, RunError> {
+pub fn vibration(cfg: &Config, from: f64, to: f64, points: usize, which: &[Suspension]) -> Result<VibrationReport, RunError> {
     let freqs = studies::log_frequencies(from, to, points);
     let bar = progress::bar((freqs.len() * which.len()) as u64, "vibration");
     let series = studies::vibration(cfg, &freqs, which, &|| bar.inc(1))?;
@@ -190,8 +190,8 @@ pub fn vibration(cfg: &ModelConfig, from: f64, to: f64, points: usize, which: &[
     let entries = series.into_iter().map(|s| (s.suspension, VibrationEntry { rows: s.rows })).collect();
     Ok(VibrationReport {
         study: "vibration",
-        amplitude_m: cfg.vibration.amplitude,
-        gravity: cfg.vibration.gravity,
+        amplitude_m: cfg.scenario.vibration.amplitude,
+        gravity: cfg.scenario.vibration.gravity,
         frequencies_hz: freqs,
         suspensions: BySuspension(entries),
     })

@@ -123,9 +123,9 @@ fn out_dir_gets_csv_with_documented_headers() {
     assert!(o.status.success(), "{}", stderr(&o));
     let csv = std::fs::read_to_string(d.join("shock_semi-active.csv")).unwrap();
     let mut lines = csv.lines();
-    assert_eq!(lines.next().unwrap(), seat_sim::History::CSV_HEADER);
+    assert_eq!(lines.next().unwrap(), seat_sim::History::csv_header());
     let first: Vec<f64> = lines.next().unwrap().split(',').map(|x| x.parse().unwrap()).collect();
-    assert_eq!(first.len(), seat_sim::History::CSV_HEADER.split(',').count());
+    assert_eq!(first.len(), seat_sim::History::csv_header().split(',').count());
     assert_eq!(first[0], 0.0);
 
     let o = run(&["sweep", "--from", "6.5", "--to", "7.0", "--step", "0.25", "--out", d.to_str().unwrap(), "--format", "json"]);

@@ -21,25 +21,29 @@ fn tmpdir(name: &str) -> PathBuf {
     d
 }
 
-/// Writes `<s>_report.json` + `<s>.csv` as seat_plant_node does, from `shock --out` output.
+/// Writes `<s>_report.json` + `<s>.csv` as seat_plant_node does (its own report type, from
+/// offline runs of the same crash), and returns what `shock --format json` prints for it.
 fn plant_dir(name: &str, v0: &str) -> (PathBuf, serde_json::Value) {
-    let src = tmpdir(&format!("{name}-src"));
-    let o = run(&["shock", "--v0", v0, "--format", "json", "--out", src.to_str().unwrap()]);
+    let o = run(&["shock", "--v0", v0, "--format", "json"]);
     assert!(o.status.success());
     let shock: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let dir = tmpdir(name);
-    for (s, entry) in shock["suspensions"].as_object().unwrap() {
-        let mut rep = entry.clone();
-        rep["event"] = "report".into();
-        rep["suspension"] = s.as_str().into();
-        rep["mode"] = "lockstep".into();
-        rep["scenario"] = "crash".into();
-        rep["sink_rate"] = shock["sink_rate"].clone();
-        rep["shock_duration"] = shock["shock_duration"].clone();
-        rep["control_period"] = 1e-4.into();
-        rep["counters"] = serde_json::json!({"states_published": 1500, "commands_received": 1500, "commands_missing": 0});
-        std::fs::write(dir.join(format!("{s}_report.json")), serde_json::to_string_pretty(&rep).unwrap()).unwrap();
-        std::fs::copy(src.join(format!("shock_{s}.csv")), dir.join(format!("{s}.csv"))).unwrap();
+    let cfg = seat_config::Config::default();
+    for s in seat_sim::Suspension::ALL {
+        let result = seat_studies::offline_run(&cfg, seat_sim::RunSpec::crash(&cfg, s, v0.parse().unwrap(), 0.03)).unwrap();
+        let counters = seat_loop::Counters { states_published: 1500, commands_received: 1500, ..Default::default() };
+        let summary = seat_loop::OutcomeSummary {
+            counters,
+            fallback_active_at_end: false,
+            interrupted: false,
+            fallback_times: Default::default(),
+            sim_time_s: 0.15,
+        };
+        let info = seat_loop::RunInfo { mode: seat_loop::Mode::Lockstep, scenario: "crash", wall_time_s: 0.5 };
+        let rep = seat_loop::RunReport::new(&info, &summary, &result);
+        std::fs::write(dir.join(format!("{}_report.json", s.name())), serde_json::to_string_pretty(&rep).unwrap()).unwrap();
+        let csv = std::fs::File::create(dir.join(format!("{}.csv", s.name()))).unwrap();
+        result.history.write_csv(csv, 1).unwrap();
     }
     (dir, shock)
 }

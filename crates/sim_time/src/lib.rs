@@ -34,7 +34,8 @@ mod tests {
     fn stamps_round_to_nanoseconds() {
         assert_eq!(split(to_nanos(1.5)), (1, 500_000_000));
         assert_eq!(split(to_nanos(-0.25)), (-1, 750_000_000));
-        assert_eq!(stamp_seconds(0.1234567891), 0.123456789);
+        assert!((stamp_seconds(0.1234567891) - 0.123456789).abs() < 1e-15);
+        assert_eq!(to_nanos(0.1234567891), 123_456_789);
         // The control grid of a run: k * 0.1 ms survives the round trip within 1e-15 s.
         for k in 0..20_000u64 {
             let t = k as f64 * 1e-4;

@@ -1,0 +1,171 @@
+//! The plant loop's [`CommandLink`] over DDS: SeatState, BodyAccelerations and /clock out,
+//! YieldForceCommand in. Everything that crosses it, both ways, is recorded here (MCAP), so the
+//! recording is complete by construction. It runs on the loop's own OS thread, with a small
+//! runtime of its own for the bounded waits; notices go to the node's thread (rosout) by channel.
+
+use std::time::Instant;
+
+use ros2_client::{Node, Publisher, Subscription};
+use seat_loop::{Command, CommandLink, Level};
+use seat_msgs::msg::{BodyAccelerations, SeatState, YieldForceCommand};
+use seat_msgs::rosgraph_msgs::Clock;
+use seat_msgs::topics::typed;
+use seat_msgs::McapRecorder;
+use seat_sim::SeatSample;
+
+/// Resolved topic names, for the recording and the logs.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Names {
+    pub clock: String,
+    pub state: String,
+    pub body: String,
+    pub injury: String,
+    pub commands: String,
+}
+
+pub struct DdsLink {
+    pub clock: Publisher<Clock>,
+    pub state: Publisher<SeatState>,
+    pub body: Publisher<BodyAccelerations>,
+    pub commands: Subscription<YieldForceCommand>,
+    pub names: Names,
+    pub recorder: Option<McapRecorder>,
+    pub publish_clock: bool,
+    last_state: Option<SeatState>,
+    /// Sim time of the last state written, s: received commands are recorded at it.
+    now: f64,
+    /// While a run is on: the loop thread's runtime (bounded waits) and the notice channel.
+    attached: Option<(tokio::runtime::Runtime, tokio::sync::mpsc::UnboundedSender<(Level, String)>)>,
+}
+
+impl DdsLink {
+    /// The plant's topics (and the injury assessment's publisher, which stays on the node's thread).
+    pub fn create(
+        node: &mut Node,
+        id: &ros_node_kit::NodeIdentity,
+    ) -> Result<(DdsLink, Publisher<seat_msgs::msg::InjuryAssessment>), Box<dyn std::error::Error>> {
+        let (clock_t, clock) = seat_node::create_topic(node, id, &typed::CLOCK)?;
+        let (state_t, state) = seat_node::create_topic(node, id, &typed::SEAT_STATE)?;
+        let (body_t, body) = seat_node::create_topic(node, id, &typed::BODY_ACCELERATIONS)?;
+        let (inj_t, injury) = seat_node::create_topic(node, id, &typed::INJURY_ASSESSMENT)?;
+        let (cmd_t, commands) = seat_node::create_topic(node, id, &typed::YIELD_FORCE_COMMAND)?;
+        let link = DdsLink {
+            clock: node.create_publisher(&clock_t, None)?,
+            state: node.create_publisher(&state_t, None)?,
+            body: node.create_publisher(&body_t, None)?,
+            commands: node.create_subscription(&cmd_t, None)?,
+            names: Names { clock, state, body, injury, commands },
+            recorder: None,
+            publish_clock: true,
+            last_state: None,
+            now: 0.0,
+            attached: None,
+        };
+        Ok((link, node.create_publisher(&inj_t, None)?))
+    }
+
+    /// On the loop thread, before the run: a runtime for the waits, a channel for notices.
+    pub fn attach(&mut self, notices: tokio::sync::mpsc::UnboundedSender<(Level, String)>) -> std::io::Result<()> {
+        let rt = tokio::runtime::Builder::new_current_thread().enable_time().build()?;
+        self.attached = Some((rt, notices));
+        self.last_state = None;
+        Ok(())
+    }
+
+    /// On the loop thread, after the run (a runtime must not be dropped inside another's tasks).
+    pub fn detach(&mut self) {
+        self.attached = None;
+    }
+
+    /// Records a message at sim time `t` (s) if recording; a failed write stops the recording
+    /// and says so.
+    pub fn record<T: seat_msgs::RosMsg>(&mut self, topic: &str, msg: &T, t: f64) {
+        if let Some(r) = self.recorder.as_mut() {
+            if let Err(e) = r.record(topic, msg, sim_time::to_nanos(t.max(0.0)) as u64) {
+                let text = format!("MCAP recording failed, stopping it: {e}");
+                tracing::warn!("{text}");
+                if let Some((_, tx)) = &self.attached {
+                    let _ = tx.send((Level::Error, text));
+                }
+                self.recorder = None;
+            }
+        }
+    }
+}
+
+impl CommandLink for DdsLink {
+    fn write(&mut self, sample: &SeatSample, a: &[f64; 5]) {
+        let header = seat_node::header(sample.time);
+        let state = SeatState {
+            header: header.clone(),
+            seq: sample.seq,
+            floor_position: sample.floor.position,
+            floor_velocity: sample.floor.velocity,
+            floor_acceleration: sample.floor.acceleration,
+            seat_position: sample.seat_position,
+            seat_velocity: sample.seat_velocity,
+            seat_acceleration: a[0],
+        };
+        let body = BodyAccelerations {
+            header,
+            seq: sample.seq,
+            seat_acceleration: a[0],
+            pelvis_acceleration: a[1],
+            upper_torso_acceleration: a[2],
+            viscera_acceleration: a[3],
+            head_acceleration: a[4],
+        };
+        // The state first: it is the latency-critical one (the controller answers it).
+        let _ = self.state.publish(state.clone());
+        let t = sample.time;
+        self.now = t;
+        if self.publish_clock {
+            let c = Clock { clock: state.header.stamp.clone() };
+            let _ = self.clock.publish(c.clone());
+            self.record(&self.names.clock.clone(), &c, t);
+        }
+        let _ = self.body.publish(body.clone());
+        self.record(&self.names.state.clone(), &state, t);
+        self.record(&self.names.body.clone(), &body, t);
+        self.last_state = Some(state);
+    }
+
+    fn resend(&mut self) {
+        if let Some(s) = &self.last_state {
+            tracing::debug!("no answer to state {} yet: re-sending it", s.seq);
+            let _ = self.state.publish(s.clone());
+        }
+    }
+
+    fn read(&mut self, deadline: Option<Instant>) -> Option<Command> {
+        let cmd = loop {
+            match deadline {
+                None => match self.commands.take() {
+                    Ok(Some((c, _))) => break c,
+                    _ => return None,
+                },
+                Some(d) => {
+                    let (rt, _) = self.attached.as_ref().expect("DdsLink::attach before a run");
+                    let wait = tokio::time::timeout_at(tokio::time::Instant::from_std(d), self.commands.async_take());
+                    match rt.block_on(wait) {
+                        Ok(Ok((c, _))) => break c,
+                        // A sample that did not decode: keep waiting until the deadline.
+                        Ok(Err(_)) => continue,
+                        Err(_) => return None,
+                    }
+                }
+            }
+        };
+        self.record(&self.names.commands.clone(), &cmd, self.now);
+        Some(Command { state_seq: cmd.state_seq, yield_force: cmd.yield_force, desired_force: cmd.desired_force })
+    }
+
+    fn notice(&mut self, level: Level, text: &str) {
+        match &self.attached {
+            Some((_, tx)) => {
+                let _ = tx.send((level, text.to_string()));
+            }
+            None => tracing::info!("{text}"),
+        }
+    }
+}
