@@ -146,7 +146,9 @@ impl CommandLink for DdsLink {
                 },
                 Some(d) => {
                     let (rt, _) = self.attached.as_ref().expect("DdsLink::attach before a run");
-                    let wait = tokio::time::timeout_at(tokio::time::Instant::from_std(d), self.commands.async_take());
+                    // The timer must be made inside the runtime (it registers with its driver).
+                    let commands = &self.commands;
+                    let wait = async { tokio::time::timeout_at(tokio::time::Instant::from_std(d), commands.async_take()).await };
                     match rt.block_on(wait) {
                         Ok(Ok((c, _))) => break c,
                         // A sample that did not decode: keep waiting until the deadline.
