@@ -35,6 +35,9 @@ run_suite() {
   printf '=== suite %s: %s (%.1f s)\n' "$name" "$st" "$(echo "$(date +%s.%N) - $t0" | bc)"
 }
 
+# The hygiene gate: formatting and lints fail the run like any test.
+run_suite fmt cargo fmt --all --check
+run_suite clippy cargo clippy --workspace --all-targets --release --offline -q -- -D warnings
 run_suite cargo-test cargo test --workspace --release --offline -q
 for s in tests/suites/*.sh; do
   [ -e "$s" ] || continue

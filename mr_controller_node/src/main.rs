@@ -48,11 +48,7 @@ async fn run() -> Result<(), Box<dyn Error>> {
     // next run.
     let store = seat_node::ParameterStore::new(&params);
     let vbase = base.model.clone();
-    let options = store.hooks(
-        node_options(&ros, &params),
-        params::refusal,
-        move |p| controller_params(&vbase, &p.to_vec()).map(|_| ()),
-    );
+    let options = store.hooks(node_options(&ros, &params), params::refusal, move |p| controller_params(&vbase, &p.to_vec()).map(|_| ()));
 
     let context = make_context(&dds)?;
     let mut node = context.new_node(id.node_name()?, options)?;
@@ -108,7 +104,7 @@ async fn run() -> Result<(), Box<dyn Error>> {
                         // Count all, log the first few and then every 1000th (a 1 kHz stream of
                         // bad states must not flood /rosout).
                         rejected_logged += 1;
-                        if rejected_logged <= 5 || rejected_logged % 1000 == 0 {
+                        if rejected_logged <= 5 || rejected_logged.is_multiple_of(1000) {
                             rosout(&node, LogLevel::Warn, &format!("rejected: {why}"));
                         }
                     }

@@ -36,7 +36,8 @@ pub fn defaults(cfg: &Config, file: &str) -> Params {
 
 /// Why a parameter cannot be set at run time (None: it can; it applies from the next run).
 pub fn refusal(name: &str) -> Option<String> {
-    (name == "model_config_file" || name == "use_sim_time").then(|| format!("`{name}` is read at start-up only; restart the node to change it"))
+    (name == "model_config_file" || name == "use_sim_time")
+        .then(|| format!("`{name}` is read at start-up only; restart the node to change it"))
 }
 
 /// The controller's parameters from the node's parameters; errors name the parameter.

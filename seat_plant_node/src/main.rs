@@ -178,7 +178,11 @@ async fn one_run(
             link.commands.wait_for_publisher(node).await;
         };
         if tokio::time::timeout(Duration::from_secs_f64(s.startup_timeout), wait).await.is_err() {
-            rosout(node, LogLevel::Warn, &format!("no controller matched within startup_timeout = {} s: running anyway (fallback will engage)", s.startup_timeout));
+            rosout(
+                node,
+                LogLevel::Warn,
+                &format!("no controller matched within startup_timeout = {} s: running anyway (fallback will engage)", s.startup_timeout),
+            );
         } else {
             // Matching comes early in discovery; the rest of it (both participants' endpoints,
             // ros_discovery_info) briefly keeps the DDS threads busy enough to delay samples by
@@ -186,7 +190,11 @@ async fn one_run(
             tokio::time::sleep(Duration::from_secs_f64(s.discovery_settle)).await;
         }
     }
-    rosout(node, LogLevel::Info, &format!("run: {} {} {}, period {} s", s.suspension.name(), s.scenario, s.pacing.mode.name(), s.spec.control_period));
+    rosout(
+        node,
+        LogLevel::Info,
+        &format!("run: {} {} {}, period {} s", s.suspension.name(), s.scenario, s.pacing.mode.name(), s.spec.control_period),
+    );
 
     // The loop on its own OS thread; its notices come back here for rosout.
     let t0 = std::time::Instant::now();
@@ -236,7 +244,11 @@ async fn one_run(
     }
     if rep.counters.fallback_activations > 0 {
         let c = rep.counters;
-        rosout(node, LogLevel::Warn, &format!("run finished with {} fallback activation(s), {} periods on fallback", c.fallback_activations, c.fallback_periods));
+        rosout(
+            node,
+            LogLevel::Warn,
+            &format!("run finished with {} fallback activation(s), {} periods on fallback", c.fallback_activations, c.fallback_periods),
+        );
     }
     // Give the reliable, latched assessment a moment to reach late subscribers' first
     // handshake before a possible exit (publishing is asynchronous).
@@ -259,7 +271,8 @@ fn write_outputs(dir: &Path, rep: &RunReport, result: &seat_sim::RunResult, reco
         failed.push(format!("{}: {e}", report_path.display()));
     }
     let csv_path = dir.join(format!("{name}.csv"));
-    let csv = std::fs::File::create(&csv_path).map_err(csv::Error::from).and_then(|f| result.history.write_csv(std::io::BufWriter::new(f), 1));
+    let csv =
+        std::fs::File::create(&csv_path).map_err(csv::Error::from).and_then(|f| result.history.write_csv(std::io::BufWriter::new(f), 1));
     if let Err(e) = csv {
         failed.push(format!("{}: {e}", csv_path.display()));
     }

@@ -21,9 +21,7 @@ pub fn is_model_parameter(name: &str) -> bool {
 /// Why a parameter cannot be set now (None: it can). `running`: a run is in progress.
 pub fn refusal(name: &str, running: bool) -> Option<String> {
     match name {
-        "model_config_file" => {
-            Some("`model_config_file` is read at start-up only; set `model.*` parameters or restart the node".into())
-        }
+        "model_config_file" => Some("`model_config_file` is read at start-up only; set `model.*` parameters or restart the node".into()),
         "autostart" => Some("`autostart` is read at start-up only; set `start_run` to start a run".into()),
         _ if running && is_model_parameter(name) => {
             Some(format!("`{name}` is a model parameter and a run is in progress: refused (set it between runs)"))
@@ -118,12 +116,13 @@ pub fn run_settings(base: &Config, p: &Params) -> Result<RunSettings, NodeError>
     let frequency = param_f64(p, "vibration_frequency", &limits::VIBRATION_FREQUENCY)?;
     let amplitude = param_f64(p, "vibration_amplitude", &limits::VIBRATION_AMPLITUDE)?;
     let gravity_name = param_string(p, "gravity")?;
-    let gravity = match gravity_name.as_str() {
-        "auto" => None,
-        g => Some(Gravity::from_name(g).ok_or_else(|| {
-            err("gravity", format!("`{g}`: allowed auto (the scenario's: crash none, vibration static), none, static"))
-        })?),
-    };
+    let gravity =
+        match gravity_name.as_str() {
+            "auto" => None,
+            g => Some(Gravity::from_name(g).ok_or_else(|| {
+                err("gravity", format!("`{g}`: allowed auto (the scenario's: crash none, vibration static), none, static"))
+            })?),
+        };
     let scenario = param_string(p, "scenario")?;
     let floor_csv = param_string(p, "floor_csv")?;
 
@@ -154,7 +153,11 @@ pub fn run_settings(base: &Config, p: &Params) -> Result<RunSettings, NodeError>
         mode,
         lockstep_timeout: param_f64(p, "lockstep_timeout", &limits::LOCKSTEP_TIMEOUT)?,
         command_timeout: param_f64(p, "command_timeout", &limits::COMMAND_TIMEOUT)?,
-        fallback_yield_force: check_yield_force("fallback_yield_force", ros_node_kit::params::get_f64(p, "fallback_yield_force").map_err(|e| NodeError::Kit(e.to_string()))?, &cfg.model)?,
+        fallback_yield_force: check_yield_force(
+            "fallback_yield_force",
+            ros_node_kit::params::get_f64(p, "fallback_yield_force").map_err(|e| NodeError::Kit(e.to_string()))?,
+            &cfg.model,
+        )?,
     };
     Ok(RunSettings {
         suspension,
@@ -267,7 +270,9 @@ mod tests {
         });
         let cfg = Config::default();
         let defaults = defaults(&cfg, "");
-        assert!(defaults.iter().all(|(n, _)| !n.starts_with("model.crash") && !n.starts_with("model.numerics") && !n.starts_with("model.vibration")));
+        assert!(defaults
+            .iter()
+            .all(|(n, _)| !n.starts_with("model.crash") && !n.starts_with("model.numerics") && !n.starts_with("model.vibration")));
         assert!(CONTROLLER_ONLY.iter().all(|k| defaults.iter().all(|(n, _)| n != &format!("model.{k}"))));
         let mut refused = Vec::new();
         for (name, value) in &defaults {

@@ -38,7 +38,7 @@ pub fn peak_abs(t: &[f64], x: &[f64]) -> Peak {
             return Peak { value: f64::NAN, time: ti };
         }
         // Strict `>` keeps the first occurrence on ties.
-        if best.map_or(true, |b| v > b.value) {
+        if best.is_none_or(|b| v > b.value) {
             best = Some(Peak { value: v, time: ti });
         }
     }

@@ -116,7 +116,8 @@ mod tests {
     #[test]
     fn rows_are_named_and_classified() {
         let rows = injury_table(&forces(), 85.31, &Thresholds::default());
-        let got: Vec<(&str, f64, &str, InjuryLevel)> = rows.iter().map(|r| (r.measure.as_str(), r.value, r.unit.as_str(), r.level)).collect();
+        let got: Vec<(&str, f64, &str, InjuryLevel)> =
+            rows.iter().map(|r| (r.measure.as_str(), r.value, r.unit.as_str(), r.level)).collect();
         assert_eq!(
             got,
             vec![

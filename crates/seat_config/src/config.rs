@@ -92,7 +92,8 @@ mod tests {
 
     #[test]
     fn unknown_key_is_refused_by_name() {
-        for (text, name) in [("[pelvis]\nmas = 30.0\n", "mas"), ("[pelvic]\nmass = 30.0\n", "pelvic"), ("[numerics]\nstep = 1.0\n", "step")] {
+        for (text, name) in [("[pelvis]\nmas = 30.0\n", "mas"), ("[pelvic]\nmass = 30.0\n", "pelvic"), ("[numerics]\nstep = 1.0\n", "step")]
+        {
             let e = Config::from_toml_str(text).unwrap_err().to_string();
             assert!(e.contains(name), "{e}");
         }

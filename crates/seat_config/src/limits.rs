@@ -156,14 +156,20 @@ pub const REALTIME_PERIOD: Limit =
 // ---- The plant's run supervision (node only). ----
 pub const COMMAND_TIMEOUT: Limit =
     Limit::new("command_timeout", "s", POS, Incl(60.0), "real time: fall back after this long without a valid command (wall clock)");
-pub const LOCKSTEP_TIMEOUT: Limit =
-    Limit::new("lockstep_timeout", "s", POS, Incl(60.0), "lockstep: wait this long for the answer to a state before falling back (wall clock)");
+pub const LOCKSTEP_TIMEOUT: Limit = Limit::new(
+    "lockstep_timeout",
+    "s",
+    POS,
+    Incl(60.0),
+    "lockstep: wait this long for the answer to a state before falling back (wall clock)",
+);
 pub const DISCOVERY_SETTLE: Limit =
     Limit::new("discovery_settle", "s", NONNEG, Incl(60.0), "wait after the controller matched before the first state");
 pub const STARTUP_TIMEOUT: Limit =
     Limit::new("startup_timeout", "s", NONNEG, Incl(3600.0), "wait at most this long for a controller to match");
 /// Checked against [0, mr_damper.max_yield_force] as well.
-pub const YIELD_FORCE: Limit = Limit::new("yield_force", "N", NONNEG, Free, "a yield-force magnitude F0, at most mr_damper.max_yield_force");
+pub const YIELD_FORCE: Limit =
+    Limit::new("yield_force", "N", NONNEG, Free, "a yield-force magnitude F0, at most mr_damper.max_yield_force");
 
 /// Most physics steps one run may record (25 f64 each: 10 M steps = 2 GB). More is refused
 /// before the run starts, naming the run length and the step, instead of aborting on allocation.

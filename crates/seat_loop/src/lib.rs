@@ -72,7 +72,13 @@ pub struct Outcome {
 }
 
 /// Runs `spec` to its end (or until `stop`) in the mode of `settings`.
-pub fn run(model: &ModelConfig, spec: RunSpec, settings: &LoopSettings, link: &mut dyn CommandLink, stop: &AtomicBool) -> Result<Outcome, RunError> {
+pub fn run(
+    model: &ModelConfig,
+    spec: RunSpec,
+    settings: &LoopSettings,
+    link: &mut dyn CommandLink,
+    stop: &AtomicBool,
+) -> Result<Outcome, RunError> {
     let sim = Simulation::new(model, spec)?;
     let supervisor = Supervisor::new(model.mr_damper.max_yield_force, settings.fallback_yield_force);
     match settings.mode {

@@ -43,7 +43,9 @@ pub fn realtime(
                 let ms = t0.elapsed().as_secs_f64() * 1e3;
                 link.notice(Level::Info, &format!("real-time clock started: state 0 answered in {ms:.1} ms"));
             }
-            None => link.notice(Level::Warn, &format!("real-time clock started without an answer to state 0 within {} s", s.lockstep_timeout)),
+            None => {
+                link.notice(Level::Warn, &format!("real-time clock started without an answer to state 0 within {} s", s.lockstep_timeout))
+            }
         }
         last_valid_wall = Instant::now();
     }

@@ -88,7 +88,9 @@ impl Offer {
     /// (F0, u_p) of a valid command.
     pub fn forces(&self) -> Option<(f64, f64)> {
         match *self {
-            Offer::Current { yield_force, desired_force } | Offer::Late { yield_force, desired_force } => Some((yield_force, desired_force)),
+            Offer::Current { yield_force, desired_force } | Offer::Late { yield_force, desired_force } => {
+                Some((yield_force, desired_force))
+            }
             Offer::Duplicate | Offer::Rejected(_) => None,
         }
     }
@@ -133,7 +135,10 @@ impl Supervisor {
         }
         if !cmd.desired_force.is_finite() {
             self.counters.commands_rejected += 1;
-            return Offer::Rejected(format!("YieldForceCommand state_seq {}: `desired_force` = {} must be finite", cmd.state_seq, cmd.desired_force));
+            return Offer::Rejected(format!(
+                "YieldForceCommand state_seq {}: `desired_force` = {} must be finite",
+                cmd.state_seq, cmd.desired_force
+            ));
         }
         if cmd.state_seq > expected {
             self.counters.commands_rejected += 1;
@@ -167,7 +172,7 @@ impl Supervisor {
             Offer::Duplicate => {}
             Offer::Rejected(why) => {
                 let n = self.counters.commands_rejected;
-                if n <= 5 || n % 1000 == 0 {
+                if n <= 5 || n.is_multiple_of(1000) {
                     link.notice(Level::Warn, &format!("rejected (not applied, {n} so far): {why}"));
                 }
             }

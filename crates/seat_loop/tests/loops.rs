@@ -136,3 +136,27 @@ fn realtime_falls_back_within_the_command_timeout_of_the_last_command() {
     assert!(sum.fallback_active_at_end);
     assert_eq!(sum.counters.commands_missing, 70);
 }
+
+#[test]
+fn the_run_report_round_trips_through_json() {
+    let mut cfg = Config::default();
+    cfg.scenario.crash.run_duration = 0.1;
+    let spec = RunSpec::crash(&cfg, Suspension::SemiActive, 6.71, 0.03);
+    let mut link = controller(&cfg, 0.05);
+    let mut s = settings(Mode::Lockstep);
+    s.lockstep_timeout = 0.002;
+    let (summary, result) = run(&cfg.model, spec, &s, &mut link, &AtomicBool::new(false)).unwrap().finish(&cfg.model);
+    let info = seat_loop::RunInfo { mode: Mode::Lockstep, scenario: "crash", wall_time_s: 1.25 };
+    let rep = seat_loop::RunReport::new(&info, &summary, &result);
+    assert_eq!((rep.sink_rate, rep.shock_duration, rep.counters.fallback_activations), (Some(6.71), Some(0.03), 1));
+    let text = serde_json::to_string(&rep).unwrap();
+    // The keys labs' scripts read stay where they were (flat measures, counters, fallback times).
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for key in
+        ["event", "suspension", "mode", "sink_rate", "peaks", "forces_kN", "hic15", "end_stop", "counters", "fallback_times", "sim_time_s"]
+    {
+        assert!(v.get(key).is_some(), "{key} missing from {text}");
+    }
+    let back: seat_loop::RunReport = serde_json::from_str(&text).unwrap();
+    assert_eq!(back, rep);
+}

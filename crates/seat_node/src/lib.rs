@@ -96,7 +96,11 @@ pub fn param_bool(params: &[(String, ParameterValue)], name: &str) -> Result<boo
 
 /// Creates a topic of the [`seat_msgs::topics::typed`] table (relative names resolved and
 /// remapped for this node), with its type and QoS. Returns the topic and its resolved name.
-pub fn create_topic<M: seat_msgs::RosMsg>(node: &Node, id: &NodeIdentity, topic: &seat_msgs::topics::Topic<M>) -> Result<(Topic, String), NodeError> {
+pub fn create_topic<M: seat_msgs::RosMsg>(
+    node: &Node,
+    id: &NodeIdentity,
+    topic: &seat_msgs::topics::Topic<M>,
+) -> Result<(Topic, String), NodeError> {
     let resolved = id.resolve_topic(topic.name).map_err(|e| NodeError::Kit(e.to_string()))?;
     let ros_name = ros_node_kit::to_ros2_name(&resolved).map_err(|e| NodeError::Kit(e.to_string()))?;
     let dds_topic = node
@@ -113,36 +117,6 @@ pub fn header(t: f64) -> Header {
 /// Seconds of a header stamp.
 pub fn stamp_seconds(h: &Header) -> f64 {
     h.stamp.as_secs_f64()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn stamps_match_the_offline_quantisation() {
-        // The offline engine hands the controller sim_time stamp times; the nodes get them from
-        // the header. They must be the same f64 for lockstep == offline, bit for bit.
-        for k in 0..20000u64 {
-            let t = k as f64 * 1e-4;
-            assert_eq!(stamp_seconds(&header(t)).to_bits(), sim_time::stamp_seconds(t).to_bits(), "at {t}");
-        }
-    }
-
-    #[test]
-    fn model_parameters_round_trip() {
-        let cfg = ModelConfig::default();
-        let p = model_parameters(&cfg, None);
-        assert!(p.iter().all(|(k, _)| !k.starts_with("model.crash") && !k.starts_with("model.numerics")), "{p:?}");
-        assert!(p.iter().any(|(k, v)| k == "model.pelvis.mass" && *v == ParameterValue::Double(29.0)));
-        assert!(p.iter().any(|(k, v)| k == "model.upper_torso.k3_reading" && matches!(v, ParameterValue::String(_))));
-        assert_eq!(config_from_parameters(&cfg, &p).unwrap(), cfg);
-        let bad = vec![("model.head.mass".to_string(), ParameterValue::Double(-1.0))];
-        let e = config_from_parameters(&cfg, &bad).unwrap_err().to_string();
-        assert!(e.contains("head.mass"), "{e}");
-        let only = model_parameters(&cfg, Some(&["spring.k1"]));
-        assert_eq!(only, vec![("model.spring.k1".to_string(), ParameterValue::Double(22600.0))]);
-    }
 }
 
 /// What both nodes resolve before they create their DDS node.
@@ -246,5 +220,35 @@ impl ParameterStore {
                 }
                 Ok(())
             }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stamps_match_the_offline_quantisation() {
+        // The offline engine hands the controller sim_time stamp times; the nodes get them from
+        // the header. They must be the same f64 for lockstep == offline, bit for bit.
+        for k in 0..20000u64 {
+            let t = k as f64 * 1e-4;
+            assert_eq!(stamp_seconds(&header(t)).to_bits(), sim_time::stamp_seconds(t).to_bits(), "at {t}");
+        }
+    }
+
+    #[test]
+    fn model_parameters_round_trip() {
+        let cfg = ModelConfig::default();
+        let p = model_parameters(&cfg, None);
+        assert!(p.iter().all(|(k, _)| !k.starts_with("model.crash") && !k.starts_with("model.numerics")), "{p:?}");
+        assert!(p.iter().any(|(k, v)| k == "model.pelvis.mass" && *v == ParameterValue::Double(29.0)));
+        assert!(p.iter().any(|(k, v)| k == "model.upper_torso.k3_reading" && matches!(v, ParameterValue::String(_))));
+        assert_eq!(config_from_parameters(&cfg, &p).unwrap(), cfg);
+        let bad = vec![("model.head.mass".to_string(), ParameterValue::Double(-1.0))];
+        let e = config_from_parameters(&cfg, &bad).unwrap_err().to_string();
+        assert!(e.contains("head.mass"), "{e}");
+        let only = model_parameters(&cfg, Some(&["spring.k1"]));
+        assert_eq!(only, vec![("model.spring.k1".to_string(), ParameterValue::Double(22600.0))]);
     }
 }

@@ -241,6 +241,8 @@ impl Simulation {
         h.floor_position.push(floor.position);
         h.floor_velocity.push(floor.velocity);
         h.floor_acceleration.push(floor.acceleration);
+        // One index over five parallel columns and the state vector's two halves.
+        #[allow(clippy::needless_range_loop)]
         for i in 0..5 {
             h.position[i].push(self.y[i] - self.start[i]);
             h.velocity[i].push(self.y[5 + i]);
@@ -308,4 +310,3 @@ pub struct RunResult {
     /// z1 - z0 at rest (non-zero under static gravity), m.
     pub rest_stroke: f64,
 }
-

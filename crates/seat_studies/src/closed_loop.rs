@@ -28,7 +28,12 @@ impl RclfController {
 
 /// The controller's input x = [z1, ż1], w = [z0, ż0].
 pub fn measured(s: &SeatSample) -> Measured {
-    Measured { seat_position: s.seat_position, seat_velocity: s.seat_velocity, floor_position: s.floor.position, floor_velocity: s.floor.velocity }
+    Measured {
+        seat_position: s.seat_position,
+        seat_velocity: s.seat_velocity,
+        floor_position: s.floor.position,
+        floor_velocity: s.floor.velocity,
+    }
 }
 
 impl SeatController for RclfController {

@@ -4,8 +4,8 @@
 
 use injury::Thresholds;
 use seat_config::Config;
-use seat_studies::studies::{self, sink_rates};
 use seat_sim::{RunResult, Suspension};
+use seat_studies::studies::{self, sink_rates};
 
 fn shock_671() -> Vec<RunResult> {
     studies::shock(&Config::default(), 6.71, 0.030, &Suspension::ALL).unwrap()

@@ -2,8 +2,8 @@
 //! assert what this model does, band by band; README "Where the model departs" gives the numbers.
 
 use seat_config::Config;
-use seat_studies::studies::{self, VibrationSeries};
 use seat_sim::Suspension;
+use seat_studies::studies::{self, VibrationSeries};
 
 /// Frequencies on a log grid, 0.5-20 Hz, 24 points (every run is independent and short).
 fn study() -> (Vec<f64>, Vec<VibrationSeries>) {

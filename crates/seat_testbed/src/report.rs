@@ -3,8 +3,8 @@
 
 use injury::{injury_table, InjuryRow, Thresholds};
 use seat_config::{Config, Gravity};
-use seat_studies::studies::{self, Crossings, SweepRow, VibrationRow};
 use seat_sim::{RunError, RunMeasures, RunResult, Suspension};
+use seat_studies::studies::{self, Crossings, SweepRow, VibrationRow};
 use serde::ser::{Serialize, SerializeMap, Serializer};
 
 use crate::progress;
@@ -135,15 +135,7 @@ pub struct SweepReport {
     pub suspensions: BySuspension<SweepEntry>,
 }
 
-pub fn sweep(
-    cfg: &Config,
-    from: f64,
-    to: f64,
-    step: f64,
-    ts: f64,
-    which: &[Suspension],
-    th: &Thresholds,
-) -> Result<SweepReport, RunError> {
+pub fn sweep(cfg: &Config, from: f64, to: f64, step: f64, ts: f64, which: &[Suspension], th: &Thresholds) -> Result<SweepReport, RunError> {
     let rates = studies::sink_rates(from, to, step);
     let bar = progress::bar((rates.len() * which.len()) as u64, "sink-rate sweep");
     let series = studies::sweep(cfg, &rates, ts, which, th, &|| bar.inc(1))?;
