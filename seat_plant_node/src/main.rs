@@ -193,7 +193,8 @@ async fn one_run(
     rosout(
         node,
         LogLevel::Info,
-        &format!("run: {} {} {}, period {} s", s.suspension.name(), s.scenario, s.pacing.mode.name(), s.spec.control_period),
+        // Tests and lab scripts read this line (the mode as `Lockstep` / `Realtime`).
+        &format!("run: {} {} {:?}, period {} s", s.suspension.name(), s.scenario, s.pacing.mode, s.spec.control_period),
     );
 
     // The loop on its own OS thread; its notices come back here for rosout.

@@ -13,9 +13,13 @@ use crate::{send_sample, LoopSettings, Outcome};
 
 /// A state whose answer is overdue is re-sent every 5 ms (best-effort samples can be lost; the
 /// controller repeats its answer to a repeated state without stepping its lag twice). No answer
-/// within `lockstep_timeout` (wall clock) is a missing command and engages the fallback, after
-/// which each state only takes what has already arrived, so a dead controller cannot stall the
-/// run.
+/// within `lockstep_timeout` (wall clock) is a missing command and engages the fallback. On the
+/// fallback each state still waits up to [`FALLBACK_WAIT`] for its answer: a dead controller
+/// slows the run by at most that per period, and a controller that comes back (a stall, lost
+/// packets) closes the loop again at the first answer, instead of the run racing to its end
+/// open loop while the controller is away.
+pub const FALLBACK_WAIT: Duration = Duration::from_millis(1);
+
 pub fn lockstep(
     mut sim: Simulation,
     mut sup: Supervisor,
@@ -36,11 +40,8 @@ pub fn lockstep(
         let sample = send_sample(&sim, &mut sup, link);
         let t = sim_time::stamp_seconds(sample.time);
         let (f0, desired) = if controlled {
-            let answer = if sup.in_fallback() {
-                drain_answers(&mut sup, link, sample.seq, t)
-            } else {
-                wait_for_answer(&mut sup, link, sample.seq, t, timeout, resend)
-            };
+            let wait = if sup.in_fallback() { FALLBACK_WAIT.min(timeout) } else { timeout };
+            let answer = wait_for_answer(&mut sup, link, sample.seq, t, wait, resend);
             match answer {
                 Some(fd) => fd,
                 None => {
@@ -56,17 +57,6 @@ pub fn lockstep(
         sim.advance(f0, desired)?;
     }
     Ok(Outcome { sim, supervisor: sup, interrupted })
-}
-
-/// Takes every command already received, without waiting; the newest valid one wins.
-pub(crate) fn drain_answers(sup: &mut Supervisor, link: &mut dyn CommandLink, seq: u64, t: f64) -> Option<(f64, f64)> {
-    let mut newest = None;
-    while let Some(cmd) = link.read(None) {
-        if let Some(fd) = sup.take(&cmd, seq, t, link).forces() {
-            newest = Some(fd);
-        }
-    }
-    newest
 }
 
 /// Waits (at most `wait`) for the command answering state `seq`, re-sending the state every

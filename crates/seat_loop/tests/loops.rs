@@ -9,10 +9,16 @@ use seat_studies::{offline_simulation, RclfController, SeatController};
 
 /// The paper's controller answering in memory, quiet from sim time `quiet_from` on.
 fn controller(cfg: &Config, quiet_from: f64) -> MemoryLink {
+    controller_quiet(cfg, quiet_from, f64::INFINITY)
+}
+
+/// The paper's controller answering in memory, quiet for the states in [from, to) s.
+fn controller_quiet(cfg: &Config, from: f64, to: f64) -> MemoryLink {
     let mut c = RclfController::from_model(&cfg.model).unwrap();
     MemoryLink::new(Box::new(move |s| {
         let (yield_force, desired_force) = c.command(s).ok()?;
-        (s.time < quiet_from).then_some(Command { state_seq: s.seq, yield_force, desired_force })
+        let quiet = s.time >= from - 1e-9 && s.time < to - 1e-9;
+        (!quiet).then_some(Command { state_seq: s.seq, yield_force, desired_force })
     }))
 }
 
@@ -56,7 +62,8 @@ fn lockstep_falls_back_when_the_controller_goes_quiet() {
     let out = run(&cfg.model, spec, &s, &mut link, &AtomicBool::new(false)).unwrap();
     let (sum, result) = out.finish(&cfg.model);
     let c = sum.counters;
-    // States 0..=499 (t < 50 ms) are answered; the 1000 after are missing and on the fallback.
+    // States 0..=499 (t < 50 ms) are answered; the 1000 after are missing and on the fallback
+    // (each waiting 1 ms for an answer that never comes).
     assert_eq!((c.commands_received, c.commands_missing, c.fallback_periods, c.fallback_activations), (500, 1000, 1000, 1));
     assert!(sum.fallback_active_at_end);
     let first = sum.fallback_times.first_fallback_s.unwrap();
@@ -65,6 +72,31 @@ fn lockstep_falls_back_when_the_controller_goes_quiet() {
     let h = &result.history;
     assert!(h.time.iter().zip(&h.yield_force_command).all(|(t, f)| *t < 0.05 - 1e-9 || *f == 250.0));
     assert!(link.notices.iter().any(|(l, m)| *l == Level::Warn && m.contains("fail-safe") && m.contains("250 N")), "{:?}", link.notices);
+}
+
+#[test]
+fn lockstep_closes_the_loop_again_when_the_controller_comes_back() {
+    // Quiet for the states of 50-60 ms (a stalled controller, lost packets), then answering.
+    let cfg = Config::default();
+    let spec = RunSpec::crash(&cfg, Suspension::SemiActive, 6.71, 0.03);
+    let mut link = controller_quiet(&cfg, 0.05, 0.06);
+    let mut s = settings(Mode::Lockstep);
+    s.lockstep_timeout = 0.004;
+    let t0 = std::time::Instant::now();
+    let out = run(&cfg.model, spec, &s, &mut link, &AtomicBool::new(false)).unwrap();
+    let wall = t0.elapsed().as_secs_f64();
+    let (sum, result) = out.finish(&cfg.model);
+    let c = sum.counters;
+    assert_eq!((c.commands_missing, c.fallback_periods, c.fallback_activations), (100, 100, 1));
+    assert!(!sum.fallback_active_at_end);
+    assert!(link.notices.iter().any(|(_, m)| m.contains("leaving fallback")), "{:?}", link.notices);
+    // On the fallback each state waited for its answer (1 ms), it did not race ahead: the 99
+    // states after the first missing one took >= 99 ms of wall clock.
+    assert!(wall >= 0.004 + 0.099, "{wall} s");
+    // Closed loop from 60 ms on: the applied F0 follows the controller again (non-zero).
+    let h = &result.history;
+    let after: Vec<f64> = h.time.iter().zip(&h.yield_force_command).filter(|(t, _)| **t > 0.061).map(|(_, f)| *f).collect();
+    assert!(after.iter().any(|f| *f > 100.0), "no yield force after the controller came back");
 }
 
 #[test]

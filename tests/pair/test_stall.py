@@ -1,0 +1,65 @@
+"""A stopped and resumed process (SIGSTOP/SIGCONT: a debugger attach, Ctrl-Z and `fg`) keeps
+its DDS, and the loop closes again once it answers: the fail-safe covers the stall and only the
+stall. Without the vendored rustdds fix (third_party/PATCHES.md, 1) the resumed process's DDS
+event loop has ended on EINTR: it stays up, deaf and mute, and the plant runs to the end on
+the fail-safe."""
+import signal
+import time
+
+import pytest
+
+from pairlib import check_counter_identities, p
+
+
+def stall(node, seconds):
+    node.signal(signal.SIGSTOP)
+    time.sleep(seconds)
+    node.signal(signal.SIGCONT)
+
+
+def start_pair(launch, *plant_args):
+    ctrl = launch("controller")
+    ctrl.wait_event("start", 15)
+    plant = launch("plant", *plant_args, *p(exit_after_run=True))
+    plant.wait_event("start", 15)
+    return ctrl, plant
+
+
+def finish(ctrl, plant):
+    assert plant.wait(60) == 0, plant.stderr_tail()
+    rep = plant.wait_event("report", 1)
+    ctrl.stop()
+    return rep, ctrl.wait_event("exit", 1)
+
+
+@pytest.mark.parametrize("who,seconds", [("controller", 0.1), ("controller", 1.0), ("plant", 1.0)])
+def test_lockstep_recovers_after_a_stall(launch, who, seconds):
+    # 0.6 s of sim time = 6000 lockstep periods (~1-2 s of wall clock before any stall).
+    ctrl, plant = start_pair(launch, *p(run_duration=0.6, lockstep_timeout=0.05))
+    plant.wait_stderr("run: semi-active crash Lockstep", 15)
+    time.sleep(0.2)
+    stall(ctrl if who == "controller" else plant, seconds)
+    rep, ctrl_exit = finish(ctrl, plant)
+    c = rep["counters"]
+    print(f"\n{who} stopped {seconds} s: counters {c}, fallback {rep['fallback_times']['events'][:3]}")
+    check_counter_identities(c, fallback=True)
+    assert c["states_published"] == 6000, c
+    # The loop closed again: the run did not end on the fail-safe, and most periods were answered.
+    assert rep["fallback_active_at_end"] is False, c
+    assert c["commands_missing"] < 0.5 * c["states_published"], c
+    # The controller kept answering after it (or the plant) came back.
+    assert ctrl_exit["counters"]["commands_sent"] > 0.5 * c["states_published"], ctrl_exit
+
+
+def test_realtime_recovers_after_a_controller_stall(launch):
+    ctrl, plant = start_pair(launch, *p(mode="realtime", run_duration=2.0, realtime_period=0.001, command_timeout=0.02))
+    plant.wait_stderr("real-time clock started: state 0 answered", 15)
+    time.sleep(0.3)
+    stall(ctrl, 0.3)
+    rep, _ = finish(ctrl, plant)
+    c, events = rep["counters"], rep["fallback_times"]["events"]
+    print(f"\ncontroller stopped 0.3 s in real time: counters {c}, fallback events {events[:3]}")
+    assert c["fallback_activations"] >= 1 and events, c
+    assert rep["fallback_active_at_end"] is False, c
+    # About 300 of 2000 periods without an answer (the stall), not the 1700 left after it.
+    assert c["commands_missing"] < 1000, c
