@@ -36,7 +36,7 @@ run_suite() {
 }
 
 # The hygiene gate: formatting and lints fail the run like any test.
-run_suite fmt cargo fmt --all --check
+run_suite fmt cargo fmt --check
 run_suite clippy cargo clippy --workspace --all-targets --release --offline -q -- -D warnings
 run_suite cargo-test cargo test --workspace --release --offline -q
 for s in tests/suites/*.sh; do

@@ -107,6 +107,15 @@ impl McapRecorder {
         Ok(())
     }
 
+    /// Closes the current chunk and flushes it to the file, so that everything recorded so far
+    /// is readable even if the process is killed before [`Self::finish`].
+    pub fn flush(&mut self) -> Result<(), RecordError> {
+        if let Some(w) = self.writer.as_mut() {
+            w.flush()?;
+        }
+        Ok(())
+    }
+
     /// Writes the summary and footer and flushes the file. Dropping without `finish` leaves a file
     /// without summary (readable by streaming readers only).
     pub fn finish(mut self) -> Result<(), RecordError> {

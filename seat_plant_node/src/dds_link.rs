@@ -30,12 +30,51 @@ pub struct DdsLink {
     pub commands: Subscription<YieldForceCommand>,
     pub names: Names,
     pub recorder: Option<McapRecorder>,
+    /// Where `recorder` writes (for error messages).
+    pub mcap_path: std::path::PathBuf,
     pub publish_clock: bool,
     last_state: Option<SeatState>,
     /// Sim time of the last state written, s: received commands are recorded at it.
     now: f64,
     /// While a run is on: the loop thread's runtime (bounded waits) and the notice channel.
     attached: Option<(tokio::runtime::Runtime, tokio::sync::mpsc::UnboundedSender<(Level, String)>)>,
+    /// The run's CSV history, streamed as the run goes (None: not recording, or failed).
+    pub csv: Option<CsvStream>,
+    /// Every output write that failed, with its path (for the report).
+    pub output_errors: Vec<String>,
+    /// Samples on the command topic that did not decode.
+    undecodable: u64,
+    last_flush: Instant,
+}
+
+/// Recordings are flushed at least this often, so a killed plant loses at most this much.
+pub const FLUSH_INTERVAL: std::time::Duration = std::time::Duration::from_millis(500);
+
+/// The history CSV of a run, written row by row as the steps are integrated.
+pub struct CsvStream {
+    pub path: std::path::PathBuf,
+    writer: csv::Writer<std::io::BufWriter<std::fs::File>>,
+    rows: usize,
+}
+
+impl CsvStream {
+    pub fn create(path: std::path::PathBuf) -> Result<Self, String> {
+        let file = std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        Ok(CsvStream { path, writer: csv::Writer::from_writer(std::io::BufWriter::new(file)), rows: 0 })
+    }
+
+    /// Writes the history's rows not yet written.
+    fn write_new(&mut self, h: &seat_sim::History) -> Result<(), csv::Error> {
+        while self.rows < h.len() {
+            self.writer.serialize(h.row(self.rows))?;
+            self.rows += 1;
+        }
+        Ok(())
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.writer.flush()
+    }
 }
 
 impl DdsLink {
@@ -56,10 +95,15 @@ impl DdsLink {
             commands: node.create_subscription(&cmd_t, None)?,
             names: Names { clock, state, body, injury, commands },
             recorder: None,
+            mcap_path: std::path::PathBuf::new(),
             publish_clock: true,
             last_state: None,
             now: 0.0,
             attached: None,
+            csv: None,
+            output_errors: Vec::new(),
+            undecodable: 0,
+            last_flush: Instant::now(),
         };
         Ok((link, node.create_publisher(&inj_t, None)?))
     }
@@ -78,18 +122,41 @@ impl DdsLink {
     }
 
     /// Records a message at sim time `t` (s) if recording; a failed write stops the recording
-    /// and says so.
+    /// and says so (rosout and the report), naming the file.
     pub fn record<T: seat_msgs::RosMsg>(&mut self, topic: &str, msg: &T, t: f64) {
         if let Some(r) = self.recorder.as_mut() {
             if let Err(e) = r.record(topic, msg, sim_time::to_nanos(t.max(0.0)) as u64) {
-                let text = format!("MCAP recording failed, stopping it: {e}");
-                tracing::warn!("{text}");
-                if let Some((_, tx)) = &self.attached {
-                    let _ = tx.send((Level::Error, text));
-                }
                 self.recorder = None;
+                self.output_failed(format!("{}: {e} (MCAP recording stopped)", self.mcap_path.display()));
             }
         }
+    }
+
+    /// A failed output write: kept for the report and told at once.
+    fn output_failed(&mut self, what: String) {
+        tracing::error!("{what}");
+        if let Some((_, tx)) = &self.attached {
+            let _ = tx.send((Level::Error, format!("output: {what}")));
+        }
+        self.output_errors.push(what);
+    }
+
+    /// Writes what the CSV has not got yet and flushes both recordings (also at the end of a run).
+    pub fn flush_recordings(&mut self, h: &seat_sim::History) {
+        if let Some(c) = self.csv.as_mut() {
+            if let Err(e) = c.write_new(h).map_err(|e| e.to_string()).and_then(|_| c.flush().map_err(|e| e.to_string())) {
+                let path = c.path.display().to_string();
+                self.csv = None;
+                self.output_failed(format!("{path}: {e} (CSV recording stopped)"));
+            }
+        }
+        if let Some(r) = self.recorder.as_mut() {
+            if let Err(e) = r.flush() {
+                self.recorder = None;
+                self.output_failed(format!("{}: {e} (MCAP recording stopped)", self.mcap_path.display()));
+            }
+        }
+        self.last_flush = Instant::now();
     }
 }
 
@@ -142,7 +209,12 @@ impl CommandLink for DdsLink {
             match deadline {
                 None => match self.commands.take() {
                     Ok(Some((c, _))) => break c,
-                    _ => return None,
+                    Ok(None) => return None,
+                    // Counted; the next call takes what follows it.
+                    Err(_) => {
+                        self.undecodable += 1;
+                        return None;
+                    }
                 },
                 Some(d) => {
                     let (rt, _) = self.attached.as_ref().expect("DdsLink::attach before a run");
@@ -151,8 +223,11 @@ impl CommandLink for DdsLink {
                     let wait = async { tokio::time::timeout_at(tokio::time::Instant::from_std(d), commands.async_take()).await };
                     match rt.block_on(wait) {
                         Ok(Ok((c, _))) => break c,
-                        // A sample that did not decode: keep waiting until the deadline.
-                        Ok(Err(_)) => continue,
+                        // A sample that did not decode: count it, keep waiting until the deadline.
+                        Ok(Err(_)) => {
+                            self.undecodable += 1;
+                            continue;
+                        }
                         Err(_) => return None,
                     }
                 }
@@ -160,6 +235,24 @@ impl CommandLink for DdsLink {
         };
         self.record(&self.names.commands.clone(), &cmd, self.now);
         Some(Command { state_seq: cmd.state_seq, yield_force: cmd.yield_force, desired_force: cmd.desired_force })
+    }
+
+    fn after_period(&mut self, sim: &seat_sim::Simulation) {
+        // Stream the history to the CSV as it grows; flush both recordings at a bounded interval.
+        if let Some(c) = self.csv.as_mut() {
+            if let Err(e) = c.write_new(sim.history()) {
+                let path = c.path.display().to_string();
+                self.csv = None;
+                self.output_failed(format!("{path}: {e} (CSV recording stopped)"));
+            }
+        }
+        if self.last_flush.elapsed() >= FLUSH_INTERVAL {
+            self.flush_recordings(sim.history());
+        }
+    }
+
+    fn undecodable(&self) -> u64 {
+        self.undecodable
     }
 
     fn notice(&mut self, level: Level, text: &str) {

@@ -60,8 +60,12 @@ async fn run() -> Result<ExitCode, Box<dyn Error>> {
         "ROS 2 node: the simulated MR crew seat and occupant (Choi & Wereley 2005)",
         settings::defaults,
     )?;
-    // Refuse a bad start-up configuration at once, naming the parameter.
-    settings::run_settings(&base, &params)?;
+    // Refuse a bad start-up configuration at once, naming the parameter, and an output_dir
+    // that cannot be written before any DDS discovery is waited for.
+    let first = settings::run_settings(&base, &params)?;
+    if !first.output_dir.is_empty() {
+        check_writable(Path::new(&first.output_dir))?;
+    }
 
     let store = seat_node::ParameterStore::new(&params);
     let running = Arc::new(AtomicBool::new(false));
@@ -160,14 +164,10 @@ async fn one_run(
     stop: &Arc<AtomicBool>,
 ) -> (Option<DdsLink>, Result<(), Box<dyn Error>>) {
     link.publish_clock = s.publish_clock;
+    link.output_errors.clear();
     if !s.output_dir.is_empty() {
-        let path = Path::new(&s.output_dir).join(format!("{}.mcap", s.suspension.name()));
-        let made = std::fs::create_dir_all(&s.output_dir)
-            .map_err(|e| format!("output_dir {}: {e}", s.output_dir).into())
-            .and_then(|_| seat_msgs::McapRecorder::create(&path).map_err(Box::<dyn Error>::from));
-        match made {
-            Ok(r) => link.recorder = Some(r),
-            Err(e) => return (Some(link), Err(e)),
+        if let Err(e) = open_outputs(&mut link, s) {
+            return (Some(link), Err(e.into()));
         }
     }
     if s.suspension.is_controlled() {
@@ -231,17 +231,33 @@ async fn one_run(
     };
     let (summary, result) = outcome.finish(&s.model);
     let info = RunInfo { mode: s.pacing.mode, scenario: &s.scenario, wall_time_s: t0.elapsed().as_secs_f64() };
-    let rep = RunReport::new(&info, &summary, &result);
+    let mut rep = RunReport::new(&info, &summary, &result);
     let msg = report::assessment(&rep);
     link.record(&link.names.injury.clone(), &msg, rep.sim_time_s);
     let published = injury.async_publish(msg).await.map_err(|e| format!("publish injury assessment: {e:?}"));
+    // Finish every recording (each attempted whatever happened to the others), then report.
+    link.flush_recordings(&result.history);
+    link.csv = None;
+    if let Some(r) = link.recorder.take() {
+        if let Err(e) = r.finish() {
+            link.output_errors.push(format!("{}: {e}", link.mcap_path.display()));
+        }
+    }
+    rep.output_errors = std::mem::take(&mut link.output_errors);
+    if !s.output_dir.is_empty() {
+        let path = report_path(s);
+        let text = serde_json::to_string_pretty(&rep).expect("a report serialises");
+        if let Err(e) = std::fs::write(&path, text) {
+            rep.output_errors.push(format!("{}: {e}", path.display()));
+        }
+    }
     match serde_json::to_string(&rep) {
         Ok(line) => println!("{line}"),
         Err(e) => eprintln!("seat_plant_node: report: {e}"),
     }
-    let mut failed: Vec<String> = Vec::new();
-    if !s.output_dir.is_empty() {
-        failed = write_outputs(Path::new(&s.output_dir), &rep, &result, link.recorder.take());
+    let mut failed = rep.output_errors.clone();
+    if rep.diverged {
+        failed.push("the run diverged: a measure is not finite (see the report); its numbers mean nothing".into());
     }
     if rep.counters.fallback_activations > 0 {
         let c = rep.counters;
@@ -261,26 +277,29 @@ async fn one_run(
     (Some(link), result)
 }
 
-/// Writes the report JSON, the CSV history and finishes the MCAP. Every file is attempted even
-/// if an earlier one failed; each failure names its file.
-fn write_outputs(dir: &Path, rep: &RunReport, result: &seat_sim::RunResult, recorder: Option<seat_msgs::McapRecorder>) -> Vec<String> {
-    let name = &rep.suspension;
-    let mut failed = Vec::new();
-    let report_path = dir.join(format!("{name}_report.json"));
-    let text = serde_json::to_string_pretty(rep).expect("a report serialises");
-    if let Err(e) = std::fs::write(&report_path, text) {
-        failed.push(format!("{}: {e}", report_path.display()));
-    }
-    let csv_path = dir.join(format!("{name}.csv"));
-    let csv =
-        std::fs::File::create(&csv_path).map_err(csv::Error::from).and_then(|f| result.history.write_csv(std::io::BufWriter::new(f), 1));
-    if let Err(e) = csv {
-        failed.push(format!("{}: {e}", csv_path.display()));
-    }
-    if let Some(r) = recorder {
-        if let Err(e) = r.finish() {
-            failed.push(format!("{}: {e}", dir.join(format!("{name}.mcap")).display()));
-        }
-    }
-    failed
+/// `dir` exists (created if missing) and a file can be written in it; the error names the path.
+fn check_writable(dir: &Path) -> Result<(), String> {
+    let probe = dir.join(".seat_plant_node-write-test");
+    std::fs::create_dir_all(dir)
+        .and_then(|_| std::fs::write(&probe, b"ok"))
+        .and_then(|_| std::fs::remove_file(&probe))
+        .map_err(|e| format!("parameter `output_dir` = {}: cannot write there: {e}", dir.display()))
+}
+
+fn report_path(s: &RunSettings) -> std::path::PathBuf {
+    Path::new(&s.output_dir).join(format!("{}_report.json", s.suspension.name()))
+}
+
+/// Opens the run's recordings in `output_dir`: the MCAP and the CSV (both streamed, flushed every
+/// [`dds_link::FLUSH_INTERVAL`]) and a placeholder report marked incomplete, replaced at the end.
+fn open_outputs(link: &mut DdsLink, s: &RunSettings) -> Result<(), String> {
+    let dir = Path::new(&s.output_dir);
+    std::fs::create_dir_all(dir).map_err(|e| format!("output_dir {}: {e}", dir.display()))?;
+    let name = s.suspension.name();
+    link.mcap_path = dir.join(format!("{name}.mcap"));
+    link.recorder = Some(seat_msgs::McapRecorder::create(&link.mcap_path).map_err(|e| e.to_string())?);
+    link.csv = Some(dds_link::CsvStream::create(dir.join(format!("{name}.csv")))?);
+    let started = seat_loop::RunStarted::new(name, s.pacing.mode, &s.scenario, s.spec.control_period, s.spec.time_step);
+    let path = report_path(s);
+    std::fs::write(&path, serde_json::to_string_pretty(&started).expect("serialises")).map_err(|e| format!("{}: {e}", path.display()))
 }

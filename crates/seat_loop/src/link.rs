@@ -35,6 +35,12 @@ pub trait CommandLink {
     fn read(&mut self, deadline: Option<Instant>) -> Option<Command>;
     /// A notice for the operator (the node's rosout).
     fn notice(&mut self, level: Level, text: &str);
+    /// Called after each control period is integrated (a recorder streams the history here).
+    fn after_period(&mut self, _sim: &seat_sim::Simulation) {}
+    /// Received samples that did not decode (counted into the report).
+    fn undecodable(&self) -> u64 {
+        0
+    }
 }
 
 /// Answers a sample in memory, or not (None: the controller stays quiet for it).

@@ -55,7 +55,9 @@ pub fn lockstep(
             (f, f)
         };
         sim.advance(f0, desired)?;
+        link.after_period(&sim);
     }
+    sup.counters.commands_undecodable = link.undecodable();
     Ok(Outcome { sim, supervisor: sup, interrupted })
 }
 

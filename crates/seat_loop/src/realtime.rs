@@ -99,10 +99,12 @@ pub fn realtime(
             held
         };
         sim.advance(f0, if sup.in_fallback() { f0 } else { desired })?;
+        link.after_period(&sim);
         if !sim.is_finished() {
             sample = send_sample(&sim, &mut sup, link);
         }
         answered = false;
     }
+    sup.counters.commands_undecodable = link.undecodable();
     Ok(Outcome { sim, supervisor: sup, interrupted })
 }

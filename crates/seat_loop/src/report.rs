@@ -14,6 +14,10 @@ use crate::{Mode, Outcome};
 pub struct RunReport {
     /// Always `report` (the stdout line's event tag).
     pub event: String,
+    /// False in the placeholder written when a run starts ([`RunStarted`]): a file still saying
+    /// so was left by a plant that stopped before the end of its run.
+    #[serde(default = "yes")]
+    pub complete: bool,
     /// `hydraulic`, `passive-mr` or `semi-active`.
     pub suspension: String,
     /// `lockstep` or `realtime`.
@@ -38,6 +42,43 @@ pub struct RunReport {
     pub wall_time_s: f64,
     /// Sim time reached, s.
     pub sim_time_s: f64,
+    /// Every output file that could not be written, each with its path and the error.
+    #[serde(default)]
+    pub output_errors: Vec<String>,
+    /// True when a measure came out non-finite (the run diverged): its numbers mean nothing.
+    #[serde(default)]
+    pub diverged: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// What `<suspension>_report.json` holds while a run is going (replaced by the [`RunReport`] at
+/// its end), so that a killed plant leaves a file that says it is incomplete.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunStarted {
+    pub event: String,
+    pub complete: bool,
+    pub suspension: String,
+    pub mode: String,
+    pub scenario: String,
+    pub control_period: f64,
+    pub physics_step: f64,
+}
+
+impl RunStarted {
+    pub fn new(suspension: &str, mode: Mode, scenario: &str, control_period: f64, physics_step: f64) -> Self {
+        RunStarted {
+            event: "report".into(),
+            complete: false,
+            suspension: suspension.into(),
+            mode: mode.name().into(),
+            scenario: scenario.into(),
+            control_period,
+            physics_step,
+        }
+    }
 }
 
 /// What the report says besides the run itself.
@@ -55,8 +96,10 @@ impl RunReport {
             _ => (None, None),
         };
         let m = result.measures;
+        let diverged = serde_json::to_value(m).map(|v| has_null(&v)).unwrap_or(true);
         RunReport {
             event: "report".into(),
+            complete: true,
             suspension: result.suspension.name().into(),
             mode: info.mode.name().into(),
             scenario: info.scenario.into(),
@@ -72,7 +115,20 @@ impl RunReport {
             fallback_times: outcome.fallback_times.clone(),
             wall_time_s: info.wall_time_s,
             sim_time_s: outcome.sim_time_s,
+            output_errors: Vec::new(),
+            diverged,
         }
+    }
+}
+
+/// serde_json writes a non-finite f64 as null: a null among the measures is a diverged run
+/// (`end_stop.time_s` is legitimately null when the end-stop was never hit).
+fn has_null(v: &serde_json::Value) -> bool {
+    match v {
+        serde_json::Value::Null => true,
+        serde_json::Value::Array(a) => a.iter().any(has_null),
+        serde_json::Value::Object(o) => o.iter().any(|(k, x)| k != "time_s" && has_null(x)),
+        _ => false,
     }
 }
 

@@ -26,6 +26,9 @@ pub struct Counters {
     pub fallback_periods: u64,
     /// Real time only: control ticks that started late by more than half a period.
     pub overruns: u64,
+    /// Samples on the command topic that did not decode as a YieldForceCommand.
+    #[serde(default)]
+    pub commands_undecodable: u64,
 }
 
 /// One activation of the fail-safe.

@@ -153,7 +153,17 @@ pub fn startup(
     let first = resolve(defaults(&Config::default(), ""))?;
     let file = param_string(&first, "model_config_file")?;
     let base = base_config(&file)?;
-    let params = resolve(defaults(&base, &file))?;
+    let declared = defaults(&base, &file);
+    let mut params = resolve(declared.clone())?;
+    // As rcl does, an override naming no parameter of this node is not declared; unlike a
+    // silent rcl, say so (a misspelt `-p sink_rte:=8` would otherwise change nothing quietly).
+    params.retain(|(name, _)| {
+        let known = declared.iter().any(|(d, _)| d == name);
+        if !known {
+            tracing::warn!("parameter override `{name}` matches no parameter of {node_name}: ignored");
+        }
+        known
+    });
     Ok(Startup { ros, dds, id, base, params })
 }
 

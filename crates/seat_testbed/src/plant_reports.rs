@@ -33,7 +33,14 @@ pub struct PlantReports {
 /// Reads a `<suspension>_report.json` written by the plant.
 pub fn read_report(file: &Path) -> Result<RunReport, String> {
     let text = std::fs::read_to_string(file).map_err(|e| format!("{}: {e}", file.display()))?;
-    serde_json::from_str(&text).map_err(|e| format!("{}: not a seat_plant_node report: {e}", file.display()))
+    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("{}: not JSON: {e}", file.display()))?;
+    if v.get("complete") == Some(&serde_json::Value::Bool(false)) {
+        return Err(format!(
+            "{}: incomplete: the plant stopped before the end of its run (its CSV and MCAP hold what was recorded up to then)",
+            file.display()
+        ));
+    }
+    serde_json::from_value(v).map_err(|e| format!("{}: not a seat_plant_node report: {e}", file.display()))
 }
 
 /// Reads a `<suspension>.csv` written by the plant (header [`History::csv_header`]).
