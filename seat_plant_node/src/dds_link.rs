@@ -25,9 +25,10 @@ pub struct Names {
 
 pub struct DdsLink {
     pub clock: Publisher<Clock>,
-    pub state: Publisher<SeatState>,
+    /// Shared with the node's thread, which watches the matched peers during a run.
+    pub state: std::sync::Arc<Publisher<SeatState>>,
     pub body: Publisher<BodyAccelerations>,
-    pub commands: Subscription<YieldForceCommand>,
+    pub commands: std::sync::Arc<Subscription<YieldForceCommand>>,
     pub names: Names,
     pub recorder: Option<McapRecorder>,
     /// Where `recorder` writes (for error messages).
@@ -90,9 +91,9 @@ impl DdsLink {
         let (cmd_t, commands) = seat_node::create_topic(node, id, &typed::YIELD_FORCE_COMMAND)?;
         let link = DdsLink {
             clock: node.create_publisher(&clock_t, None)?,
-            state: node.create_publisher(&state_t, None)?,
+            state: std::sync::Arc::new(node.create_publisher(&state_t, None)?),
             body: node.create_publisher(&body_t, None)?,
-            commands: node.create_subscription(&cmd_t, None)?,
+            commands: std::sync::Arc::new(node.create_subscription(&cmd_t, None)?),
             names: Names { clock, state, body, injury, commands },
             recorder: None,
             mcap_path: std::path::PathBuf::new(),

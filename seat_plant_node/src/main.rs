@@ -147,7 +147,14 @@ async fn run() -> Result<ExitCode, Box<dyn Error>> {
     }
     stop_task.abort();
     if let Some(DdsLink { clock, state, body, commands, .. }) = link {
-        close_node((clock, state, body, commands, injury), node, Some(spinner), context).await;
+        // The run's watch has dropped its clones: these are the last handles.
+        close_node(
+            (clock, std::sync::Arc::try_unwrap(state).ok(), body, std::sync::Arc::try_unwrap(commands).ok(), injury),
+            node,
+            Some(spinner),
+            context,
+        )
+        .await;
     } else {
         close_node(injury, node, Some(spinner), context).await;
     }
@@ -199,6 +206,12 @@ async fn one_run(
 
     // The loop on its own OS thread; its notices come back here for rosout.
     let t0 = std::time::Instant::now();
+    let (commands, state) = (link.commands.clone(), link.state.clone());
+    let count = || (commands.get_publisher_count(node) as u64, state.get_subscription_count(node) as u64);
+    let mut peers = seat_loop::Peers::default();
+    (peers.command_publishers_at_start, peers.state_subscribers_at_start) = count();
+    let mut watch = tokio::time::interval(Duration::from_millis(200));
+    let mut controller_there = peers.command_publishers_at_start > 0;
     let (done_tx, mut done_rx) = tokio::sync::oneshot::channel();
     let (note_tx, mut note_rx) = tokio::sync::mpsc::unbounded_channel();
     let (model, spec, pacing, stop_flag) = (s.model.clone(), s.spec.clone(), s.pacing, stop.clone());
@@ -216,6 +229,18 @@ async fn one_run(
     let (mut link, outcome) = loop {
         tokio::select! {
             Some((level, text)) = note_rx.recv() => rosout(node, log_level(level), &text),
+            _ = watch.tick(), if s.suspension.is_controlled() => {
+                let there = count().0 > 0;
+                let at = t0.elapsed().as_secs_f64();
+                if controller_there && !there {
+                    peers.controller_lost_at_s.push(at);
+                    rosout(node, LogLevel::Warn, &format!("the controller is gone: no YieldForceCommand publisher matched ({at:.3} s into the run)"));
+                } else if !controller_there && there {
+                    peers.controller_back_at_s.push(at);
+                    rosout(node, LogLevel::Info, &format!("a controller is matched again ({at:.3} s into the run)"));
+                }
+                controller_there = there;
+            }
             done = &mut done_rx => match done {
                 Ok(d) => break d,
                 Err(_) => return (None, Err("the plant loop thread died".into())),
@@ -232,6 +257,11 @@ async fn one_run(
     let (summary, result) = outcome.finish(&s.model);
     let info = RunInfo { mode: s.pacing.mode, scenario: &s.scenario, wall_time_s: t0.elapsed().as_secs_f64() };
     let mut rep = RunReport::new(&info, &summary, &result);
+    (peers.command_publishers_at_end, peers.state_subscribers_at_end) = count();
+    if s.suspension.is_controlled() && peers.command_publishers_at_end == 0 {
+        rosout(node, LogLevel::Warn, "no controller matched at the end of the run (no YieldForceCommand publisher)");
+    }
+    rep.peers = peers;
     let msg = report::assessment(&rep);
     link.record(&link.names.injury.clone(), &msg, rep.sim_time_s);
     let published = injury.async_publish(msg).await.map_err(|e| format!("publish injury assessment: {e:?}"));

@@ -56,7 +56,8 @@ def test_controller_killed_and_restarted_closes_the_loop_again(launch, kill_at):
     again.stop()
     c, events = rep["counters"], rep["fallback_times"]["events"]
     print(f"\ncontroller killed at {kill_at * 1e3:.0f} ms and restarted: counters {c}, "
-          f"fallback windows start {[e['at_s'] for e in events][:5]}, forces vs lockstep {deviation(rep)}")
+          f"fallback windows start {[e['at_s'] for e in events][:5]}, forces vs lockstep {deviation(rep)}, "
+          f"peers {rep['peers']}")
     assert c["fallback_activations"] >= 1 and events[0]["at_s"] < 1.5, c
     # The restarted controller closed the loop again before the end.
     assert rep["fallback_active_at_end"] is False, c

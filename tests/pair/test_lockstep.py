@@ -27,6 +27,10 @@ def test_lockstep_equals_offline(launch, suspension, tmp_path):
         assert c["commands_received"] >= 1500 and c["commands_rejected"] == 0, c
         ctrl = plant.controller["counters"]
         assert ctrl["runs_started"] == 1 and ctrl["commands_sent"] == 1500, ctrl
+        # Self-supervision: the plant saw its one controller both ways, from start to end.
+        peers = rep["peers"]
+        assert peers["command_publishers_at_start"] == peers["command_publishers_at_end"] == 1, peers
+        assert peers["state_subscribers_at_start"] >= 1 and not peers["controller_lost_at_s"], peers
     else:
         # A passive seat needs no controller: nothing received, and it did not wait for one
         # (startup_timeout is 10 s by default; a 0.15 s lockstep run takes well under 1 s).

@@ -15,7 +15,7 @@ mod supervisor;
 pub use link::{Command, CommandLink, Level, MemoryLink};
 pub use lockstep::lockstep;
 pub use realtime::realtime;
-pub use report::{OutcomeSummary, RunInfo, RunReport, RunStarted};
+pub use report::{OutcomeSummary, Peers, RunInfo, RunReport, RunStarted};
 pub use supervisor::{Counters, FallbackEvent, FallbackTimes, Offer, Supervisor};
 
 use std::sync::atomic::AtomicBool;

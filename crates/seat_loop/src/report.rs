@@ -48,6 +48,24 @@ pub struct RunReport {
     /// True when a measure came out non-finite (the run diverged): its numbers mean nothing.
     #[serde(default)]
     pub diverged: bool,
+    /// The DDS peers as the plant's own endpoints saw them (filled by the node).
+    #[serde(default)]
+    pub peers: Peers,
+}
+
+/// Self-supervision of the plant's DDS: how many endpoints its command reader and state writer
+/// were matched with, when the run started and when it ended, and when the controller went
+/// away (no command publisher matched) or came back during the run.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Peers {
+    pub command_publishers_at_start: u64,
+    pub command_publishers_at_end: u64,
+    pub state_subscribers_at_start: u64,
+    pub state_subscribers_at_end: u64,
+    /// Wall-clock times from the start of the run, s, at which no command publisher was matched.
+    pub controller_lost_at_s: Vec<f64>,
+    /// ... and at which one was matched again.
+    pub controller_back_at_s: Vec<f64>,
 }
 
 fn yes() -> bool {
@@ -117,6 +135,7 @@ impl RunReport {
             sim_time_s: outcome.sim_time_s,
             output_errors: Vec::new(),
             diverged,
+            peers: Peers::default(),
         }
     }
 }
