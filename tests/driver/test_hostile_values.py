@@ -56,3 +56,50 @@ def test_hostile_commands_at_10khz_are_rejected_and_change_nothing(procs, driver
     worst = assert_measures_close(rep, reference_run["report"], 1e-9, "with a rogue flooding bad commands")
     print(f"worst relative difference vs the undisturbed run: {worst:.3g}")
     assert "rejected (not applied" in plant.stderr_tail(100000)
+
+
+class RogueStates(threading.Thread):
+    """Floods seat/state with non-finite states (every field in turn) at 10 kHz."""
+
+    FIELDS = ["floor_position", "floor_velocity", "floor_acceleration", "seat_position", "seat_velocity",
+              "seat_acceleration"]
+
+    def __init__(self, driver):
+        super().__init__(daemon=True)
+        self.states = driver.publisher("/seat/state", "SeatState")
+        self.d = driver
+        self.stop = threading.Event()
+        self.sent = 0
+
+    def run(self):
+        next_t = time.monotonic()
+        while not self.stop.is_set():
+            fields = {f: 0.0 for f in self.FIELDS}
+            fields[self.FIELDS[self.sent % len(self.FIELDS)]] = [math.nan, math.inf, -math.inf][self.sent % 3]
+            self.states.write(self.d.message("SeatState", header=self.d.header(0.0), seq=self.sent % 1500, **fields))
+            self.sent += 1
+            next_t += 1e-4
+            delay = next_t - time.monotonic()
+            if delay > 0:
+                time.sleep(delay)
+
+
+def test_hostile_states_at_10khz_are_rejected_by_the_controller(procs, driver, domain, reference_run):
+    ctl = procs(launch.controller, domain)
+    rogue = RogueStates(driver)
+    rogue.start()
+    try:
+        plant = procs(launch.plant, domain, "exit_after_run:=true")
+        assert plant.wait(120) == 0, plant.stderr_tail()
+        rep = plant.wait_event("report", 1)
+    finally:
+        rogue.stop.set()
+        rogue.join(2)
+        ctl.stop()
+    exit_line = ctl.wait_event("exit", 1)
+    cc = exit_line["counters"]
+    print(f"\nrogue sent {rogue.sent} non-finite states; controller counters {cc}; plant counters {rep['counters']}")
+    assert cc["rejected_non_finite"] > 100, cc
+    assert rep["counters"]["fallback_activations"] == 0, rep["counters"]
+    worst = assert_measures_close(rep, reference_run["report"], 1e-9, "with a rogue flooding bad states")
+    print(f"worst relative difference vs the undisturbed run: {worst:.3g}")

@@ -101,13 +101,15 @@ def test_killed_plant_leaves_readable_recordings(launch, tmp_path):
     assert n >= 900 * 3, n  # state + body + clock per period, >= 0.9 s of them
 
 
-@pytest.mark.parametrize("mode,percent", [("lockstep", 5), ("lockstep", 20), ("lockstep", 50), ("realtime", 5), ("realtime", 20)])
+@pytest.mark.parametrize("mode,percent", [("lockstep", 5), ("lockstep", 20), ("lockstep", 50), ("realtime", 5), ("realtime", 20),
+                                          ("realtime", 50)])
 def test_random_loss(launch, loss, mode, percent):
     ctrl = launch("controller")
     ctrl.wait_event("start", 15)
     # Discovery first, loss after: what is measured is the loop, not a lossy discovery.
+    # lockstep_timeout 0.1 s (not 0.5): at 50% loss some answers never come, and each costs it.
     plant = launch("plant", *p(mode=mode, run_duration=0.5 if mode == "realtime" else 0.15, exit_after_run=True,
-                               discovery_settle=0.5))
+                               discovery_settle=0.5, lockstep_timeout=0.1))
     plant.wait_stderr("run: semi-active crash", 15)
     loss(percent)
     assert plant.wait(120) == 0, plant.stderr_tail()
@@ -115,7 +117,7 @@ def test_random_loss(launch, loss, mode, percent):
     ctrl.stop()
     c = rep["counters"]
     print(f"\n{percent}% loss, {mode}: counters {c}, fallback windows {len(rep['fallback_times']['events'])}, "
-          f"forces vs lockstep {deviation(rep) if mode == 'lockstep' else 'n/a'}")
+          f"forces vs undisturbed lockstep {deviation(rep)}")
     check_counter_identities(c, fallback=mode == "lockstep")
     assert rep["interrupted"] is False and c["commands_rejected"] == 0, c
     if mode == "lockstep":

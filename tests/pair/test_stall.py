@@ -8,7 +8,15 @@ import time
 
 import pytest
 
-from pairlib import check_counter_identities, p
+from pairlib import check_counter_identities, offline_shock, p
+
+FORCES = ["pelvis", "upper_torso_compression", "viscera"]
+
+
+def deviation(rep):
+    """What the stall did to the occupant: relative change of the peak forces vs the undisturbed run."""
+    lock = offline_shock(6.71, "semi-active")
+    return {f: round(rep["forces_kN"][f] / lock["forces_kN"][f] - 1, 4) for f in FORCES}
 
 
 def stall(node, seconds):
@@ -32,7 +40,7 @@ def finish(ctrl, plant):
     return rep, ctrl.wait_event("exit", 1)
 
 
-@pytest.mark.parametrize("who,seconds", [("controller", 0.1), ("controller", 1.0), ("plant", 1.0)])
+@pytest.mark.parametrize("who,seconds", [("controller", 0.1), ("controller", 1.0), ("plant", 0.1), ("plant", 1.0)])
 def test_lockstep_recovers_after_a_stall(launch, who, seconds):
     # 0.6 s of sim time = 6000 lockstep periods (~1-2 s of wall clock before any stall).
     ctrl, plant = start_pair(launch, *p(run_duration=0.6, lockstep_timeout=0.05))
@@ -41,7 +49,8 @@ def test_lockstep_recovers_after_a_stall(launch, who, seconds):
     stall(ctrl if who == "controller" else plant, seconds)
     rep, ctrl_exit = finish(ctrl, plant)
     c = rep["counters"]
-    print(f"\n{who} stopped {seconds} s: counters {c}, fallback {rep['fallback_times']['events'][:3]}")
+    print(f"\n{who} stopped {seconds} s: counters {c}, fallback {rep['fallback_times']['events'][:3]}, "
+          f"forces vs undisturbed {deviation(rep)}")
     check_counter_identities(c, fallback=True)
     assert c["states_published"] == 6000, c
     # The loop closed again: the run did not end on the fail-safe, and most periods were answered.
