@@ -344,6 +344,47 @@ mod tests {
     }
 
     #[test]
+    fn every_numeric_parameter_at_and_beyond_its_edges_is_run_or_refused_by_name() {
+        // The edges of each range, the next f64 beyond them, and NaN/inf: either a run or an
+        // error naming the parameter, never a panic or a silently clamped value.
+        let cfg = Config::default();
+        let table: [(&str, &seat_config::Limit); 11] = [
+            ("sink_rate", &limits::SINK_RATE),
+            ("shock_duration", &limits::PULSE_DURATION),
+            ("run_duration", &limits::RUN_DURATION),
+            ("physics_step", &limits::TIME_STEP),
+            ("control_period", &limits::CONTROL_PERIOD),
+            ("vibration_frequency", &limits::VIBRATION_FREQUENCY),
+            ("vibration_amplitude", &limits::VIBRATION_AMPLITUDE),
+            ("command_timeout", &limits::COMMAND_TIMEOUT),
+            ("lockstep_timeout", &limits::LOCKSTEP_TIMEOUT),
+            ("discovery_settle", &limits::DISCOVERY_SETTLE),
+            ("startup_timeout", &limits::STARTUP_TIMEOUT),
+        ];
+        let mut tried = 0;
+        for (name, limit) in table {
+            let (lo, hi) = limit.bounds();
+            let mut values = vec![f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
+            for edge in [lo, hi].into_iter().flatten() {
+                values.extend([edge, edge.next_down(), edge.next_up()]);
+            }
+            for v in values {
+                let mut p = defaults(&cfg, "");
+                set(&mut p, name, ParameterValue::Double(v));
+                tried += 1;
+                match run_settings(&cfg, &p) {
+                    Ok(_) => assert!(limit.contains(v), "{name} = {v} accepted outside {}", limit.allowed()),
+                    Err(e) => {
+                        let e = e.to_string();
+                        assert!(e.contains(name), "{name} = {v}: error does not name it: {e}");
+                    }
+                }
+            }
+        }
+        assert!(tried >= 70, "{tried}");
+    }
+
+    #[test]
     fn a_run_too_long_to_record_is_refused_naming_both_parameters() {
         // Each value alone is in range; together they would need 3.6e9 steps of history.
         let cfg = Config::default();

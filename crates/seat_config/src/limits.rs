@@ -185,6 +185,45 @@ mod tests {
     use super::*;
 
     #[test]
+    fn every_range_holds_exactly_at_its_edges() {
+        let others = [
+            "crash.sink_rate",
+            "crash.duration",
+            "crash.run_duration",
+            "vibration.amplitude",
+            "vibration.settle_time",
+            "vibration.measure_cycles",
+            "vibration_frequency",
+            "numerics.time_step",
+            "numerics.control_period",
+            "numerics.vibration_time_step",
+            "realtime_period",
+            "command_timeout",
+            "lockstep_timeout",
+            "discovery_settle",
+            "startup_timeout",
+            "yield_force",
+        ];
+        let all: Vec<&Limit> = MODEL.iter().chain(others.iter().map(|k| crate::limit(k).unwrap_or_else(|| panic!("{k}")))).collect();
+        assert_eq!(all.len(), MODEL.len() + 16);
+        for l in all {
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                assert!(!l.contains(bad), "{} takes {bad}", l.key);
+            }
+            match l.min {
+                Incl(a) => assert!(l.contains(a) && !l.contains(a.next_down()), "{} at its minimum {a}", l.key),
+                Excl(a) => assert!(!l.contains(a) && l.contains(a.next_up()), "{} at its minimum {a}", l.key),
+                Free => assert!(l.contains(-1e300), "{}", l.key),
+            }
+            match l.max {
+                Incl(b) => assert!(l.contains(b) && !l.contains(b.next_up()), "{} at its maximum {b}", l.key),
+                Excl(b) => assert!(!l.contains(b) && l.contains(b.next_down()), "{} at its maximum {b}", l.key),
+                Free => assert!(l.contains(1e300), "{}", l.key),
+            }
+        }
+    }
+
+    #[test]
     fn ranges_print_and_check() {
         assert_eq!(SINK_RATE.allowed(), "finite, (0, 100] m/s");
         assert_eq!(model("seat.mass").unwrap().allowed(), "finite, > 0 kg");
