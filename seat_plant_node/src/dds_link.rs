@@ -1,7 +1,8 @@
 //! The plant loop's [`CommandLink`] over DDS: SeatState, BodyAccelerations and /clock out,
 //! YieldForceCommand in. Everything that crosses it, both ways, is recorded here (MCAP), so the
-//! recording is complete by construction. It runs on the loop's own OS thread, with a small
-//! runtime of its own for the bounded waits; notices go to the node's thread (rosout) by channel.
+//! recording is complete by construction. It runs on the loop's own OS thread; a reader thread
+//! takes commands off DDS as they arrive and stamps them; notices go to the node's thread
+//! (rosout) by channel.
 
 use std::time::Instant;
 
@@ -37,15 +38,36 @@ pub struct DdsLink {
     last_state: Option<SeatState>,
     /// Sim time of the last state written, s: received commands are recorded at it.
     now: f64,
-    /// While a run is on: the loop thread's runtime (bounded waits) and the notice channel.
-    attached: Option<(tokio::runtime::Runtime, tokio::sync::mpsc::UnboundedSender<(Level, String)>)>,
+    /// While a run is on: the command reader thread and the notice channel.
+    attached: Option<Attached>,
     /// The run's CSV history, streamed as the run goes (None: not recording, or failed).
     pub csv: Option<CsvStream>,
     /// Every output write that failed, with its path (for the report).
     pub output_errors: Vec<String>,
-    /// Samples on the command topic that did not decode.
-    undecodable: u64,
+    /// Samples on the command topic that did not decode (counted by the reader thread).
+    undecodable: std::sync::Arc<std::sync::atomic::AtomicU64>,
     last_flush: Instant,
+}
+
+/// What a run attaches to the link: a thread that takes every command off DDS the moment it
+/// arrives and stamps it with that instant (so a loop sleeping to its tick still knows when each
+/// command came), a channel from it, and the notice channel to the node's thread.
+pub struct Attached {
+    commands: std::sync::mpsc::Receiver<(YieldForceCommand, Instant)>,
+    stop: Option<tokio::sync::oneshot::Sender<()>>,
+    reader: Option<std::thread::JoinHandle<()>>,
+    notices: tokio::sync::mpsc::UnboundedSender<(Level, String)>,
+}
+
+impl Drop for Attached {
+    fn drop(&mut self) {
+        if let Some(stop) = self.stop.take() {
+            let _ = stop.send(());
+        }
+        if let Some(r) = self.reader.take() {
+            let _ = r.join();
+        }
+    }
 }
 
 /// Recordings are flushed at least this often, so a killed plant loses at most this much.
@@ -103,21 +125,44 @@ impl DdsLink {
             attached: None,
             csv: None,
             output_errors: Vec::new(),
-            undecodable: 0,
+            undecodable: Default::default(),
             last_flush: Instant::now(),
         };
         Ok((link, node.create_publisher(&inj_t, None)?))
     }
 
-    /// On the loop thread, before the run: a runtime for the waits, a channel for notices.
+    /// Before the run: the command reader thread (its own small runtime waits on the DDS
+    /// reader) and the channel for notices.
     pub fn attach(&mut self, notices: tokio::sync::mpsc::UnboundedSender<(Level, String)>) -> std::io::Result<()> {
-        let rt = tokio::runtime::Builder::new_current_thread().enable_time().build()?;
-        self.attached = Some((rt, notices));
+        let rt = tokio::runtime::Builder::new_current_thread().build()?;
+        let (tx, rx) = std::sync::mpsc::channel();
+        let (stop_tx, mut stop_rx) = tokio::sync::oneshot::channel::<()>();
+        let (sub, undecodable) = (self.commands.clone(), self.undecodable.clone());
+        let reader = std::thread::Builder::new().name("plant-commands".into()).spawn(move || {
+            rt.block_on(async {
+                loop {
+                    tokio::select! {
+                        _ = &mut stop_rx => break,
+                        r = sub.async_take() => match r {
+                            Ok((c, _)) => {
+                                if tx.send((c, Instant::now())).is_err() {
+                                    break;
+                                }
+                            }
+                            Err(_) => {
+                                undecodable.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                            }
+                        },
+                    }
+                }
+            })
+        })?;
+        self.attached = Some(Attached { commands: rx, stop: Some(stop_tx), reader: Some(reader), notices });
         self.last_state = None;
         Ok(())
     }
 
-    /// On the loop thread, after the run (a runtime must not be dropped inside another's tasks).
+    /// After the run: stops the reader thread.
     pub fn detach(&mut self) {
         self.attached = None;
     }
@@ -136,8 +181,8 @@ impl DdsLink {
     /// A failed output write: kept for the report and told at once.
     fn output_failed(&mut self, what: String) {
         tracing::error!("{what}");
-        if let Some((_, tx)) = &self.attached {
-            let _ = tx.send((Level::Error, format!("output: {what}")));
+        if let Some(a) = &self.attached {
+            let _ = a.notices.send((Level::Error, format!("output: {what}")));
         }
         self.output_errors.push(what);
     }
@@ -205,37 +250,15 @@ impl CommandLink for DdsLink {
         }
     }
 
-    fn read(&mut self, deadline: Option<Instant>) -> Option<Command> {
-        let cmd = loop {
-            match deadline {
-                None => match self.commands.take() {
-                    Ok(Some((c, _))) => break c,
-                    Ok(None) => return None,
-                    // Counted; the next call takes what follows it.
-                    Err(_) => {
-                        self.undecodable += 1;
-                        return None;
-                    }
-                },
-                Some(d) => {
-                    let (rt, _) = self.attached.as_ref().expect("DdsLink::attach before a run");
-                    // The timer must be made inside the runtime (it registers with its driver).
-                    let commands = &self.commands;
-                    let wait = async { tokio::time::timeout_at(tokio::time::Instant::from_std(d), commands.async_take()).await };
-                    match rt.block_on(wait) {
-                        Ok(Ok((c, _))) => break c,
-                        // A sample that did not decode: count it, keep waiting until the deadline.
-                        Ok(Err(_)) => {
-                            self.undecodable += 1;
-                            continue;
-                        }
-                        Err(_) => return None,
-                    }
-                }
-            }
+    fn read(&mut self, deadline: Option<Instant>) -> Option<(Command, Instant)> {
+        let a = self.attached.as_ref().expect("DdsLink::attach before a run");
+        // A std channel: its timed wait has no 1 ms timer granularity.
+        let (cmd, at) = match deadline {
+            None => a.commands.try_recv().ok()?,
+            Some(d) => a.commands.recv_timeout(d.saturating_duration_since(Instant::now())).ok()?,
         };
         self.record(&self.names.commands.clone(), &cmd, self.now);
-        Some(Command { state_seq: cmd.state_seq, yield_force: cmd.yield_force, desired_force: cmd.desired_force })
+        Some((Command { state_seq: cmd.state_seq, yield_force: cmd.yield_force, desired_force: cmd.desired_force }, at))
     }
 
     fn after_period(&mut self, sim: &seat_sim::Simulation) {
@@ -253,13 +276,13 @@ impl CommandLink for DdsLink {
     }
 
     fn undecodable(&self) -> u64 {
-        self.undecodable
+        self.undecodable.load(std::sync::atomic::Ordering::Relaxed)
     }
 
     fn notice(&mut self, level: Level, text: &str) {
         match &self.attached {
-            Some((_, tx)) => {
-                let _ = tx.send((level, text.to_string()));
+            Some(a) => {
+                let _ = a.notices.send((level, text.to_string()));
             }
             None => tracing::info!("{text}"),
         }

@@ -55,6 +55,7 @@ pub fn defaults(cfg: &Config, model_config_file: &str) -> Params {
         ("discovery_settle".into(), d(0.5)),
         ("startup_timeout".into(), d(10.0)),
         ("fallback_yield_force".into(), d(0.0)),
+        ("command_delay".into(), d(0.0)),
         ("output_dir".into(), s("")),
         ("autostart".into(), b(true)),
         ("start_run".into(), b(false)),
@@ -158,6 +159,7 @@ pub fn run_settings(base: &Config, p: &Params) -> Result<RunSettings, NodeError>
             ros_node_kit::params::get_f64(p, "fallback_yield_force").map_err(|e| NodeError::Kit(e.to_string()))?,
             &cfg.model,
         )?,
+        command_delay: param_f64(p, "command_delay", &limits::COMMAND_DELAY)?,
     };
     Ok(RunSettings {
         suspension,
@@ -176,7 +178,7 @@ pub fn run_settings(base: &Config, p: &Params) -> Result<RunSettings, NodeError>
 #[cfg(test)]
 mod tests {
     use super::*;
-    use seat_studies::{closed_loop, RclfController};
+    use seat_studies::{closed_loop_delayed, RclfController};
 
     fn set(p: &mut Params, name: &str, v: ParameterValue) {
         p.iter_mut().find(|(n, _)| n == name).unwrap_or_else(|| panic!("{name} not declared")).1 = v;
@@ -187,7 +189,9 @@ mod tests {
         spec.suspension = suspension;
         // The controller is another node with its own parameters: the paper's, fixed here.
         let mut c = RclfController::from_model(&ModelConfig::default()).unwrap();
-        let sim = closed_loop(&s.model, spec, &mut c).unwrap();
+        // As the lockstep loop integrates it (an injected command_delay included).
+        let delay = seat_loop::delay_steps(s.pacing.command_delay, spec.time_step);
+        let sim = closed_loop_delayed(&s.model, spec, &mut c, delay).unwrap();
         let h = sim.history();
         h.time.iter().chain(&h.stroke).chain(h.acceleration.iter().flatten()).copied().collect()
     }
@@ -210,6 +214,7 @@ mod tests {
             ("physics_step", _) => (ParameterValue::Double(5e-5), none),
             ("fallback_yield_force", _) => (ParameterValue::Double(100.0), none),
             ("command_timeout", _) => (ParameterValue::Double(0.05), vec![("mode", s("realtime"))]),
+            ("command_delay", _) => (ParameterValue::Double(0.002), none),
             ("vibration_frequency" | "vibration_amplitude", ParameterValue::Double(x)) => {
                 (ParameterValue::Double(x * 0.9), vec![("scenario", s("vibration"))])
             }
@@ -250,6 +255,7 @@ mod tests {
                     | "realtime_period"
                     | "physics_step"
                     | "mode"
+                    | "command_delay"
             )
     }
 
@@ -348,7 +354,8 @@ mod tests {
         // The edges of each range, the next f64 beyond them, and NaN/inf: either a run or an
         // error naming the parameter, never a panic or a silently clamped value.
         let cfg = Config::default();
-        let table: [(&str, &seat_config::Limit); 11] = [
+        let table: [(&str, &seat_config::Limit); 12] = [
+            ("command_delay", &limits::COMMAND_DELAY),
             ("sink_rate", &limits::SINK_RATE),
             ("shock_duration", &limits::PULSE_DURATION),
             ("run_duration", &limits::RUN_DURATION),

@@ -22,6 +22,14 @@ def test_realtime_1khz_run(launch):
     # Real time: 150 periods of 1 ms take >= 0.149 s of wall clock (and not many times more).
     assert 0.149 <= rep["wall_time_s"] < 1.0, rep["wall_time_s"]
     check_counter_identities(c, fallback=False)
+    # The transport delay is in the physics: each answer took effect at the physics step after
+    # it arrived, so the applied delay is its round trip rounded up to 0.1 ms (never less).
+    t = rep["timing"]
+    rt, applied, lateness = t["round_trip_s"], t["applied_delay_s"], t["tick_lateness_s"]
+    print(f"round trip {rt}\napplied delay {applied}\ntick lateness {lateness}")
+    assert rt["count"] == applied["count"] >= 100 and lateness["count"] == 150, t
+    assert applied["median"] >= rt["median"] and applied["median"] - rt["median"] <= 1e-4 + 1e-9, t
+    assert 0 < rt["median"] <= rt["p99"] <= rt["p999"] <= rt["max"], t
     # Late and missing commands happen on a loaded 2-core machine (5-15% measured); they must be
     # counted, and the loop must still be mostly closed.
     assert c["commands_received"] > 0 and c["commands_rejected"] == 0, c

@@ -165,6 +165,13 @@ pub const LOCKSTEP_TIMEOUT: Limit = Limit::new(
 );
 pub const DISCOVERY_SETTLE: Limit =
     Limit::new("discovery_settle", "s", NONNEG, Incl(60.0), "wait after the controller matched before the first state");
+pub const COMMAND_DELAY: Limit = Limit::new(
+    "command_delay",
+    "s",
+    NONNEG,
+    Incl(1.0),
+    "lockstep: transport delay injected into the physics (a command takes effect this long after its state)",
+);
 pub const STARTUP_TIMEOUT: Limit =
     Limit::new("startup_timeout", "s", NONNEG, Incl(3600.0), "wait at most this long for a controller to match");
 /// Checked against [0, mr_damper.max_yield_force] as well.
@@ -203,9 +210,10 @@ mod tests {
             "discovery_settle",
             "startup_timeout",
             "yield_force",
+            "command_delay",
         ];
         let all: Vec<&Limit> = MODEL.iter().chain(others.iter().map(|k| crate::limit(k).unwrap_or_else(|| panic!("{k}")))).collect();
-        assert_eq!(all.len(), MODEL.len() + 16);
+        assert_eq!(all.len(), MODEL.len() + 17);
         for l in all {
             for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
                 assert!(!l.contains(bad), "{} takes {bad}", l.key);

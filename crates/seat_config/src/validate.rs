@@ -154,7 +154,7 @@ impl Config {
 /// Looks up a limit by key among every table (model, scenario, numerics, run settings).
 pub fn limit(key: &str) -> Option<&'static Limit> {
     use limits::*;
-    const OTHERS: [&Limit; 16] = [
+    const OTHERS: [&Limit; 17] = [
         &SINK_RATE,
         &PULSE_DURATION,
         &RUN_DURATION,
@@ -171,6 +171,7 @@ pub fn limit(key: &str) -> Option<&'static Limit> {
         &DISCOVERY_SETTLE,
         &STARTUP_TIMEOUT,
         &YIELD_FORCE,
+        &COMMAND_DELAY,
     ];
     limits::model(key).or_else(|| OTHERS.into_iter().find(|l| l.key == key))
 }

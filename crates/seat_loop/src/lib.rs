@@ -11,12 +11,14 @@ mod lockstep;
 mod realtime;
 mod report;
 mod supervisor;
+mod timing;
 
 pub use link::{Command, CommandLink, Level, MemoryLink};
 pub use lockstep::lockstep;
 pub use realtime::realtime;
 pub use report::{OutcomeSummary, Peers, RunInfo, RunReport, RunStarted};
 pub use supervisor::{Counters, FallbackEvent, FallbackTimes, Offer, Supervisor};
+pub use timing::{Stats, Timing, TimingLog};
 
 use std::sync::atomic::AtomicBool;
 
@@ -61,6 +63,10 @@ pub struct LoopSettings {
     pub command_timeout: f64,
     /// F0 applied while on the fail-safe, N (0: an MR damper with no current).
     pub fallback_yield_force: f64,
+    /// Lockstep: a transport delay injected into the physics, s: the command answering state k
+    /// takes effect this long after t_k (rounded up to a physics step), as a measured real-time
+    /// delay does, but reproducibly. 0: at t_k (the offline engine's zero-order hold).
+    pub command_delay: f64,
 }
 
 /// How a run ended.
@@ -69,6 +75,7 @@ pub struct Outcome {
     pub supervisor: Supervisor,
     /// Stopped early (SIGINT/SIGTERM).
     pub interrupted: bool,
+    pub timing: TimingLog,
 }
 
 /// Runs `spec` to its end (or until `stop`) in the mode of `settings`.
@@ -85,6 +92,12 @@ pub fn run(
         Mode::Lockstep => lockstep(sim, supervisor, settings, link, stop),
         Mode::Realtime => realtime(sim, supervisor, settings, link, stop),
     }
+}
+
+/// Physics steps of a delay `d` s at step `dt` s: rounded up (a command takes effect at the step
+/// after it arrived), a hair of float noise aside.
+pub fn delay_steps(d: f64, dt: f64) -> u64 {
+    (d / dt - 1e-9).ceil().max(0.0) as u64
 }
 
 /// Sends the current sample and counts it.

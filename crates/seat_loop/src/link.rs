@@ -31,8 +31,10 @@ pub trait CommandLink {
     fn write(&mut self, sample: &SeatSample, accelerations: &[f64; 5]);
     /// Sends the last state again (its answer is overdue; best-effort samples can be lost).
     fn resend(&mut self);
-    /// The next command received; waits until `deadline` for one (None: do not wait).
-    fn read(&mut self, deadline: Option<Instant>) -> Option<Command>;
+    /// The next command received and when it was received (the instant it came off the wire,
+    /// not when it is read: a loop that sleeps to its tick still knows when each command
+    /// arrived); waits until `deadline` for one (None: do not wait).
+    fn read(&mut self, deadline: Option<Instant>) -> Option<(Command, Instant)>;
     /// A notice for the operator (the node's rosout).
     fn notice(&mut self, level: Level, text: &str);
     /// Called after each control period is integrated (a recorder streams the history here).
@@ -50,7 +52,7 @@ pub type Responder = Box<dyn FnMut(&SeatSample) -> Option<Command> + Send>;
 /// controller), every sample, command and notice is kept for the test to inspect.
 pub struct MemoryLink {
     responder: Responder,
-    inbox: VecDeque<Command>,
+    inbox: VecDeque<(Command, Instant)>,
     last: Option<SeatSample>,
     pub sent: Vec<SeatSample>,
     pub resent: u64,
@@ -65,7 +67,7 @@ impl MemoryLink {
 
     /// Queues a command as if it had arrived unasked (a late or stray one).
     pub fn inject(&mut self, c: Command) {
-        self.inbox.push_back(c);
+        self.inbox.push_back((c, Instant::now()));
     }
 }
 
@@ -74,7 +76,7 @@ impl CommandLink for MemoryLink {
         self.sent.push(*sample);
         self.last = Some(*sample);
         if let Some(c) = (self.responder)(sample) {
-            self.inbox.push_back(c);
+            self.inbox.push_back((c, Instant::now()));
         }
     }
 
@@ -82,10 +84,10 @@ impl CommandLink for MemoryLink {
         self.resent += 1;
     }
 
-    fn read(&mut self, deadline: Option<Instant>) -> Option<Command> {
-        if let Some(c) = self.inbox.pop_front() {
+    fn read(&mut self, deadline: Option<Instant>) -> Option<(Command, Instant)> {
+        if let Some((c, at)) = self.inbox.pop_front() {
             self.received.push(c);
-            return Some(c);
+            return Some((c, at));
         }
         // Nothing will arrive in memory: wait out the deadline as a quiet wire would.
         if let Some(d) = deadline {

@@ -5,11 +5,12 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
-use seat_sim::{RunError, Simulation};
+use seat_sim::{DelayLine, ForceChange, RunError, Simulation};
 
 use crate::link::CommandLink;
 use crate::supervisor::{Offer, Supervisor};
-use crate::{send_sample, LoopSettings, Outcome};
+use crate::timing::TimingLog;
+use crate::{delay_steps, send_sample, LoopSettings, Outcome};
 
 /// A state whose answer is overdue is re-sent every 5 ms (best-effort samples can be lost; the
 /// controller repeats its answer to a repeated state without stepping its lag twice). No answer
@@ -20,6 +21,8 @@ use crate::{send_sample, LoopSettings, Outcome};
 /// open loop while the controller is away.
 pub const FALLBACK_WAIT: Duration = Duration::from_millis(1);
 
+/// With `command_delay` > 0 the answer to state k takes effect that long after t_k (the physics
+/// feels a fixed transport delay, reproducibly); with 0 at t_k, as offline.
 pub fn lockstep(
     mut sim: Simulation,
     mut sup: Supervisor,
@@ -31,6 +34,10 @@ pub fn lockstep(
     let timeout = Duration::from_secs_f64(s.lockstep_timeout);
     let resend = Duration::from_millis(5).min(timeout / 2);
     let why = format!("no valid yield-force command for {} s", s.lockstep_timeout);
+    let spp = sim.steps_per_period();
+    let delay = delay_steps(s.command_delay, sim.spec().time_step);
+    let mut line = DelayLine::default();
+    let mut timing = TimingLog::default();
     let mut interrupted = false;
     while !sim.is_finished() {
         if stop.load(Ordering::SeqCst) {
@@ -38,31 +45,40 @@ pub fn lockstep(
             break;
         }
         let sample = send_sample(&sim, &mut sup, link);
+        let sent = Instant::now();
         let t = sim_time::stamp_seconds(sample.time);
-        let (f0, desired) = if controlled {
+        let first = sim.step_index();
+        let changes = if controlled {
             let wait = if sup.in_fallback() { FALLBACK_WAIT.min(timeout) } else { timeout };
-            let answer = wait_for_answer(&mut sup, link, sample.seq, t, wait, resend);
-            match answer {
-                Some(fd) => fd,
+            match wait_for_answer(&mut sup, link, sample.seq, t, wait, resend) {
+                Some(((y, d), arrived)) => {
+                    timing.round_trip(arrived.duration_since(sent).as_secs_f64());
+                    timing.applied_delay(delay as f64 * sim.spec().time_step);
+                    line.push(first + delay, y, d);
+                    line.take_period(first, spp)
+                }
                 None => {
                     sup.counters.commands_missing += 1;
+                    // The fail-safe acts in the plant, at once; commands in flight are dropped.
                     let f = sup.fall_back(t, None, &why, link);
-                    (f, f)
+                    line.clear();
+                    vec![ForceChange { step: 0, yield_force: f, desired_force: f }]
                 }
             }
         } else {
             let f = sim.passive_yield_force();
-            (f, f)
+            vec![ForceChange { step: 0, yield_force: f, desired_force: f }]
         };
-        sim.advance(f0, desired)?;
+        sim.advance_with_changes(&changes)?;
         link.after_period(&sim);
     }
     sup.counters.commands_undecodable = link.undecodable();
-    Ok(Outcome { sim, supervisor: sup, interrupted })
+    Ok(Outcome { sim, supervisor: sup, interrupted, timing })
 }
 
 /// Waits (at most `wait`) for the command answering state `seq`, re-sending the state every
-/// `resend`. Valid late commands are counted (and end a fallback) but not applied.
+/// `resend`; returns its forces and when it arrived. Valid late commands are counted (and end a
+/// fallback) but not applied.
 pub(crate) fn wait_for_answer(
     sup: &mut Supervisor,
     link: &mut dyn CommandLink,
@@ -70,15 +86,15 @@ pub(crate) fn wait_for_answer(
     t: f64,
     wait: Duration,
     resend: Duration,
-) -> Option<(f64, f64)> {
+) -> Option<((f64, f64), Instant)> {
     let deadline = Instant::now() + wait;
     let mut resend_at = Instant::now() + resend;
     loop {
         match link.read(Some(deadline.min(resend_at))) {
-            Some(cmd) => {
+            Some((cmd, arrived)) => {
                 let offer = sup.take(&cmd, seq, t, link);
                 if matches!(offer, Offer::Current { .. }) {
-                    return offer.forces();
+                    return offer.forces().map(|f| (f, arrived));
                 }
             }
             None => {

@@ -1,6 +1,8 @@
-//! Real time: a wall-clock loop at the control period, the physics substepped inside; applies
-//! the newest valid command (zero-order hold), counts late and missing commands, falls back when
-//! none has been valid for `command_timeout`.
+//! Real time: a wall-clock loop at the control period, the physics substepped inside; each
+//! valid command takes effect at the physics step after it arrived (its wall-clock delay from
+//! the state it answers, so transport latency and jitter act on the seat as on a rig), late and
+//! missing commands are counted, and the seat falls back when none has been valid for
+//! `command_timeout`.
 //!
 //! The loop runs on its own OS thread and sleeps with the OS timer (tens of µs of slack), once
 //! per tick; commands are taken without blocking.
@@ -8,12 +10,13 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
-use seat_sim::{RunError, Simulation};
+use seat_sim::{DelayLine, ForceChange, RunError, Simulation};
 
 use crate::link::{CommandLink, Level};
 use crate::lockstep::wait_for_answer;
 use crate::supervisor::{Offer, Supervisor};
-use crate::{send_sample, LoopSettings, Outcome};
+use crate::timing::TimingLog;
+use crate::{delay_steps, send_sample, LoopSettings, Outcome};
 
 pub fn realtime(
     mut sim: Simulation,
@@ -24,22 +27,27 @@ pub fn realtime(
 ) -> Result<Outcome, RunError> {
     let controlled = sim.spec().suspension.is_controlled();
     let period = Duration::from_secs_f64(sim.spec().control_period);
+    let dt = sim.spec().time_step;
+    let spp = sim.steps_per_period();
     let timeout = Duration::from_secs_f64(s.command_timeout);
     let why = format!("no valid yield-force command for {} s", s.command_timeout);
-    let mut held = sim.passive_yield_force();
-    let mut desired = held;
+    let passive = sim.passive_yield_force();
+    let mut line = DelayLine::default();
+    let mut timing = TimingLog::default();
     let mut last_valid_wall = Instant::now();
     let mut sample = send_sample(&sim, &mut sup, link);
     let mut answered = false;
     if controlled {
         // Handshake before the clock starts: the first exchange on fresh DDS endpoints takes
         // 5-30 ms here (measured), which would trip a 20 ms watchdog at t = 0. Wait for the
-        // answer to state 0 as lockstep does (bounded by lockstep_timeout), then start.
+        // answer to state 0 as lockstep does (bounded by lockstep_timeout), then start; the
+        // answer takes effect at t = 0.
         let t0 = Instant::now();
         let t = sim_time::stamp_seconds(sample.time);
         match wait_for_answer(&mut sup, link, sample.seq, t, Duration::from_secs_f64(s.lockstep_timeout), Duration::from_millis(5)) {
-            Some((y, d)) => {
-                (held, desired, answered) = (y, d, true);
+            Some(((y, d), _)) => {
+                line.push(0, y, d);
+                answered = true;
                 let ms = t0.elapsed().as_secs_f64() * 1e3;
                 link.notice(Level::Info, &format!("real-time clock started: state 0 answered in {ms:.1} ms"));
             }
@@ -50,7 +58,9 @@ pub fn realtime(
         last_valid_wall = Instant::now();
     }
     let mut interrupted = false;
-    let mut next_tick = Instant::now() + period;
+    // The wall-clock instant the current state was sent: sim time t_k of the physics.
+    let mut sent = Instant::now();
+    let mut next_tick = sent + period;
     while !sim.is_finished() {
         if stop.load(Ordering::SeqCst) {
             interrupted = true;
@@ -59,18 +69,28 @@ pub fn realtime(
         // Wait for the next tick, taking commands as they come.
         let tick = next_tick;
         let t = sim_time::stamp_seconds(sample.time);
+        let first = sim.step_index();
         loop {
-            while let Some(cmd) = link.read(None) {
+            while let Some((cmd, arrived)) = link.read(None) {
                 let offer = sup.take(&cmd, sample.seq, t, link);
-                answered |= matches!(offer, Offer::Current { .. });
                 if let Some((y, d)) = offer.forces() {
-                    (held, desired) = (y, d);
-                    last_valid_wall = Instant::now();
+                    // Effective at the physics step after its arrival, counted from the start of
+                    // this period (nothing arrives in no time: at least step 1).
+                    let after = delay_steps(arrived.duration_since(sent).as_secs_f64(), dt).max(1);
+                    line.push(first + after, y, d);
+                    last_valid_wall = arrived;
+                    if matches!(offer, Offer::Current { .. }) {
+                        answered = true;
+                        timing.round_trip(arrived.duration_since(sent).as_secs_f64());
+                        timing.applied_delay(after as f64 * dt);
+                    }
                 }
             }
             let now = Instant::now();
             if now >= tick {
-                if now - tick > period / 2 {
+                let late = now - tick;
+                timing.tick_lateness(late.as_secs_f64());
+                if late > period / 2 {
                     sup.counters.overruns += 1;
                 }
                 // Ticks stay on the fixed grid: after a stall the missed periods are integrated
@@ -85,26 +105,29 @@ pub fn realtime(
             // states with a 50 µs poll).
             std::thread::sleep(tick - now);
         }
-        let f0 = if controlled {
+        let changes = if controlled {
             if !answered {
                 sup.counters.commands_missing += 1;
             }
             let quiet = last_valid_wall.elapsed();
             if quiet > timeout {
-                sup.fall_back(t, Some(quiet.as_secs_f64()), &why, link)
+                let f = sup.fall_back(t, Some(quiet.as_secs_f64()), &why, link);
+                line.clear();
+                vec![ForceChange { step: 0, yield_force: f, desired_force: f }]
             } else {
-                held
+                line.take_period(first, spp)
             }
         } else {
-            held
+            vec![ForceChange { step: 0, yield_force: passive, desired_force: passive }]
         };
-        sim.advance(f0, if sup.in_fallback() { f0 } else { desired })?;
+        sim.advance_with_changes(&changes)?;
         link.after_period(&sim);
         if !sim.is_finished() {
             sample = send_sample(&sim, &mut sup, link);
+            sent = Instant::now();
         }
         answered = false;
     }
     sup.counters.commands_undecodable = link.undecodable();
-    Ok(Outcome { sim, supervisor: sup, interrupted })
+    Ok(Outcome { sim, supervisor: sup, interrupted, timing })
 }

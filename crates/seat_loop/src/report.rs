@@ -8,6 +8,7 @@ use seat_sim::{RunMeasures, RunResult};
 use serde::{Deserialize, Serialize};
 
 use crate::supervisor::{Counters, FallbackTimes};
+use crate::timing::Timing;
 use crate::{Mode, Outcome};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -51,6 +52,9 @@ pub struct RunReport {
     /// The DDS peers as the plant's own endpoints saw them (filled by the node).
     #[serde(default)]
     pub peers: Peers,
+    /// Round trips, the delay commands took effect with, tick lateness (wall clock).
+    #[serde(default)]
+    pub timing: Timing,
 }
 
 /// Self-supervision of the plant's DDS: how many endpoints its command reader and state writer
@@ -136,6 +140,7 @@ impl RunReport {
             output_errors: Vec::new(),
             diverged,
             peers: Peers::default(),
+            timing: outcome.timing.clone(),
         }
     }
 }
@@ -154,6 +159,7 @@ fn has_null(v: &serde_json::Value) -> bool {
 /// What an [`Outcome`] says of the loop, kept when its simulation is finished into a result.
 #[derive(Debug, Clone)]
 pub struct OutcomeSummary {
+    pub timing: Timing,
     pub counters: Counters,
     pub fallback_active_at_end: bool,
     pub interrupted: bool,
@@ -165,6 +171,7 @@ impl Outcome {
     /// The loop's summary and the finished run with its measures.
     pub fn finish(self, model: &seat_config::ModelConfig) -> (OutcomeSummary, RunResult) {
         let summary = OutcomeSummary {
+            timing: self.timing.summary(),
             counters: self.supervisor.counters,
             fallback_active_at_end: self.supervisor.in_fallback(),
             interrupted: self.interrupted,

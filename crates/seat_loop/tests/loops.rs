@@ -5,7 +5,7 @@ use std::sync::atomic::AtomicBool;
 use seat_config::Config;
 use seat_loop::{run, Command, Level, LoopSettings, MemoryLink, Mode};
 use seat_sim::{History, RunSpec, Suspension};
-use seat_studies::{offline_simulation, RclfController, SeatController};
+use seat_studies::{closed_loop_delayed, offline_simulation, RclfController, SeatController};
 
 /// The paper's controller answering in memory, quiet from sim time `quiet_from` on.
 fn controller(cfg: &Config, quiet_from: f64) -> MemoryLink {
@@ -23,7 +23,7 @@ fn controller_quiet(cfg: &Config, from: f64, to: f64) -> MemoryLink {
 }
 
 fn settings(mode: Mode) -> LoopSettings {
-    LoopSettings { mode, lockstep_timeout: 0.5, command_timeout: 0.02, fallback_yield_force: 0.0 }
+    LoopSettings { mode, lockstep_timeout: 0.5, command_timeout: 0.02, fallback_yield_force: 0.0, command_delay: 0.0 }
 }
 
 fn assert_same_history(a: &History, b: &History) {
@@ -106,7 +106,7 @@ fn lockstep_rejects_a_nan_command_and_counts_it() {
     let mut inner = controller(&cfg, f64::INFINITY);
     let mut link = MemoryLink::new(Box::new(move |s| {
         inner.write(s, &[0.0; 5]);
-        let mut c = inner.read(None)?;
+        let (mut c, _) = inner.read(None)?;
         if s.seq == 10 {
             c.yield_force = f64::NAN;
         }
@@ -126,9 +126,34 @@ fn lockstep_rejects_a_nan_command_and_counts_it() {
 use seat_loop::CommandLink;
 
 #[test]
-fn realtime_in_memory_equals_the_offline_engine_at_the_same_period() {
-    // An in-memory answer arrives before the next tick, so every period applies the answer to
-    // its own state: the real-time loop must then equal the offline loop at 1 ms exactly.
+fn lockstep_with_an_injected_delay_equals_the_offline_engine_with_that_delay() {
+    let cfg = Config::default();
+    let spec = RunSpec::crash(&cfg, Suspension::SemiActive, 6.71, 0.03);
+    let undelayed = offline_simulation(&cfg, spec.clone()).unwrap();
+    for delay in [2e-4, 2e-3, 0.0125] {
+        let mut link = controller(&cfg, f64::INFINITY);
+        let mut s = settings(Mode::Lockstep);
+        s.command_delay = delay;
+        let out = run(&cfg.model, spec.clone(), &s, &mut link, &AtomicBool::new(false)).unwrap();
+        let steps = seat_loop::delay_steps(delay, cfg.numerics.time_step);
+        let mut c = RclfController::from_model(&cfg.model).unwrap();
+        let offline = closed_loop_delayed(&cfg.model, spec.clone(), &mut c, steps).unwrap();
+        assert_same_history(out.sim.history(), offline.history());
+        let timing = out.timing.summary();
+        assert!((timing.applied_delay_s.unwrap().median - delay).abs() < 1e-12);
+        // And the delay is felt: the seat's peak deceleration moves.
+        let (_, r) = out.finish(&cfg.model);
+        let base = undelayed.clone().finish(&cfg.model).measures.peaks.seat.decel_g;
+        println!("command delay {delay} s: seat peak {:.3} g (undelayed {base:.3} g)", r.measures.peaks.seat.decel_g);
+        assert!(r.measures.peaks.seat.decel_g != base);
+    }
+}
+
+#[test]
+fn realtime_in_memory_equals_the_offline_engine_with_one_step_of_delay() {
+    // An in-memory answer arrives within the first physics step of its period, so it takes
+    // effect at step 1 (0.1 ms): the real-time loop must then equal the offline loop at 1 ms
+    // with a one-step transport delay, exactly.
     let mut cfg = Config::default();
     cfg.scenario.crash.run_duration = 0.06;
     cfg.numerics.control_period = 1e-3;
@@ -143,7 +168,11 @@ fn realtime_in_memory_equals_the_offline_engine_at_the_same_period() {
     assert!(wall >= 0.059, "60 periods of 1 ms took {wall} s: not paced by the wall clock");
     let c = out.supervisor.counters;
     assert_eq!((c.states_published, c.commands_missing, c.fallback_activations), (60, 0, 0));
-    assert_same_history(out.sim.history(), offline_simulation(&cfg, spec).unwrap().history());
+    let mut ctl = RclfController::from_model(&cfg.model).unwrap();
+    assert_same_history(out.sim.history(), closed_loop_delayed(&cfg.model, spec, &mut ctl, 1).unwrap().history());
+    let t = out.timing.summary();
+    assert_eq!(t.applied_delay_s.unwrap().max, 1e-4);
+    assert!(t.round_trip_s.unwrap().count == 59 && t.tick_lateness_s.unwrap().count == 60, "{t:?}");
 }
 
 #[test]

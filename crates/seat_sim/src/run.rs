@@ -259,18 +259,39 @@ impl Simulation {
     /// Integrates one control period with F0 = `yield_force` held; `desired_force` is only
     /// recorded (the unfiltered u_p, for Fig. 4f).
     pub fn advance(&mut self, yield_force: f64, desired_force: f64) -> Result<(), RunError> {
-        if !(yield_force.is_finite() && yield_force >= 0.0) {
-            return Err(RunError::YieldForce(yield_force));
+        self.advance_with_changes(&[ForceChange { step: 0, yield_force, desired_force }])
+    }
+
+    /// Physics steps in one control period.
+    pub fn steps_per_period(&self) -> u64 {
+        self.steps_per_period
+    }
+
+    /// Index of the physics step about to be integrated (the run's whole-step clock).
+    pub fn step_index(&self) -> u64 {
+        self.k * self.steps_per_period
+    }
+
+    /// Integrates one control period in which F0 changes at the given steps of the period (a
+    /// command taking effect when it arrived, not at the period's start): before step `c.step`
+    /// of each change, F0 = `c.yield_force`. Until the first change the F0 held so far stays.
+    /// `changes` must be sorted by step; steps past the period are ignored.
+    pub fn advance_with_changes(&mut self, changes: &[ForceChange]) -> Result<(), RunError> {
+        if let Some(c) = changes.iter().find(|c| !(c.yield_force.is_finite() && c.yield_force >= 0.0)) {
+            return Err(RunError::YieldForce(c.yield_force));
         }
         if self.is_finished() {
             return Ok(());
         }
-        self.f0 = yield_force;
-        self.desired = desired_force;
         let first = self.k * self.steps_per_period;
         let dt = self.spec.time_step;
         let mut floor = self.floor_now;
+        let mut next_change = changes.iter().peekable();
         for j in 0..self.steps_per_period {
+            while let Some(c) = next_change.next_if(|c| c.step <= j) {
+                self.f0 = c.yield_force;
+                self.desired = c.desired_force;
+            }
             let t = self.time_at(first + j);
             let a = self.sample(t, &floor);
             let k1 = Plant::derivative_from(&self.y, &a);
@@ -297,6 +318,51 @@ impl Simulation {
         let measures = RunMeasures::from_history(cfg, &self.plant, &self.history);
         let rest_stroke = self.plant.rest_stroke();
         RunResult { suspension: self.spec.suspension, spec: self.spec, history: self.history, measures, rest_stroke }
+    }
+}
+
+/// A change of the held yield force at physics step `step` of a control period.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForceChange {
+    pub step: u64,
+    /// F0 from that step on, N.
+    pub yield_force: f64,
+    /// u_p recorded with it, N.
+    pub desired_force: f64,
+}
+
+/// Commands in flight between a controller and the damper: each takes effect at a physics step
+/// of the run (the step of the state it answers plus the transport delay, measured or injected).
+#[derive(Debug, Clone, Default)]
+pub struct DelayLine {
+    /// (run step at which it takes effect, F0, u_p), in order of that step.
+    pending: std::collections::VecDeque<(u64, f64, f64)>,
+}
+
+impl DelayLine {
+    /// A command taking effect at run step `at`.
+    pub fn push(&mut self, at: u64, yield_force: f64, desired_force: f64) {
+        let i = self.pending.partition_point(|(s, _, _)| *s <= at);
+        self.pending.insert(i, (at, yield_force, desired_force));
+    }
+
+    /// Removes and returns the changes due before the end of the period starting at run step
+    /// `first` and `steps` long, as steps of that period (an overdue one at step 0).
+    pub fn take_period(&mut self, first: u64, steps: u64) -> Vec<ForceChange> {
+        let mut out = Vec::new();
+        while let Some(&(at, yield_force, desired_force)) = self.pending.front() {
+            if at >= first + steps {
+                break;
+            }
+            self.pending.pop_front();
+            out.push(ForceChange { step: at.saturating_sub(first), yield_force, desired_force });
+        }
+        out
+    }
+
+    /// Forgets every command in flight (the fail-safe took over).
+    pub fn clear(&mut self) {
+        self.pending.clear();
     }
 }
 

@@ -3,7 +3,7 @@
 
 use mr_control::{ControlLaw, Controller, ControllerParams, Measured, RclfParams};
 use seat_config::{Config, ModelConfig};
-use seat_sim::{RunError, RunResult, RunSpec, SeatSample, Simulation};
+use seat_sim::{DelayLine, ForceChange, RunError, RunResult, RunSpec, SeatSample, Simulation};
 
 /// Whatever chooses the semi-active seat's F0 from a sample.
 pub trait SeatController {
@@ -46,16 +46,31 @@ impl SeatController for RclfController {
 /// Steps `spec` to its end; the semi-active seat asks `controller` every period, the passive
 /// seats hold their own F0.
 pub fn closed_loop(model: &ModelConfig, spec: RunSpec, controller: &mut dyn SeatController) -> Result<Simulation, RunError> {
+    closed_loop_delayed(model, spec, controller, 0)
+}
+
+/// As [`closed_loop`], with the command answering the sample at step k taking effect at step
+/// k + `delay_steps` (a transport delay between controller and damper; 0 = none).
+pub fn closed_loop_delayed(
+    model: &ModelConfig,
+    spec: RunSpec,
+    controller: &mut dyn SeatController,
+    delay_steps: u64,
+) -> Result<Simulation, RunError> {
     let mut sim = Simulation::new(model, spec)?;
     let controlled = sim.spec().suspension.is_controlled();
+    let mut line = DelayLine::default();
     while !sim.is_finished() {
-        let (f0, desired) = if controlled {
-            controller.command(&sim.sample_now())?
+        let first = sim.step_index();
+        let changes = if controlled {
+            let (f0, desired) = controller.command(&sim.sample_now())?;
+            line.push(first + delay_steps, f0, desired);
+            line.take_period(first, sim.steps_per_period())
         } else {
             let f0 = sim.passive_yield_force();
-            (f0, f0)
+            vec![ForceChange { step: 0, yield_force: f0, desired_force: f0 }]
         };
-        sim.advance(f0, desired)?;
+        sim.advance_with_changes(&changes)?;
     }
     Ok(sim)
 }

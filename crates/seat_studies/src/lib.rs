@@ -7,4 +7,4 @@
 pub mod closed_loop;
 pub mod studies;
 
-pub use closed_loop::{closed_loop, offline_run, offline_simulation, RclfController, SeatController};
+pub use closed_loop::{closed_loop, closed_loop_delayed, offline_run, offline_simulation, RclfController, SeatController};

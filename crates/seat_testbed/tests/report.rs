@@ -33,6 +33,7 @@ fn plant_dir(name: &str, v0: &str) -> (PathBuf, serde_json::Value) {
         let result = seat_studies::offline_run(&cfg, seat_sim::RunSpec::crash(&cfg, s, v0.parse().unwrap(), 0.03)).unwrap();
         let counters = seat_loop::Counters { states_published: 1500, commands_received: 1500, ..Default::default() };
         let summary = seat_loop::OutcomeSummary {
+            timing: Default::default(),
             counters,
             fallback_active_at_end: false,
             interrupted: false,
