@@ -107,9 +107,11 @@ def test_random_loss(launch, loss, mode, percent):
     ctrl = launch("controller")
     ctrl.wait_event("start", 15)
     # Discovery first, loss after: what is measured is the loop, not a lossy discovery.
-    # lockstep_timeout 0.1 s (not 0.5): at 50% loss some answers never come, and each costs it.
+    # The default lockstep_timeout (0.5 s): at 50% loss a command lost on the reliable topic
+    # holds up the ones after it until it is repaired (head-of-line blocking), which takes
+    # longer than 0.1 s often enough to leave most of the run on the fail-safe.
     plant = launch("plant", *p(mode=mode, run_duration=0.5 if mode == "realtime" else 0.15, exit_after_run=True,
-                               discovery_settle=0.5, lockstep_timeout=0.1))
+                               discovery_settle=0.5))
     plant.wait_stderr("run: semi-active crash", 15)
     loss(percent)
     assert plant.wait(120) == 0, plant.stderr_tail()
