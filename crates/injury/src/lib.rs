@@ -44,8 +44,9 @@ pub use table::{format_injury_table, format_injury_tables, injury_table, InjuryR
 pub use thresholds::{InjuryLevel, Threshold, ThresholdError, Thresholds};
 pub use transmissibility::{rms, rms_over, transmissibility, try_transmissibility, TransmissibilityError};
 
-/// Standard gravity (m/s²), the paper's "g" for HIC and for reporting decelerations.
-pub const G: f64 = 9.80665;
+/// Standard gravity (m/s²), the paper's "g" for HIC and for reporting decelerations: the one
+/// definition, in the configuration.
+pub use seat_config::G;
 
 /// Converts an acceleration in m/s² to g.
 #[inline]

@@ -9,8 +9,8 @@ use std::path::PathBuf;
 
 use ros2_client::ParameterValue;
 
-use crate::names::{validate_namespace, validate_node_name, validate_topic_name};
-use crate::params::parse_yaml_value;
+use crate::syntax::{validate_namespace, validate_node_name, validate_node_pattern, validate_topic_name};
+use crate::yaml::parse_yaml_value;
 
 /// The flags this parser knows, for error messages.
 pub const ALLOWED_FLAGS: &str = "-r/--remap FROM:=TO, -p/--param NAME:=VALUE, --params-file FILE, \
@@ -256,7 +256,7 @@ pub fn validate_param_name(name: &str) -> Result<(), String> {
 fn parse_param(flag: &str, v: &str) -> Result<ParamOverride, ArgsError> {
     let (node, name, value) = split_rule(flag, v, "[NODE:]NAME:=VALUE")?;
     if let Some(n) = node {
-        crate::params::validate_node_pattern(n).map_err(|e| bad(flag, v, format!("node prefix: {e}")))?;
+        validate_node_pattern(n).map_err(|e| bad(flag, v, format!("node prefix: {e}")))?;
     }
     validate_param_name(name).map_err(|e| bad(flag, v, e))?;
     let value = parse_yaml_value(value).map_err(|e| bad(flag, v, format!("value: {e}")))?;

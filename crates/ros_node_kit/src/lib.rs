@@ -9,6 +9,8 @@ pub mod logging;
 pub mod names;
 pub mod params;
 pub mod shutdown;
+mod syntax;
+mod yaml;
 
 pub use args::{ArgsError, LogLevel, RosArgs};
 pub use env::{make_context, ContextError, DdsEnv, DiscoveryRange, EnvError};
