@@ -9,6 +9,19 @@ import time
 from seat_driver import launch
 from seat_driver.compare import assert_measures_close
 
+def at_10khz(stop, send):
+    """Calls send(k) for k = 0, 1, ... every 0.1 ms (as well as Python's sleep can) until stop is set."""
+    k, next_t = 0, time.monotonic()
+    while not stop.is_set():
+        send(k)
+        k += 1
+        next_t += 1e-4
+        delay = next_t - time.monotonic()
+        if delay > 0:
+            time.sleep(delay)
+    return k
+
+
 BAD = [(math.nan, 0.0), (math.inf, 0.0), (-math.inf, 0.0), (-1.0, 0.0), (1500.5, 0.0), (1e300, 0.0),
        (100.0, math.nan)]
 
@@ -22,19 +35,14 @@ class Rogue(threading.Thread):
         self.sent = 0
 
     def run(self):
-        period = 1e-4  # 10 kHz
-        next_t = time.monotonic()
-        while not self.stop.is_set():
-            y, des = BAD[self.sent % len(BAD)]
+        def send(k):
+            y, des = BAD[k % len(BAD)]
             # Cycle through the current-looking state numbers and one far in the future.
-            seq = (self.sent // len(BAD)) % 1500 if self.sent % 11 else 10**12
+            seq = (k // len(BAD)) % 1500 if k % 11 else 10**12
             self.cmds.write(self.d.message("YieldForceCommand", header=self.d.header(0.0), state_seq=seq,
                                            desired_force=des, yield_force=y))
-            self.sent += 1
-            next_t += period
-            delay = next_t - time.monotonic()
-            if delay > 0:
-                time.sleep(delay)
+            self.sent = k + 1
+        at_10khz(self.stop, send)
 
 
 def test_hostile_commands_at_10khz_are_rejected_and_change_nothing(procs, driver, domain, reference_run):
@@ -72,16 +80,12 @@ class RogueStates(threading.Thread):
         self.sent = 0
 
     def run(self):
-        next_t = time.monotonic()
-        while not self.stop.is_set():
+        def send(k):
             fields = {f: 0.0 for f in self.FIELDS}
-            fields[self.FIELDS[self.sent % len(self.FIELDS)]] = [math.nan, math.inf, -math.inf][self.sent % 3]
-            self.states.write(self.d.message("SeatState", header=self.d.header(0.0), seq=self.sent % 1500, **fields))
-            self.sent += 1
-            next_t += 1e-4
-            delay = next_t - time.monotonic()
-            if delay > 0:
-                time.sleep(delay)
+            fields[self.FIELDS[k % len(self.FIELDS)]] = [math.nan, math.inf, -math.inf][k % 3]
+            self.states.write(self.d.message("SeatState", header=self.d.header(0.0), seq=k % 1500, **fields))
+            self.sent = k + 1
+        at_10khz(self.stop, send)
 
 
 def test_hostile_states_at_10khz_are_rejected_by_the_controller(procs, driver, domain, reference_run):
