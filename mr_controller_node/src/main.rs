@@ -22,7 +22,7 @@ use seat_msgs::msg::{SeatState, YieldForceCommand};
 use seat_msgs::rosgraph_msgs::Clock;
 use seat_msgs::topics::typed;
 
-use params::{controller_params, defaults};
+use params::{defaults, settings};
 
 use responder::{Responder, Response};
 
@@ -41,14 +41,15 @@ async fn run() -> Result<(), Box<dyn Error>> {
     let mut stop = ShutdownSignal::install()?;
     let seat_node::Startup { ros, dds, id, base, params } =
         seat_node::startup("mr_controller_node", "ROS 2 node: the MR seat's semi-active yield-force controller", defaults)?;
-    let mut responder = Responder::new(controller_params(&base.model, &params).map_err(|e| e.to_string())?)?;
+    let first = settings(&base.model, &params)?;
+    let mut responder = Responder::new(first.law, first.stamp_tolerance)?;
     let use_sim_time = seat_node::param_bool(&params, "use_sim_time")?;
 
     // Parameter services: a change is validated against the whole set, then applied at the
     // next run.
     let store = seat_node::ParameterStore::new(&params);
     let vbase = base.model.clone();
-    let options = store.hooks(node_options(&ros, &params), params::refusal, move |p| controller_params(&vbase, &p.to_vec()).map(|_| ()));
+    let options = store.hooks(node_options(&ros, &params), params::refusal, move |p| settings(&vbase, &p.to_vec()).map(|_| ()));
 
     let context = make_context(&dds)?;
     let mut node = context.new_node(id.node_name()?, options)?;
@@ -85,8 +86,8 @@ async fn run() -> Result<(), Box<dyn Error>> {
                 let Ok((state, _info)) = r else { continue };
                 if store.take_changed() {
                     let p = store.snapshot();
-                    match controller_params(&base.model, &p) {
-                        Ok(cp) => { let _ = responder.set_params(cp); rosout(&node, LogLevel::Info, "parameters changed: effective from the next run"); }
+                    match settings(&base.model, &p) {
+                        Ok(st) => { let _ = responder.set_params(st.law, st.stamp_tolerance); rosout(&node, LogLevel::Info, "parameters changed: the law's from the next run"); }
                         Err(e) => rosout(&node, LogLevel::Warn, &format!("parameters not applied: {e}")),
                     }
                 }

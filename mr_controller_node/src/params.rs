@@ -29,6 +29,7 @@ pub fn defaults(cfg: &Config, file: &str) -> Params {
         ("constant_force".into(), ParameterValue::Double(cfg.model.mr_damper.passive_yield_force)),
         ("model_config_file".into(), ParameterValue::String(file.into())),
         ("use_sim_time".into(), ParameterValue::Boolean(false)),
+        ("stamp_tolerance".into(), ParameterValue::Double(0.001)),
     ];
     d.extend(seat_node::model_parameters(&cfg.model, Some(&LAW_KEYS)));
     d
@@ -38,6 +39,19 @@ pub fn defaults(cfg: &Config, file: &str) -> Params {
 pub fn refusal(name: &str) -> Option<String> {
     (name == "model_config_file" || name == "use_sim_time")
         .then(|| format!("`{name}` is read at start-up only; restart the node to change it"))
+}
+
+/// What the node's parameters make: the law, and how far back a stamp may jitter, s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    pub law: ControllerParams,
+    pub stamp_tolerance: f64,
+}
+
+/// The node's settings from its parameters; errors name the parameter and its range.
+pub fn settings(base: &ModelConfig, p: &Params) -> Result<Settings, String> {
+    let stamp_tolerance = seat_node::param_f64(p, "stamp_tolerance", &seat_config::limits::STAMP_TOLERANCE).map_err(|e| e.to_string())?;
+    Ok(Settings { law: controller_params(base, p)?, stamp_tolerance })
 }
 
 /// The controller's parameters from the node's parameters; errors name the parameter.
@@ -91,8 +105,8 @@ mod tests {
             };
             let mut after = before.clone();
             set(&mut after, name, other.clone());
-            let a = controller_params(&cfg.model, &before).unwrap();
-            let b = controller_params(&cfg.model, &after).unwrap_or_else(|e| panic!("{name} = {other:?} refused: {e}"));
+            let a = settings(&cfg.model, &before).unwrap();
+            let b = settings(&cfg.model, &after).unwrap_or_else(|e| panic!("{name} = {other:?} refused: {e}"));
             assert_ne!(a, b, "{name}: setting it changes nothing");
         }
         assert_eq!(refused, ["model_config_file", "use_sim_time"]);

@@ -25,28 +25,65 @@ pub struct Counters {
     pub rejected_non_finite: u64,
     pub rejected_backwards: u64,
     pub runs_started: u64,
+    /// States stamped before the previous one by no more than `stamp_tolerance`, answered
+    /// (software-stamped DAQs jitter that much).
+    pub jitter_tolerated: u64,
 }
+
+/// Answers kept for re-sent states (a re-send gets the same answer, not a second lag step).
+const REMEMBERED: usize = 16;
 
 #[derive(Debug)]
 pub struct Responder {
     params: ControllerParams,
     controller: Controller,
-    last: Option<(u64, f64, f64, f64)>,
+    /// A stamp earlier than the previous one by up to this much is jitter, s; further back is a
+    /// new run.
+    stamp_tolerance: f64,
+    /// Newest stamp the law has seen in this run, s.
+    newest: Option<f64>,
+    /// (seq, stamp, desired, yield) of the last answers, newest last.
+    answers: std::collections::VecDeque<(u64, f64, f64, f64)>,
     pub counters: Counters,
 }
 
 impl Responder {
-    pub fn new(params: ControllerParams) -> Result<Self, ControlError> {
-        Ok(Responder { controller: Controller::new(params)?, params, last: None, counters: Counters::default() })
+    pub fn new(params: ControllerParams, stamp_tolerance: f64) -> Result<Self, ControlError> {
+        Ok(Responder {
+            controller: Controller::new(params)?,
+            params,
+            stamp_tolerance,
+            newest: None,
+            answers: Default::default(),
+            counters: Counters::default(),
+        })
     }
 
-    /// Replaces the law's parameters; they take effect at the next run (seq 0).
-    pub fn set_params(&mut self, params: ControllerParams) -> Result<(), ControlError> {
+    /// Replaces the law's parameters and the stamp tolerance; the law's take effect at the next
+    /// run.
+    pub fn set_params(&mut self, params: ControllerParams, stamp_tolerance: f64) -> Result<(), ControlError> {
         Controller::new(params)?;
         self.params = params;
+        self.stamp_tolerance = stamp_tolerance;
         Ok(())
     }
 
+    fn new_run(&mut self) {
+        self.controller = Controller::new(self.params).expect("validated in set_params/new");
+        self.newest = None;
+        self.answers.clear();
+        self.counters.runs_started += 1;
+    }
+
+    /// The contract (what a plant or a rig's bridge must meet, and what it may get wrong):
+    /// - only the fields the law reads must be finite (the stamp, z0, ż0, z1, ż1): a rig without
+    ///   accelerometers may send NaN accelerations;
+    /// - a state seen before (same seq and stamp: a re-send) gets the answer it got then;
+    /// - a stamp before the newest by up to `stamp_tolerance` is jitter: answered, the lag not
+    ///   stepped backwards;
+    /// - a stamp further back starts a new run (a fresh lag, Eq. 32's u_pf(0) = 0), so neither a
+    ///   restarted plant (whatever it numbers from) nor one stray far-future stamp can lock the
+    ///   controller out; `seq` alone never restarts anything.
     pub fn on_state(&mut self, s: &SeatState) -> Response {
         self.counters.states_received += 1;
         let t = seat_node::stamp_seconds(&s.header);
@@ -54,26 +91,29 @@ impl Responder {
             ("header.stamp", t),
             ("floor_position", s.floor_position),
             ("floor_velocity", s.floor_velocity),
-            ("floor_acceleration", s.floor_acceleration),
             ("seat_position", s.seat_position),
             ("seat_velocity", s.seat_velocity),
-            ("seat_acceleration", s.seat_acceleration),
         ];
         if let Some((name, v)) = fields.iter().find(|(_, v)| !v.is_finite()) {
             self.counters.rejected_non_finite += 1;
             return Response::Reject(format!("SeatState seq {}: `{name}` is {v}, must be finite", s.seq));
         }
-        if let Some((seq, stamp, desired, yield_force)) = self.last {
-            if s.seq == seq && t == stamp {
-                self.counters.repeats += 1;
-                return Response::Repeat { state_seq: seq, desired_force: desired, yield_force };
-            }
+        if let Some(&(seq, _, desired, yield_force)) = self.answers.iter().rev().find(|(q, st, _, _)| *q == s.seq && *st == t) {
+            self.counters.repeats += 1;
+            return Response::Repeat { state_seq: seq, desired_force: desired, yield_force };
         }
-        // seq 0 starts a run (the plant numbers each run's samples from 0): a fresh lag
-        // (u_pf(0) = 0, Eq. 32) with the newest parameters.
-        if s.seq == 0 {
-            self.controller = Controller::new(self.params).expect("validated in set_params/new");
-            self.counters.runs_started += 1;
+        let mut step_time = t;
+        match self.newest {
+            None => self.new_run(),
+            Some(newest) if t < newest => {
+                if newest - t <= self.stamp_tolerance {
+                    self.counters.jitter_tolerated += 1;
+                    step_time = newest;
+                } else {
+                    self.new_run();
+                }
+            }
+            Some(_) => {}
         }
         let m = Measured {
             seat_position: s.seat_position,
@@ -81,10 +121,14 @@ impl Responder {
             floor_position: s.floor_position,
             floor_velocity: s.floor_velocity,
         };
-        match self.controller.step(t, &m) {
+        match self.controller.step(step_time, &m) {
             Ok(out) => {
                 self.counters.commands_sent += 1;
-                self.last = Some((s.seq, t, out.desired_force, out.yield_force));
+                self.newest = Some(step_time);
+                if self.answers.len() == REMEMBERED {
+                    self.answers.pop_front();
+                }
+                self.answers.push_back((s.seq, t, out.desired_force, out.yield_force));
                 Response::Command { state_seq: s.seq, desired_force: out.desired_force, yield_force: out.yield_force }
             }
             Err(ControlError::TimeWentBackwards { previous, now }) => {
@@ -103,7 +147,6 @@ impl Responder {
 mod tests {
     use super::*;
     use mr_control::{ControlLaw, RclfParams};
-    use seat_msgs::std_msgs::Header;
 
     fn state(seq: u64, t: f64, z1: f64, v1: f64) -> SeatState {
         SeatState { header: seat_node::header(t), seq, seat_position: z1, seat_velocity: v1, floor_velocity: 0.0, ..Default::default() }
@@ -113,28 +156,75 @@ mod tests {
         ControllerParams { law: ControlLaw::Rclf(RclfParams::default()), f_max: 1500.0, tau: 0.01 }
     }
 
+    fn yield_of(r: Response) -> f64 {
+        match r {
+            Response::Command { yield_force, .. } | Response::Repeat { yield_force, .. } => yield_force,
+            Response::Reject(why) => panic!("rejected: {why}"),
+        }
+    }
+
     #[test]
     fn answers_repeats_and_rejects() {
-        let mut r = Responder::new(params()).unwrap();
+        let mut r = Responder::new(params(), 0.001).unwrap();
         // Seat moving down relative to a still floor: LgV < 0, so the law asks for F_max.
         let Response::Command { state_seq: 0, desired_force, yield_force } = r.on_state(&state(0, 0.0, 0.0, 1.0)) else { panic!() };
         assert_eq!((desired_force, yield_force), (1500.0, 0.0));
         let Response::Command { yield_force: y1, .. } = r.on_state(&state(1, 0.001, 0.001, 1.0)) else { panic!() };
         assert!((y1 - 1500.0 * (1.0 - (-0.1f64).exp())).abs() < 1e-9);
         assert_eq!(r.on_state(&state(1, 0.001, 0.001, 1.0)), Response::Repeat { state_seq: 1, desired_force: 1500.0, yield_force: y1 });
-        let Response::Reject(why) = r.on_state(&state(2, 0.0005, 0.0, 1.0)) else { panic!() };
-        assert!(why.contains("backwards"), "{why}");
         let mut bad = state(2, 0.002, 0.0, 1.0);
         bad.seat_velocity = f64::NAN;
         let Response::Reject(why) = r.on_state(&bad) else { panic!() };
         assert!(why.contains("seat_velocity"), "{why}");
-        assert_eq!(
-            r.counters,
-            Counters { states_received: 5, commands_sent: 2, repeats: 1, rejected_non_finite: 1, rejected_backwards: 1, runs_started: 1 }
-        );
-        // A new run restarts the lag from 0, whatever the stamps did before.
-        let Response::Command { yield_force, .. } = r.on_state(&state(0, 0.0, 0.0, 1.0)) else { panic!() };
-        assert_eq!(yield_force, 0.0);
-        let _ = Header::default();
+        assert_eq!(r.counters.rejected_non_finite, 1);
+    }
+
+    #[test]
+    fn nan_in_a_field_the_law_does_not_read_is_answered() {
+        // A rig without accelerometers.
+        let mut r = Responder::new(params(), 0.001).unwrap();
+        let mut s = state(0, 0.0, 0.0, 1.0);
+        (s.seat_acceleration, s.floor_acceleration) = (f64::NAN, f64::NAN);
+        assert!(matches!(r.on_state(&s), Response::Command { .. }));
+    }
+
+    #[test]
+    fn backward_jitter_within_the_tolerance_is_answered_and_a_resend_gets_the_same_answer() {
+        let mut r = Responder::new(params(), 0.001).unwrap();
+        yield_of(r.on_state(&state(0, 0.0, 0.0, 1.0)));
+        let y5 = yield_of(r.on_state(&state(1, 0.005, 0.005, 1.0)));
+        // Stamped 0.4 ms before the newest: jitter, answered without stepping the lag back.
+        let yj = yield_of(r.on_state(&state(2, 0.0046, 0.006, 1.0)));
+        assert_eq!(yj, y5, "a zero-length lag step keeps u_pf");
+        assert_eq!(r.counters.jitter_tolerated, 1);
+        // The re-send of the older state 1 after state 2 was answered: the same answer.
+        assert_eq!(yield_of(r.on_state(&state(1, 0.005, 0.005, 1.0))), y5);
+        assert_eq!((r.counters.repeats, r.counters.runs_started, r.counters.rejected_backwards), (1, 1, 0));
+    }
+
+    #[test]
+    fn a_far_future_stamp_cannot_lock_the_controller_out() {
+        let mut r = Responder::new(params(), 0.001).unwrap();
+        yield_of(r.on_state(&state(0, 0.0, 0.0, 1.0)));
+        yield_of(r.on_state(&state(1, 1e6, 0.0, 1.0))); // one corrupt stamp
+                                                        // The next real state is 1e6 s "back": a new run, answered; so are the ones after it.
+        yield_of(r.on_state(&state(2, 0.002, 0.0, 1.0)));
+        let y = yield_of(r.on_state(&state(3, 0.003, 0.0, 1.0)));
+        assert!(y > 0.0);
+        assert_eq!((r.counters.runs_started, r.counters.rejected_backwards), (2, 0));
+    }
+
+    #[test]
+    fn a_new_run_is_recognised_by_its_stamps_not_by_seq_zero() {
+        let mut r = Responder::new(params(), 0.001).unwrap();
+        for k in 0..10 {
+            yield_of(r.on_state(&state(k, k as f64 * 1e-3, 0.0, 1.0)));
+        }
+        // A stray seq 0 with a stamp that continues: no restart.
+        let y = yield_of(r.on_state(&state(0, 0.010, 0.0, 1.0)));
+        assert!(y > 0.0 && r.counters.runs_started == 1);
+        // A bridge restarted and counting from 1, stamps from 0 again: a new run (fresh lag).
+        assert_eq!(yield_of(r.on_state(&state(1, 0.0, 0.0, 1.0))), 0.0);
+        assert_eq!(r.counters.runs_started, 2);
     }
 }

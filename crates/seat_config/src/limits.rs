@@ -165,6 +165,14 @@ pub const LOCKSTEP_TIMEOUT: Limit = Limit::new(
 );
 pub const DISCOVERY_SETTLE: Limit =
     Limit::new("discovery_settle", "s", NONNEG, Incl(60.0), "wait after the controller matched before the first state");
+/// The controller's input contract (mr_controller_node).
+pub const STAMP_TOLERANCE: Limit = Limit::new(
+    "stamp_tolerance",
+    "s",
+    NONNEG,
+    Incl(1.0),
+    "a state stamped before the newest by up to this much is jitter (answered); further back starts a new run",
+);
 pub const COMMAND_DELAY: Limit = Limit::new(
     "command_delay",
     "s",
@@ -211,9 +219,10 @@ mod tests {
             "startup_timeout",
             "yield_force",
             "command_delay",
+            "stamp_tolerance",
         ];
         let all: Vec<&Limit> = MODEL.iter().chain(others.iter().map(|k| crate::limit(k).unwrap_or_else(|| panic!("{k}")))).collect();
-        assert_eq!(all.len(), MODEL.len() + 17);
+        assert_eq!(all.len(), MODEL.len() + 18);
         for l in all {
             for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
                 assert!(!l.contains(bad), "{} takes {bad}", l.key);

@@ -154,7 +154,7 @@ impl Config {
 /// Looks up a limit by key among every table (model, scenario, numerics, run settings).
 pub fn limit(key: &str) -> Option<&'static Limit> {
     use limits::*;
-    const OTHERS: [&Limit; 17] = [
+    const OTHERS: [&Limit; 18] = [
         &SINK_RATE,
         &PULSE_DURATION,
         &RUN_DURATION,
@@ -172,6 +172,7 @@ pub fn limit(key: &str) -> Option<&'static Limit> {
         &STARTUP_TIMEOUT,
         &YIELD_FORCE,
         &COMMAND_DELAY,
+        &STAMP_TOLERANCE,
     ];
     limits::model(key).or_else(|| OTHERS.into_iter().find(|l| l.key == key))
 }
