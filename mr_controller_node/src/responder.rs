@@ -33,6 +33,9 @@ pub struct Counters {
 /// Answers kept for re-sent states (a re-send gets the same answer, not a second lag step).
 const REMEMBERED: usize = 16;
 
+/// A state as the law reads it, bit for bit: a re-send is the same key, anything else is not.
+type Key = (u64, u64, [u64; 4]);
+
 #[derive(Debug)]
 pub struct Responder {
     params: ControllerParams,
@@ -42,8 +45,11 @@ pub struct Responder {
     stamp_tolerance: f64,
     /// Newest stamp the law has seen in this run, s.
     newest: Option<f64>,
-    /// (seq, stamp, desired, yield) of the last answers, newest last.
-    answers: std::collections::VecDeque<(u64, f64, f64, f64)>,
+    /// (state, desired, yield) of the last answers, newest last.
+    answers: std::collections::VecDeque<(Key, f64, f64)>,
+    /// A stamp that went back beyond the tolerance with a seq other than 0: a new run if the next
+    /// state confirms it (continues from there), else a stray one.
+    pending_restart: Option<f64>,
     pub counters: Counters,
 }
 
@@ -55,6 +61,7 @@ impl Responder {
             stamp_tolerance,
             newest: None,
             answers: Default::default(),
+            pending_restart: None,
             counters: Counters::default(),
         })
     }
@@ -72,18 +79,21 @@ impl Responder {
         self.controller = Controller::new(self.params).expect("validated in set_params/new");
         self.newest = None;
         self.answers.clear();
+        self.pending_restart = None;
         self.counters.runs_started += 1;
     }
 
     /// The contract (what a plant or a rig's bridge must meet, and what it may get wrong):
     /// - only the fields the law reads must be finite (the stamp, z0, ż0, z1, ż1): a rig without
     ///   accelerometers may send NaN accelerations;
-    /// - a state seen before (same seq and stamp: a re-send) gets the answer it got then;
+    /// - a state seen before, bit for bit (a re-send), gets the answer it got then;
     /// - a stamp before the newest by up to `stamp_tolerance` is jitter: answered, the lag not
     ///   stepped backwards;
-    /// - a stamp further back starts a new run (a fresh lag, Eq. 32's u_pf(0) = 0), so neither a
-    ///   restarted plant (whatever it numbers from) nor one stray far-future stamp can lock the
-    ///   controller out; `seq` alone never restarts anything.
+    /// - a stamp further back starts a new run (a fresh lag, Eq. 32's u_pf(0) = 0) at once when
+    ///   its seq is 0 (the plant's numbering), else when the next state confirms it (a bridge
+    ///   that restarted counting from 1); one stray state, an old one re-sent late or a corrupt
+    ///   far-future stamp therefore costs one rejected state, never a lock-out; `seq` alone
+    ///   restarts nothing.
     pub fn on_state(&mut self, s: &SeatState) -> Response {
         self.counters.states_received += 1;
         let t = seat_node::stamp_seconds(&s.header);
@@ -98,22 +108,34 @@ impl Responder {
             self.counters.rejected_non_finite += 1;
             return Response::Reject(format!("SeatState seq {}: `{name}` is {v}, must be finite", s.seq));
         }
-        if let Some(&(seq, _, desired, yield_force)) = self.answers.iter().rev().find(|(q, st, _, _)| *q == s.seq && *st == t) {
+        let key: Key = (s.seq, t.to_bits(), [s.floor_position, s.floor_velocity, s.seat_position, s.seat_velocity].map(f64::to_bits));
+        if let Some(&(_, desired, yield_force)) = self.answers.iter().rev().find(|(k, _, _)| *k == key) {
             self.counters.repeats += 1;
-            return Response::Repeat { state_seq: seq, desired_force: desired, yield_force };
+            return Response::Repeat { state_seq: s.seq, desired_force: desired, yield_force };
         }
         let mut step_time = t;
         match self.newest {
             None => self.new_run(),
-            Some(newest) if t < newest => {
-                if newest - t <= self.stamp_tolerance {
-                    self.counters.jitter_tolerated += 1;
-                    step_time = newest;
-                } else {
+            Some(newest) if newest - t > self.stamp_tolerance + 1e-12 => {
+                if s.seq == 0 || self.pending_restart.is_some_and(|p| t >= p) {
                     self.new_run();
+                } else {
+                    self.pending_restart = Some(t);
+                    self.counters.rejected_backwards += 1;
+                    return Response::Reject(format!(
+                        "SeatState seq {}: header.stamp {t} s is {:.6} s before the newest ({newest} s), more than \
+                         stamp_tolerance = {} s: not answered (a new run if the next state continues from it)",
+                        s.seq,
+                        newest - t,
+                        self.stamp_tolerance
+                    ));
                 }
             }
-            Some(_) => {}
+            Some(newest) if t < newest => {
+                self.counters.jitter_tolerated += 1;
+                step_time = newest;
+            }
+            Some(_) => self.pending_restart = None,
         }
         let m = Measured {
             seat_position: s.seat_position,
@@ -128,7 +150,7 @@ impl Responder {
                 if self.answers.len() == REMEMBERED {
                     self.answers.pop_front();
                 }
-                self.answers.push_back((s.seq, t, out.desired_force, out.yield_force));
+                self.answers.push_back((key, out.desired_force, out.yield_force));
                 Response::Command { state_seq: s.seq, desired_force: out.desired_force, yield_force: out.yield_force }
             }
             Err(ControlError::TimeWentBackwards { previous, now }) => {
@@ -206,12 +228,14 @@ mod tests {
     fn a_far_future_stamp_cannot_lock_the_controller_out() {
         let mut r = Responder::new(params(), 0.001).unwrap();
         yield_of(r.on_state(&state(0, 0.0, 0.0, 1.0)));
-        yield_of(r.on_state(&state(1, 1e6, 0.0, 1.0))); // one corrupt stamp
-                                                        // The next real state is 1e6 s "back": a new run, answered; so are the ones after it.
-        yield_of(r.on_state(&state(2, 0.002, 0.0, 1.0)));
-        let y = yield_of(r.on_state(&state(3, 0.003, 0.0, 1.0)));
+        // One corrupt stamp; the next real state is 1e6 s "back": not answered, and the one
+        // after it confirms a new run: answered, and so is every one after.
+        yield_of(r.on_state(&state(1, 1e6, 0.0, 1.0)));
+        assert!(matches!(r.on_state(&state(2, 0.002, 0.0, 1.0)), Response::Reject(_)));
+        yield_of(r.on_state(&state(3, 0.003, 0.0, 1.0)));
+        let y = yield_of(r.on_state(&state(4, 0.004, 0.0, 1.0)));
         assert!(y > 0.0);
-        assert_eq!((r.counters.runs_started, r.counters.rejected_backwards), (2, 0));
+        assert_eq!((r.counters.runs_started, r.counters.rejected_backwards), (2, 1));
     }
 
     #[test]
@@ -223,8 +247,20 @@ mod tests {
         // A stray seq 0 with a stamp that continues: no restart.
         let y = yield_of(r.on_state(&state(0, 0.010, 0.0, 1.0)));
         assert!(y > 0.0 && r.counters.runs_started == 1);
-        // A bridge restarted and counting from 1, stamps from 0 again: a new run (fresh lag).
-        assert_eq!(yield_of(r.on_state(&state(1, 0.0, 0.0, 1.0))), 0.0);
+        // One old state re-sent late (10 ms back): not answered, nothing reset.
+        assert!(matches!(r.on_state(&state(3, 0.003, 0.5, 1.0)), Response::Reject(_)));
+        assert!(yield_of(r.on_state(&state(11, 0.011, 0.0, 1.0))) > 0.0);
+        assert_eq!(r.counters.runs_started, 1);
+        // A bridge restarted and counting from 1, stamps from 0 again: its first state is held
+        // back, the second confirms a new run (fresh lag, then its first lag step).
+        assert!(matches!(r.on_state(&state(1, 0.0, 0.0, 1.0)), Response::Reject(_)));
+        assert_eq!(yield_of(r.on_state(&state(2, 0.001, 0.0, 1.0))), 0.0);
         assert_eq!(r.counters.runs_started, 2);
+        for k in 3..8 {
+            yield_of(r.on_state(&state(k, (k - 1) as f64 * 1e-3, 0.0, 1.0)));
+        }
+        // The plant's own new run (seq 0, stamps from 0): at once.
+        assert_eq!(yield_of(r.on_state(&state(0, 0.0, 0.0, 1.0))), 0.0);
+        assert_eq!(r.counters.runs_started, 3);
     }
 }

@@ -134,9 +134,11 @@ impl DdsLink {
     /// Before the run: the command reader thread (its own small runtime waits on the DDS
     /// reader) and the channel for notices.
     pub fn attach(&mut self, notices: tokio::sync::mpsc::UnboundedSender<(Level, String)>) -> std::io::Result<()> {
-        let rt = tokio::runtime::Builder::new_current_thread().build()?;
+        let rt = tokio::runtime::Builder::new_current_thread().enable_time().build()?;
         let (tx, rx) = std::sync::mpsc::channel();
         let (stop_tx, mut stop_rx) = tokio::sync::oneshot::channel::<()>();
+        // Commands left from before this run (keep-last 1) answer nothing of it.
+        while let Ok(Some(_)) = self.commands.take() {}
         let (sub, undecodable) = (self.commands.clone(), self.undecodable.clone());
         let reader = std::thread::Builder::new().name("plant-commands".into()).spawn(move || {
             rt.block_on(async {
@@ -151,6 +153,8 @@ impl DdsLink {
                             }
                             Err(_) => {
                                 undecodable.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                                // Never spin: an error that persists costs this thread 1 ms a turn.
+                                tokio::time::sleep(std::time::Duration::from_millis(1)).await;
                             }
                         },
                     }

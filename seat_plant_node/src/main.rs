@@ -174,6 +174,7 @@ async fn one_run(
     link.output_errors.clear();
     if !s.output_dir.is_empty() {
         if let Err(e) = open_outputs(&mut link, s) {
+            close_outputs(&mut link);
             return (Some(link), Err(e.into()));
         }
     }
@@ -252,7 +253,11 @@ async fn one_run(
     }
     let outcome = match outcome {
         Ok(o) => o,
-        Err(e) => return (Some(link), Err(e.into())),
+        Err(e) => {
+            // The placeholder report stays: it says the run did not complete.
+            close_outputs(&mut link);
+            return (Some(link), Err(e.into()));
+        }
     };
     let (summary, result) = outcome.finish(&s.model);
     let info = RunInfo { mode: s.pacing.mode, scenario: &s.scenario, wall_time_s: t0.elapsed().as_secs_f64() };
@@ -264,8 +269,8 @@ async fn one_run(
     rep.peers = peers;
     let msg = report::assessment(&rep);
     link.record(&link.names.injury.clone(), &msg, rep.sim_time_s);
-    let published = injury.async_publish(msg).await.map_err(|e| format!("publish injury assessment: {e:?}"));
-    // Finish every recording (each attempted whatever happened to the others), then report.
+    // Finish every recording (each attempted whatever happened to the others), then the report,
+    // then tell the world (a script reacting to the assessment finds the files complete).
     link.flush_recordings(&result.history);
     link.csv = None;
     if let Some(r) = link.recorder.take() {
@@ -277,10 +282,14 @@ async fn one_run(
     if !s.output_dir.is_empty() {
         let path = report_path(s);
         let text = serde_json::to_string_pretty(&rep).expect("a report serialises");
-        if let Err(e) = std::fs::write(&path, text) {
+        // Written beside and renamed over the placeholder: a kill mid-write leaves the
+        // placeholder, never half a report.
+        let tmp = path.with_extension("json.tmp");
+        if let Err(e) = std::fs::write(&tmp, text).and_then(|_| std::fs::rename(&tmp, &path)) {
             rep.output_errors.push(format!("{}: {e}", path.display()));
         }
     }
+    let published = injury.async_publish(msg).await.map_err(|e| format!("publish injury assessment: {e:?}"));
     match serde_json::to_string(&rep) {
         Ok(line) => println!("{line}"),
         Err(e) => eprintln!("seat_plant_node: report: {e}"),
@@ -326,10 +335,20 @@ fn open_outputs(link: &mut DdsLink, s: &RunSettings) -> Result<(), String> {
     let dir = Path::new(&s.output_dir);
     std::fs::create_dir_all(dir).map_err(|e| format!("output_dir {}: {e}", dir.display()))?;
     let name = s.suspension.name();
-    link.mcap_path = dir.join(format!("{name}.mcap"));
-    link.recorder = Some(seat_msgs::McapRecorder::create(&link.mcap_path).map_err(|e| e.to_string())?);
-    link.csv = Some(dds_link::CsvStream::create(dir.join(format!("{name}.csv")))?);
+    // The placeholder first: from here on, whatever is left in the directory says it is incomplete.
     let started = seat_loop::RunStarted::new(name, s.pacing.mode, &s.scenario, s.spec.control_period, s.spec.time_step);
     let path = report_path(s);
-    std::fs::write(&path, serde_json::to_string_pretty(&started).expect("serialises")).map_err(|e| format!("{}: {e}", path.display()))
+    std::fs::write(&path, serde_json::to_string_pretty(&started).expect("serialises")).map_err(|e| format!("{}: {e}", path.display()))?;
+    link.mcap_path = dir.join(format!("{name}.mcap"));
+    link.recorder = Some(seat_msgs::McapRecorder::create(&link.mcap_path).map_err(|e| format!("{}: {e}", link.mcap_path.display()))?);
+    link.csv = Some(dds_link::CsvStream::create(dir.join(format!("{name}.csv")))?);
+    Ok(())
+}
+
+/// Finishes whatever recordings a failed run left open, so the next run cannot write into them.
+fn close_outputs(link: &mut DdsLink) {
+    link.csv = None;
+    if let Some(r) = link.recorder.take() {
+        let _ = r.finish();
+    }
 }

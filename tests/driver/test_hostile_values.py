@@ -67,10 +67,11 @@ def test_hostile_commands_at_10khz_are_rejected_and_change_nothing(procs, driver
 
 
 class RogueStates(threading.Thread):
-    """Floods seat/state with non-finite states (every field in turn) at 10 kHz."""
+    """Floods seat/state with states non-finite in a field the law reads (each in turn) at 10 kHz.
+    (NaN accelerations are valid input: the law does not read them; a rogue sending otherwise valid
+    states is a matter of identity, not of values.)"""
 
-    FIELDS = ["floor_position", "floor_velocity", "floor_acceleration", "seat_position", "seat_velocity",
-              "seat_acceleration"]
+    FIELDS = ["floor_position", "floor_velocity", "seat_position", "seat_velocity"]
 
     def __init__(self, driver):
         super().__init__(daemon=True)

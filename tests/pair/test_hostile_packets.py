@@ -62,11 +62,21 @@ def test_forged_fragments_and_random_datagrams_cost_no_memory(launch, domain):
     for k in range(10_000):
         junk = (b"RTPS\x02\x03\x01\x0f" if k % 2 else b"") + rng.randbytes(rng.randrange(1, 600))
         s.sendto(junk, targets[k % len(targets)])
+    # A forged GUID the node has matched: this very participant's own (Cyclone's) SEDP writer,
+    # its prefix announced in SPDP for all to read. 60 MiB claims, 4 sequence numbers.
+    from cyclonedds.domain import DomainParticipant
+    dp = DomainParticipant(domain)
+    time.sleep(1.5)  # discovered both ways
+    prefix = dp.guid.bytes[:12]
+    for sn in range(1000, 1004):
+        msg = data_frag(ENTITY_SEDP_PUBLICATIONS_WRITER, sn, 60 << 20, prefix)
+        for t in targets:
+            s.sendto(msg, t)
     time.sleep(1.5)
     assert ctrl.proc.poll() is None, f"the controller died:\n{ctrl.stderr_tail()}"
     after = rss_kib(pid)
-    print(f"\ncontroller RSS {before} KiB -> {after} KiB after 8 forged 256 MiB DATA_FRAGs "
-          f"and 10000 random datagrams to {len(targets)} ports")
+    print(f"\ncontroller RSS {before} KiB -> {after} KiB after 8 forged 256 MiB DATA_FRAGs from unknown GUIDs, "
+          f"4 forged 60 MiB ones from a matched GUID and 10000 random datagrams to {len(targets)} ports")
     assert after - before < 8 * 1024, (before, after)
     # It still does its job: a crash through the pair, closed loop.
     plant, rep = run_plant(launch, *p(run_duration=0.05), controller=None)

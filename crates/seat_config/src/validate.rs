@@ -147,7 +147,17 @@ impl Config {
             ("crash.run_duration", self.scenario.crash.run_duration),
             ("numerics.time_step", self.numerics.time_step),
             ("numerics.control_period", self.numerics.control_period),
-        )
+        )?;
+        // Vibration runs hold F0 over max(control_period, vibration_time_step).
+        let (vts, cp) = (self.numerics.vibration_time_step, self.numerics.control_period);
+        let ratio = cp.max(vts) / vts;
+        if (ratio - ratio.round()).abs() >= 1e-6 {
+            return Err(ConfigError::Conflict {
+                keys: ["numerics.control_period".into(), "numerics.vibration_time_step".into()],
+                why: format!("vibration runs hold F0 over {} s, which must be a whole multiple of the {vts} s step", cp.max(vts)),
+            });
+        }
+        Ok(())
     }
 }
 
@@ -222,6 +232,7 @@ mod tests {
             ("[numerics]\ncontrol_period = 7.5e-5\n", &["numerics.control_period", "numerics.time_step", "whole multiple"]),
             ("[mr_damper]\npassive_yield_force = 2000.0\n", &["passive_yield_force", "max_yield_force"]),
             ("[crash]\nsink_rate = -5.0\n", &["crash.sink_rate", "(0, 100] m/s"]),
+            ("[numerics]\ncontrol_period = 2e-4\nvibration_time_step = 1.5e-4\n", &["numerics.vibration_time_step", "whole multiple"]),
             ("[upper_torso]\nk3_stiff = [1.0, inf, 0.0]\n", &["upper_torso.k3_stiff[1]"]),
         ] {
             let e = Config::from_toml_str(text).unwrap_err().to_string();

@@ -44,13 +44,14 @@ pub fn lockstep(
             interrupted = true;
             break;
         }
-        let sample = send_sample(&sim, &mut sup, link);
+        // The instant the state goes out (taken before the write: its round trip starts there).
         let sent = Instant::now();
+        let sample = send_sample(&sim, &mut sup, link);
         let t = sim_time::stamp_seconds(sample.time);
         let first = sim.step_index();
         let changes = if controlled {
             let wait = if sup.in_fallback() { FALLBACK_WAIT.min(timeout) } else { timeout };
-            match wait_for_answer(&mut sup, link, sample.seq, t, wait, resend) {
+            match wait_for_answer(&mut sup, link, sample.seq, t, wait, timeout, resend) {
                 Some(((y, d), arrived)) => {
                     timing.round_trip(arrived.duration_since(sent).as_secs_f64());
                     timing.applied_delay(delay as f64 * sim.spec().time_step);
@@ -77,36 +78,41 @@ pub fn lockstep(
 }
 
 /// Waits (at most `wait`) for the command answering state `seq`, re-sending the state every
-/// `resend`; returns its forces and when it arrived. Valid late commands are counted (and end a
-/// fallback) but not applied.
+/// `resend`; returns its forces and when it arrived. Valid late commands are counted but not
+/// applied; one that ends a fallback (the controller is back) extends the wait to `full`, so
+/// the state it is catching up to gets its answer instead of the loop falling back again. The
+/// deadline and the re-send are checked after every command, so a stream of rejected ones
+/// cannot hold them off.
 pub(crate) fn wait_for_answer(
     sup: &mut Supervisor,
     link: &mut dyn CommandLink,
     seq: u64,
     t: f64,
     wait: Duration,
+    full: Duration,
     resend: Duration,
 ) -> Option<((f64, f64), Instant)> {
-    let deadline = Instant::now() + wait;
-    let mut resend_at = Instant::now() + resend;
+    let start = Instant::now();
+    let mut deadline = start + wait;
+    let mut resend_at = start + resend;
     loop {
-        match link.read(Some(deadline.min(resend_at))) {
-            Some((cmd, arrived)) => {
-                let offer = sup.take(&cmd, seq, t, link);
-                if matches!(offer, Offer::Current { .. }) {
-                    return offer.forces().map(|f| (f, arrived));
-                }
+        if let Some((cmd, arrived)) = link.read(Some(deadline.min(resend_at))) {
+            let was_in_fallback = sup.in_fallback();
+            let offer = sup.take(&cmd, seq, t, link);
+            if matches!(offer, Offer::Current { .. }) {
+                return offer.forces().map(|f| (f, arrived));
             }
-            None => {
-                let now = Instant::now();
-                if now >= deadline {
-                    return None;
-                }
-                if now >= resend_at {
-                    link.resend();
-                    resend_at = now + resend;
-                }
+            if was_in_fallback && !sup.in_fallback() {
+                deadline = deadline.max(start + full);
             }
+        }
+        let now = Instant::now();
+        if now >= deadline {
+            return None;
+        }
+        if now >= resend_at {
+            link.resend();
+            resend_at = now + resend;
         }
     }
 }

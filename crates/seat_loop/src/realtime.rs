@@ -44,7 +44,8 @@ pub fn realtime(
         // answer takes effect at t = 0.
         let t0 = Instant::now();
         let t = sim_time::stamp_seconds(sample.time);
-        match wait_for_answer(&mut sup, link, sample.seq, t, Duration::from_secs_f64(s.lockstep_timeout), Duration::from_millis(5)) {
+        let handshake = Duration::from_secs_f64(s.lockstep_timeout);
+        match wait_for_answer(&mut sup, link, sample.seq, t, handshake, handshake, Duration::from_millis(5)) {
             Some(((y, d), _)) => {
                 line.push(0, y, d);
                 answered = true;
@@ -71,7 +72,10 @@ pub fn realtime(
         let t = sim_time::stamp_seconds(sample.time);
         let first = sim.step_index();
         loop {
-            while let Some((cmd, arrived)) = link.read(None) {
+            // Bounded: a flood of commands cannot hold the tick off (at most 64 per pass).
+            let mut taken = 0;
+            while let Some((cmd, arrived)) = if taken < 64 { link.read(None) } else { None } {
+                taken += 1;
                 let offer = sup.take(&cmd, sample.seq, t, link);
                 if let Some((y, d)) = offer.forces() {
                     // Effective at the physics step after its arrival, counted from the start of
@@ -123,8 +127,9 @@ pub fn realtime(
         sim.advance_with_changes(&changes)?;
         link.after_period(&sim);
         if !sim.is_finished() {
-            sample = send_sample(&sim, &mut sup, link);
+            // Taken before the write: the state's round trip starts when it goes out.
             sent = Instant::now();
+            sample = send_sample(&sim, &mut sup, link);
         }
         answered = false;
     }
