@@ -82,7 +82,7 @@ class RogueStates(threading.Thread):
 
     def run(self):
         def send(k):
-            fields = {f: 0.0 for f in self.FIELDS}
+            fields = {f: 0.0 for f in self.FIELDS + ["floor_acceleration", "seat_acceleration"]}
             fields[self.FIELDS[k % len(self.FIELDS)]] = [math.nan, math.inf, -math.inf][k % 3]
             self.states.write(self.d.message("SeatState", header=self.d.header(0.0), seq=k % 1500, **fields))
             self.sent = k + 1
