@@ -1,0 +1,179 @@
+"""The control-loop benchmark (issue 10): the node pair's round trip at 1 kHz real time (from the
+plant's own report: state published -> its command received), lockstep control steps per
+second, and, side by side in the same run, Cyclone DDS's ddsperf ping/pong at 1 kHz (it prints
+half the round trip; doubled here) and a raw UDP ping/pong on loopback (Python endpoints, so an
+upper bound on what the kernel costs). CPU (% of one core) and resident memory of each node over
+the real-time run. Prints a table and writes JSON. Run through bench/loop.sh (a private network
+namespace); figures, not assertions: nothing here fails on a slow machine."""
+import json
+import os
+import pathlib
+import re
+import shutil
+import socket
+import statistics
+import subprocess
+import sys
+import threading
+import time
+
+REPO = pathlib.Path(__file__).resolve().parents[1]
+BIN = REPO / "target" / "release"
+HZ = os.sysconf("SC_CLK_TCK")
+
+
+def env(domain):
+    e = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_DISTRO="jazzy", RUST_LOG="warn")
+    for k in ("ROS_AUTOMATIC_DISCOVERY_RANGE", "ROS_LOCALHOST_ONLY", "ROS_STATIC_PEERS"):
+        e.pop(k, None)
+    return e
+
+
+def cpu_s(pid):
+    with open(f"/proc/{pid}/stat") as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / HZ
+
+
+def rss_mb(pid):
+    with open(f"/proc/{pid}/status") as f:
+        return int(re.search(r"VmRSS:\s+(\d+)", f.read()).group(1)) / 1024
+
+
+def report_of(out):
+    for line in out.splitlines():
+        if line.startswith("{") and '"event":"report"' in line.replace(" ", ""):
+            return json.loads(line)
+    raise RuntimeError("no report line:\n" + out[-2000:])
+
+
+def pair_realtime(seconds, domain=41):
+    ctrl = subprocess.Popen([BIN / "mr_controller_node"], env=env(domain), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    time.sleep(0.5)
+    plant = subprocess.Popen([BIN / "seat_plant_node", "--ros-args", "-p", "mode:=realtime", "-p", f"run_duration:={seconds}",
+                              "-p", "realtime_period:=0.001", "-p", "exit_after_run:=true"],
+                             env=env(domain), stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    samples = {"plant": [], "controller": []}
+    out = []
+    reader = threading.Thread(target=lambda: out.append(plant.stdout.read()), daemon=True)
+    reader.start()
+    t0, c0 = time.monotonic(), {"plant": cpu_s(plant.pid), "controller": cpu_s(ctrl.pid)}
+    while plant.poll() is None:
+        for name, p in (("plant", plant), ("controller", ctrl)):
+            try:
+                samples[name].append(rss_mb(p.pid))
+            except OSError:
+                pass
+        time.sleep(0.5)
+        try:
+            c1 = {"plant": cpu_s(plant.pid), "controller": cpu_s(ctrl.pid)}
+            t1 = time.monotonic()
+        except OSError:
+            break
+    reader.join(10)
+    cpu = {k: round(100 * (c1[k] - c0[k]) / (t1 - t0), 1) for k in c0}
+    ctrl.terminate()
+    ctrl.wait(10)
+    rep = report_of(out[0] if out else "")
+    return rep, cpu, {k: (round(v[0], 1), round(v[-1], 1)) for k, v in samples.items() if v}
+
+
+def lockstep_rate(sim_seconds=1.0, domain=42):
+    ctrl = subprocess.Popen([BIN / "mr_controller_node"], env=env(domain), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    time.sleep(0.5)
+    out = subprocess.run([BIN / "seat_plant_node", "--ros-args", "-p", f"run_duration:={sim_seconds}", "-p", "exit_after_run:=true"],
+                         env=env(domain), capture_output=True, text=True, timeout=600).stdout
+    ctrl.terminate()
+    ctrl.wait(10)
+    rep = report_of(out)
+    return rep["counters"]["states_published"] / rep["wall_time_s"], rep
+
+
+def ddsperf(seconds, domain=43):
+    exe = shutil.which("ddsperf")
+    if not exe:
+        return None
+    e = env(domain)
+    pong = subprocess.Popen([exe, "-D", str(seconds + 2), "pong"], env=e, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    time.sleep(0.5)
+    out = subprocess.run([exe, "-D", str(seconds), "ping", "1000Hz", "size", "84"], env=e, capture_output=True, text=True).stdout
+    pong.wait(10)
+    rows = re.findall(r"mean ([\d.]+)us min ([\d.]+)us 50% ([\d.]+)us 90% ([\d.]+)us 99% ([\d.]+)us max ([\d.]+)us cnt (\d+)", out)
+    if not rows:
+        return None
+    rows = rows[1:] or rows  # the first second includes discovery
+    med = statistics.median(float(r[2]) for r in rows) * 2
+    p99 = statistics.median(float(r[4]) for r in rows) * 2
+    mx = max(float(r[5]) for r in rows) * 2
+    return {"median_us": round(med, 1), "p99_us": round(p99, 1), "max_us": round(mx, 1), "seconds": len(rows)}
+
+
+def raw_udp(seconds):
+    srv = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    srv.bind(("127.0.0.1", 0))
+    stop = threading.Event()
+
+    def echo():
+        srv.settimeout(0.2)
+        while not stop.is_set():
+            try:
+                data, addr = srv.recvfrom(256)
+                srv.sendto(data, addr)
+            except socket.timeout:
+                pass
+
+    threading.Thread(target=echo, daemon=True).start()
+    cli = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    payload = bytes(84)
+    rts = []
+    next_t = time.monotonic()
+    end = next_t + seconds
+    while time.monotonic() < end:
+        t = time.perf_counter_ns()
+        cli.sendto(payload, srv.getsockname())
+        cli.recvfrom(256)
+        rts.append((time.perf_counter_ns() - t) / 1e3)
+        next_t += 1e-3
+        d = next_t - time.monotonic()
+        if d > 0:
+            time.sleep(d)
+    stop.set()
+    rts.sort()
+    q = lambda p: rts[int((len(rts) - 1) * p)]
+    return {"median_us": round(q(0.5), 1), "p99_us": round(q(0.99), 1), "max_us": round(rts[-1], 1), "count": len(rts)}
+
+
+def main():
+    seconds = int(sys.argv[1]) if len(sys.argv) > 1 else 20
+    out_dir = REPO / "out" / "bench-loop"
+    out_dir.mkdir(parents=True, exist_ok=True)
+    rep, cpu, rss = pair_realtime(seconds)
+    t = rep["timing"]
+    rate, _ = lockstep_rate()
+    dds = ddsperf(seconds)
+    udp = raw_udp(min(seconds, 10))
+    c = rep["counters"]
+    result = {
+        "pair_realtime_1khz": {"round_trip_s": t["round_trip_s"], "applied_delay_s": t["applied_delay_s"],
+                               "tick_lateness_s": t["tick_lateness_s"], "counters": c, "cpu_percent": cpu, "rss_mb_start_end": rss},
+        "lockstep_steps_per_s": round(rate),
+        "ddsperf_1khz_round_trip": dds,
+        "raw_udp_python_1khz_round_trip": udp,
+    }
+    (out_dir / "loop.json").write_text(json.dumps(result, indent=2))
+    rt = t["round_trip_s"]
+    late = 100 * c["commands_late"] / max(1, c["states_published"])
+    print(f"{'figure':46} {'the pair':>22} {'Cyclone ddsperf':>18} {'raw UDP (Python)':>18}")
+    print(f"{'round trip at 1 kHz, median / p99 (us)':46} {rt['median'] * 1e6:>10.0f} / {rt['p99'] * 1e6:<9.0f}"
+          f" {(dds or {}).get('median_us', float('nan')):>8} / {(dds or {}).get('p99_us', float('nan')):<7}"
+          f" {udp['median_us']:>8} / {udp['p99_us']:<7}")
+    print(f"{'round trip max (us)':46} {rt['max'] * 1e6:>22.0f} {(dds or {}).get('max_us', float('nan')):>18} {udp['max_us']:>18}")
+    print(f"{'lockstep control steps per second':46} {rate:>22.0f}")
+    print(f"{f'{seconds} s at 1 kHz: commands late / missing (%)':46} {late:>10.2f} / {100 * c['commands_missing'] / max(1, c['states_published']):<9.2f}")
+    print(f"{'CPU of one core: plant / controller (%)':46} {cpu['plant']:>10} / {cpu['controller']:<9}")
+    print(f"{'resident memory start -> end: plant (MB)':46} {rss['plant'][0]:>10} -> {rss['plant'][1]:<8}")
+    print(f"\n(JSON: {out_dir / 'loop.json'})")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# The control-loop benchmark (bench/loop.py): the pair vs Cyclone ddsperf vs raw UDP, side by side,
+# inside a private network namespace. Not part of the tests (figures, not assertions).
+#   bash bench/loop.sh [SECONDS]   (default 20; needs cyclonedds-tools for the ddsperf column)
+set -euo pipefail
+top=$(cd "$(dirname "$0")/.." && pwd)
+cd "$top"
+if [ "${SEAT_BENCH_IN_NETNS:-}" != 1 ]; then
+  cargo build --release -q -p seat_plant_node -p mr_controller_node
+  command -v ddsperf >/dev/null || echo "loop.sh: ddsperf not installed (apt-get install cyclonedds-tools): its column stays empty" >&2
+  export SEAT_BENCH_IN_NETNS=1
+  if [ "$(id -u)" = 0 ]; then un="unshare --net"; else un="unshare -rn"; fi
+  exec $un -- sh -c 'ip link set lo up && ip link set lo multicast on &&
+    ip route add 224.0.0.0/4 dev lo && exec bash "$0" "$@"' "$0" "$@"
+fi
+exec python3 bench/loop.py "$@"
