@@ -3,7 +3,7 @@
 
 use mr_control::{ControlLaw, ControllerParams, RclfParams};
 use ros2_client::ParameterValue;
-use seat_config::{check_yield_force, Config, ModelConfig};
+use seat_config::{Config, ModelConfig};
 
 pub type Params = Vec<(String, ParameterValue)>;
 
@@ -59,10 +59,7 @@ pub fn controller_params(base: &ModelConfig, p: &Params) -> Result<ControllerPar
     let cfg = seat_node::config_from_parameters(base, p).map_err(|e| e.to_string())?;
     let law = match seat_node::param_string(p, "law").map_err(|e| e.to_string())?.as_str() {
         "rclf" => ControlLaw::Rclf(RclfParams::from_model(&cfg)),
-        "constant" => {
-            let f = ros_node_kit::params::get_f64(p, "constant_force").map_err(|e| e.to_string())?;
-            ControlLaw::Constant(check_yield_force("constant_force", f, &cfg).map_err(|e| e.to_string())?)
-        }
+        "constant" => ControlLaw::Constant(seat_node::param_yield_force(p, "constant_force", &cfg).map_err(|e| e.to_string())?),
         "off" => ControlLaw::Off,
         other => return Err(format!("parameter `law` = `{other}`: allowed rclf, constant, off")),
     };

@@ -86,17 +86,16 @@ impl CsvStream {
         Ok(CsvStream { path, writer: csv::Writer::from_writer(std::io::BufWriter::new(file)), rows: 0 })
     }
 
-    /// Writes the history's rows not yet written.
-    fn write_new(&mut self, h: &seat_sim::History) -> Result<(), csv::Error> {
+    /// Writes the history's rows not yet written, and flushes them to the file when `flush`.
+    fn write_new(&mut self, h: &seat_sim::History, flush: bool) -> Result<(), csv::Error> {
         while self.rows < h.len() {
             self.writer.serialize(h.row(self.rows))?;
             self.rows += 1;
         }
+        if flush {
+            self.writer.flush()?;
+        }
         Ok(())
-    }
-
-    fn flush(&mut self) -> std::io::Result<()> {
-        self.writer.flush()
     }
 }
 
@@ -173,13 +172,17 @@ impl DdsLink {
 
     /// Records a message at sim time `t` (s) if recording; a failed write stops the recording
     /// and says so (rosout and the report), naming the file.
-    pub fn record<T: seat_msgs::RosMsg>(&mut self, topic: &str, msg: &T, t: f64) {
-        if let Some(r) = self.recorder.as_mut() {
-            if let Err(e) = r.record(topic, msg, sim_time::to_nanos(t.max(0.0)) as u64) {
-                self.recorder = None;
-                self.output_failed(format!("{}: {e} (MCAP recording stopped)", self.mcap_path.display()));
-            }
+    /// `topic` picks the resolved name (no copy of it per message).
+    pub fn record<T: seat_msgs::RosMsg>(&mut self, topic: fn(&Names) -> &str, msg: &T, t: f64) {
+        let names = &self.names;
+        if let Some(Err(e)) = self.recorder.as_mut().map(|r| r.record(topic(names), msg, sim_time::to_nanos(t.max(0.0)) as u64)) {
+            self.mcap_failed(e);
         }
+    }
+
+    fn mcap_failed(&mut self, e: impl std::fmt::Display) {
+        self.recorder = None;
+        self.output_failed(format!("{}: {e} (MCAP recording stopped)", self.mcap_path.display()));
     }
 
     /// A failed output write: kept for the report and told at once.
@@ -191,20 +194,29 @@ impl DdsLink {
         self.output_errors.push(what);
     }
 
+    /// Streams the history's new rows to the CSV (flushed to the file when `flush`); a failed
+    /// write stops the CSV and says so, naming the file.
+    fn stream_csv(&mut self, h: &seat_sim::History, flush: bool) {
+        if let Some(Err(e)) = self.csv.as_mut().map(|c| c.write_new(h, flush)) {
+            let path = self.csv.take().map(|c| c.path.display().to_string()).unwrap_or_default();
+            self.output_failed(format!("{path}: {e} (CSV recording stopped)"));
+        }
+    }
+
+    /// Closes the CSV and finishes the MCAP (summary and footer), so no later run writes into
+    /// them; a failure is named like any other write.
+    pub fn finish_recordings(&mut self) {
+        self.csv = None;
+        if let Some(Err(e)) = self.recorder.take().map(|r| r.finish()) {
+            self.output_failed(format!("{}: {e}", self.mcap_path.display()));
+        }
+    }
+
     /// Writes what the CSV has not got yet and flushes both recordings (also at the end of a run).
     pub fn flush_recordings(&mut self, h: &seat_sim::History) {
-        if let Some(c) = self.csv.as_mut() {
-            if let Err(e) = c.write_new(h).map_err(|e| e.to_string()).and_then(|_| c.flush().map_err(|e| e.to_string())) {
-                let path = c.path.display().to_string();
-                self.csv = None;
-                self.output_failed(format!("{path}: {e} (CSV recording stopped)"));
-            }
-        }
-        if let Some(r) = self.recorder.as_mut() {
-            if let Err(e) = r.flush() {
-                self.recorder = None;
-                self.output_failed(format!("{}: {e} (MCAP recording stopped)", self.mcap_path.display()));
-            }
+        self.stream_csv(h, true);
+        if let Some(Err(e)) = self.recorder.as_mut().map(|r| r.flush()) {
+            self.mcap_failed(e);
         }
         self.last_flush = Instant::now();
     }
@@ -239,11 +251,11 @@ impl CommandLink for DdsLink {
         if self.publish_clock {
             let c = Clock { clock: state.header.stamp.clone() };
             let _ = self.clock.publish(c.clone());
-            self.record(&self.names.clock.clone(), &c, t);
+            self.record(|n| &n.clock, &c, t);
         }
         let _ = self.body.publish(body.clone());
-        self.record(&self.names.state.clone(), &state, t);
-        self.record(&self.names.body.clone(), &body, t);
+        self.record(|n| &n.state, &state, t);
+        self.record(|n| &n.body, &body, t);
         self.last_state = Some(state);
     }
 
@@ -261,21 +273,16 @@ impl CommandLink for DdsLink {
             None => a.commands.try_recv().ok()?,
             Some(d) => a.commands.recv_timeout(d.saturating_duration_since(Instant::now())).ok()?,
         };
-        self.record(&self.names.commands.clone(), &cmd, self.now);
+        self.record(|n| &n.commands, &cmd, self.now);
         Some((Command { state_seq: cmd.state_seq, yield_force: cmd.yield_force, desired_force: cmd.desired_force }, at))
     }
 
     fn after_period(&mut self, sim: &seat_sim::Simulation) {
         // Stream the history to the CSV as it grows; flush both recordings at a bounded interval.
-        if let Some(c) = self.csv.as_mut() {
-            if let Err(e) = c.write_new(sim.history()) {
-                let path = c.path.display().to_string();
-                self.csv = None;
-                self.output_failed(format!("{path}: {e} (CSV recording stopped)"));
-            }
-        }
         if self.last_flush.elapsed() >= FLUSH_INTERVAL {
             self.flush_recordings(sim.history());
+        } else {
+            self.stream_csv(sim.history(), false);
         }
     }
 

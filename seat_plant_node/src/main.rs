@@ -174,7 +174,7 @@ async fn one_run(
     link.output_errors.clear();
     if !s.output_dir.is_empty() {
         if let Err(e) = open_outputs(&mut link, s) {
-            close_outputs(&mut link);
+            link.finish_recordings();
             return (Some(link), Err(e.into()));
         }
     }
@@ -255,7 +255,7 @@ async fn one_run(
         Ok(o) => o,
         Err(e) => {
             // The placeholder report stays: it says the run did not complete.
-            close_outputs(&mut link);
+            link.finish_recordings();
             return (Some(link), Err(e.into()));
         }
     };
@@ -268,16 +268,11 @@ async fn one_run(
     }
     rep.peers = peers;
     let msg = report::assessment(&rep);
-    link.record(&link.names.injury.clone(), &msg, rep.sim_time_s);
+    link.record(|n| &n.injury, &msg, rep.sim_time_s);
     // Finish every recording (each attempted whatever happened to the others), then the report,
     // then tell the world (a script reacting to the assessment finds the files complete).
     link.flush_recordings(&result.history);
-    link.csv = None;
-    if let Some(r) = link.recorder.take() {
-        if let Err(e) = r.finish() {
-            link.output_errors.push(format!("{}: {e}", link.mcap_path.display()));
-        }
-    }
+    link.finish_recordings();
     rep.output_errors = std::mem::take(&mut link.output_errors);
     if !s.output_dir.is_empty() {
         let path = report_path(s);
@@ -343,12 +338,4 @@ fn open_outputs(link: &mut DdsLink, s: &RunSettings) -> Result<(), String> {
     link.recorder = Some(seat_msgs::McapRecorder::create(&link.mcap_path).map_err(|e| format!("{}: {e}", link.mcap_path.display()))?);
     link.csv = Some(dds_link::CsvStream::create(dir.join(format!("{name}.csv")))?);
     Ok(())
-}
-
-/// Finishes whatever recordings a failed run left open, so the next run cannot write into them.
-fn close_outputs(link: &mut DdsLink) {
-    link.csv = None;
-    if let Some(r) = link.recorder.take() {
-        let _ = r.finish();
-    }
 }

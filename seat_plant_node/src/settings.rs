@@ -4,9 +4,9 @@
 //! name the parameter and its allowed range.
 
 use ros2_client::ParameterValue;
-use seat_config::{check_pulse, check_window, check_yield_force, limits, Config, Gravity, ModelConfig};
+use seat_config::{check_pulse, check_window, limits, Config, Gravity, ModelConfig};
 use seat_loop::{LoopSettings, Mode};
-use seat_node::{param_bool, param_f64, param_string, NodeError};
+use seat_node::{param_bool, param_f64, param_string, param_yield_force, NodeError};
 use seat_physics::{Excitation, FloorTable, Suspension};
 use seat_sim::RunSpec;
 
@@ -154,11 +154,7 @@ pub fn run_settings(base: &Config, p: &Params) -> Result<RunSettings, NodeError>
         mode,
         lockstep_timeout: param_f64(p, "lockstep_timeout", &limits::LOCKSTEP_TIMEOUT)?,
         command_timeout: param_f64(p, "command_timeout", &limits::COMMAND_TIMEOUT)?,
-        fallback_yield_force: check_yield_force(
-            "fallback_yield_force",
-            ros_node_kit::params::get_f64(p, "fallback_yield_force").map_err(|e| NodeError::Kit(e.to_string()))?,
-            &cfg.model,
-        )?,
+        fallback_yield_force: param_yield_force(p, "fallback_yield_force", &cfg.model)?,
         command_delay: param_f64(p, "command_delay", &limits::COMMAND_DELAY)?,
     };
     Ok(RunSettings {

@@ -190,6 +190,28 @@ pub const YIELD_FORCE: Limit =
 /// before the run starts, naming the run length and the step, instead of aborting on allocation.
 pub const MAX_RECORDED_STEPS: f64 = 1e7;
 
+/// Every limit outside the model table: the scenario, the numerics, the nodes' run settings.
+pub const OTHER: [&Limit; 18] = [
+    &SINK_RATE,
+    &PULSE_DURATION,
+    &RUN_DURATION,
+    &VIBRATION_AMPLITUDE,
+    &SETTLE_TIME,
+    &MEASURE_CYCLES,
+    &VIBRATION_FREQUENCY,
+    &TIME_STEP,
+    &CONTROL_PERIOD,
+    &VIBRATION_TIME_STEP,
+    &REALTIME_PERIOD,
+    &COMMAND_TIMEOUT,
+    &LOCKSTEP_TIMEOUT,
+    &DISCOVERY_SETTLE,
+    &STARTUP_TIMEOUT,
+    &YIELD_FORCE,
+    &COMMAND_DELAY,
+    &STAMP_TOLERANCE,
+];
+
 /// The model entry for a dotted key.
 pub fn model(key: &str) -> Option<&'static Limit> {
     MODEL.iter().find(|l| l.key == key)
@@ -201,27 +223,11 @@ mod tests {
 
     #[test]
     fn every_range_holds_exactly_at_its_edges() {
-        let others = [
-            "crash.sink_rate",
-            "crash.duration",
-            "crash.run_duration",
-            "vibration.amplitude",
-            "vibration.settle_time",
-            "vibration.measure_cycles",
-            "vibration_frequency",
-            "numerics.time_step",
-            "numerics.control_period",
-            "numerics.vibration_time_step",
-            "realtime_period",
-            "command_timeout",
-            "lockstep_timeout",
-            "discovery_settle",
-            "startup_timeout",
-            "yield_force",
-            "command_delay",
-            "stamp_tolerance",
-        ];
-        let all: Vec<&Limit> = MODEL.iter().chain(others.iter().map(|k| crate::limit(k).unwrap_or_else(|| panic!("{k}")))).collect();
+        // Each found again by its key, once.
+        for l in OTHER {
+            assert_eq!(crate::limit(l.key), Some(l), "{}", l.key);
+        }
+        let all: Vec<&Limit> = MODEL.iter().chain(OTHER).collect();
         assert_eq!(all.len(), MODEL.len() + 18);
         for l in all {
             for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {

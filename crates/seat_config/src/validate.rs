@@ -163,28 +163,7 @@ impl Config {
 
 /// Looks up a limit by key among every table (model, scenario, numerics, run settings).
 pub fn limit(key: &str) -> Option<&'static Limit> {
-    use limits::*;
-    const OTHERS: [&Limit; 18] = [
-        &SINK_RATE,
-        &PULSE_DURATION,
-        &RUN_DURATION,
-        &VIBRATION_AMPLITUDE,
-        &SETTLE_TIME,
-        &MEASURE_CYCLES,
-        &VIBRATION_FREQUENCY,
-        &TIME_STEP,
-        &CONTROL_PERIOD,
-        &VIBRATION_TIME_STEP,
-        &REALTIME_PERIOD,
-        &COMMAND_TIMEOUT,
-        &LOCKSTEP_TIMEOUT,
-        &DISCOVERY_SETTLE,
-        &STARTUP_TIMEOUT,
-        &YIELD_FORCE,
-        &COMMAND_DELAY,
-        &STAMP_TOLERANCE,
-    ];
-    limits::model(key).or_else(|| OTHERS.into_iter().find(|l| l.key == key))
+    limits::model(key).or_else(|| limits::OTHER.iter().copied().find(|l| l.key == key))
 }
 
 #[cfg(test)]

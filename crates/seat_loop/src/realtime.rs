@@ -73,9 +73,8 @@ pub fn realtime(
         let first = sim.step_index();
         loop {
             // Bounded: a flood of commands cannot hold the tick off (at most 64 per pass).
-            let mut taken = 0;
-            while let Some((cmd, arrived)) = if taken < 64 { link.read(None) } else { None } {
-                taken += 1;
+            for _ in 0..64 {
+                let Some((cmd, arrived)) = link.read(None) else { break };
                 let offer = sup.take(&cmd, sample.seq, t, link);
                 if let Some((y, d)) = offer.forces() {
                     // Effective at the physics step after its arrival, counted from the start of

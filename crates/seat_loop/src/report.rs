@@ -2,7 +2,7 @@
 //! `<suspension>_report.json`), read back by `seat-testbed report` and the tests. One type, so
 //! writer and readers cannot disagree on a key.
 
-use injury::{injury_table, InjuryRow, Thresholds};
+use injury::{InjuryRow, Thresholds};
 use seat_physics::Excitation;
 use seat_sim::{RunMeasures, RunResult};
 use serde::{Deserialize, Serialize};
@@ -118,7 +118,6 @@ impl RunReport {
             _ => (None, None),
         };
         let m = result.measures;
-        let diverged = serde_json::to_value(m).map(|v| has_null(&v)).unwrap_or(true);
         RunReport {
             event: "report".into(),
             complete: true,
@@ -130,7 +129,7 @@ impl RunReport {
             control_period: result.spec.control_period,
             physics_step: result.spec.time_step,
             measures: m,
-            injury: injury_table(&m.forces_kn.to_newtons(), m.hic15, &Thresholds::default()),
+            injury: m.injury(&Thresholds::default()),
             counters: outcome.counters,
             fallback_active_at_end: outcome.fallback_active_at_end,
             interrupted: outcome.interrupted,
@@ -138,21 +137,10 @@ impl RunReport {
             wall_time_s: info.wall_time_s,
             sim_time_s: outcome.sim_time_s,
             output_errors: Vec::new(),
-            diverged,
+            diverged: !m.is_finite(),
             peers: Peers::default(),
             timing: outcome.timing.clone(),
         }
-    }
-}
-
-/// serde_json writes a non-finite f64 as null: a null among the measures is a diverged run
-/// (`end_stop.time_s` is legitimately null when the end-stop was never hit).
-fn has_null(v: &serde_json::Value) -> bool {
-    match v {
-        serde_json::Value::Null => true,
-        serde_json::Value::Array(a) => a.iter().any(has_null),
-        serde_json::Value::Object(o) => o.iter().any(|(k, x)| k != "time_s" && has_null(x)),
-        _ => false,
     }
 }
 

@@ -86,6 +86,12 @@ pub fn param_f64(params: &[(String, ParameterValue)], name: &str, limit: &Limit)
     Ok(limit.check(name, v)?)
 }
 
+/// Reads a yield-force parameter and checks it lies in [0, mr_damper.max_yield_force] of `model`.
+pub fn param_yield_force(params: &[(String, ParameterValue)], name: &str, model: &ModelConfig) -> Result<f64, NodeError> {
+    let v = ros_node_kit::params::get_f64(params, name).map_err(|e| NodeError::Kit(e.to_string()))?;
+    Ok(seat_config::check_yield_force(name, v, model)?)
+}
+
 /// Reads a bool parameter.
 pub fn param_bool(params: &[(String, ParameterValue)], name: &str) -> Result<bool, NodeError> {
     match ros_node_kit::params::get(params, name) {

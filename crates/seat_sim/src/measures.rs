@@ -1,6 +1,6 @@
 //! The measures of one run, in the shape of `seat-testbed shock --format json`.
 
-use injury::{hic15, peak_abs, peak_force, upper_torso_split, Hic, SegmentForces};
+use injury::{hic15, injury_table, peak_abs, peak_force, upper_torso_split, Hic, InjuryRow, SegmentForces, Thresholds};
 use seat_config::{ModelConfig, G};
 use seat_physics::Plant;
 use serde::{Deserialize, Serialize};
@@ -79,6 +79,25 @@ pub struct RunMeasures {
 }
 
 impl RunMeasures {
+    /// The paper's injury table of these measures (forces in N, HIC15) against `th`.
+    pub fn injury(&self, th: &Thresholds) -> Vec<InjuryRow> {
+        injury_table(&self.forces_kn.to_newtons(), self.hic15, th)
+    }
+
+    /// False when any measure came out non-finite (a diverged run: its numbers mean nothing).
+    pub fn is_finite(&self) -> bool {
+        let p = &self.peaks;
+        let f = &self.forces_kn;
+        [p.seat, p.pelvis, p.upper_torso, p.viscera, p.head].iter().all(|x| x.decel_g.is_finite() && x.time_s.is_finite())
+            && [f.pelvis, f.upper_torso_compression, f.upper_torso_tension, f.viscera, self.hic15, self.max_stroke_m]
+                .iter()
+                .all(|x| x.is_finite())
+            && self.hic15_window_s.iter().all(|x| x.is_finite())
+            && self.end_stop.time_s.is_none_or(f64::is_finite)
+            && self.end_stop.peak_force_n.is_finite()
+            && self.peak_damper_yield_force_n.is_finite()
+    }
+
     pub fn from_history(cfg: &ModelConfig, plant: &Plant, h: &History) -> Self {
         let m = plant.masses();
         let peak = |i: usize| {

@@ -10,7 +10,7 @@
 
 use std::path::{Path, PathBuf};
 
-use injury::{injury_table, Thresholds};
+use injury::Thresholds;
 use seat_config::Config;
 use seat_loop::RunReport;
 use seat_sim::{History, RunResult, RunSpec, Suspension};
@@ -87,7 +87,7 @@ pub fn read(cfg: &Config, dir: &Path, th: &Thresholds, with_history: bool) -> Re
             Some(_) => {}
         }
         let m = rep.measures;
-        entries.push((s, ShockEntry { measures: m, injury: injury_table(&m.forces_kn.to_newtons(), m.hic15, th) }));
+        entries.push((s, ShockEntry { measures: m, injury: m.injury(th) }));
         let csv = dir.join(format!("{}.csv", s.name()));
         if with_history && csv.exists() {
             let h = read_history(&csv)?;

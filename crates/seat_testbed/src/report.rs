@@ -1,7 +1,7 @@
 //! Runs the engine's studies and gathers what every output (table, JSON, CSV, plot) shows, so the
 //! formats cannot disagree: each is a view of one report.
 
-use injury::{injury_table, InjuryRow, Thresholds};
+use injury::{InjuryRow, Thresholds};
 use seat_config::{Config, Gravity};
 use seat_sim::{RunError, RunMeasures, RunResult, Suspension};
 use seat_studies::studies::{self, Crossings, SweepRow, VibrationRow};
@@ -61,7 +61,7 @@ pub fn shock(cfg: &Config, v0: f64, ts: f64, which: &[Suspension], th: &Threshol
         .iter()
         .map(|r| {
             let m = r.measures;
-            (r.suspension, ShockEntry { measures: m, injury: injury_table(&m.forces_kn.to_newtons(), m.hic15, th) })
+            (r.suspension, ShockEntry { measures: m, injury: m.injury(th) })
         })
         .collect();
     Ok(ShockReport {
