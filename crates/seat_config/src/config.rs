@@ -4,9 +4,9 @@
 
 use serde::Serialize;
 
-use crate::{ConfigError, ModelConfig, Numerics, Scenario};
+use crate::{ConfigError, ModelConfig, Numerics, Scenario, Sensors};
 
-/// Model + scenario + numerics. Defaults: the paper's.
+/// Model + scenario + numerics + sensors. Defaults: the paper's (and a drop-tower DAQ's).
 #[derive(Debug, Clone, PartialEq, Default, Serialize)]
 pub struct Config {
     #[serde(flatten)]
@@ -14,6 +14,8 @@ pub struct Config {
     #[serde(flatten)]
     pub scenario: Scenario,
     pub numerics: Numerics,
+    /// `[sensors]`: the rig's instruments and the estimator (defaults: a drop-tower DAQ).
+    pub sensors: Sensors,
 }
 
 /// Where earlier files kept the two numerics keys; still read, so a lab's file keeps working.
@@ -41,6 +43,7 @@ impl Config {
                 numerics.insert(new.into(), v);
             }
         }
+        let sensors = table.remove("sensors");
         let mut scenario = toml::Table::new();
         for key in ["crash", "vibration"] {
             if let Some(v) = table.remove(key) {
@@ -51,6 +54,17 @@ impl Config {
             model: table.try_into().map_err(parse)?,
             scenario: scenario.try_into().map_err(parse)?,
             numerics: numerics.try_into().map_err(parse)?,
+            sensors: match sensors {
+                Some(toml::Value::Table(user)) => {
+                    // Onto the defaults, table by table: `[sensors.stroke] rate = 5000` keeps the
+                    // stroke channel's other defaults, not an accelerometer's.
+                    let mut merged = toml::Table::try_from(Sensors::default()).expect("sensors serialise");
+                    merge(&mut merged, user);
+                    merged.try_into().map_err(parse)?
+                }
+                Some(_) => return Err(ConfigError::Parse("`sensors` must be a table".into())),
+                None => Sensors::default(),
+            },
         };
         cfg.validate()?;
         Ok(cfg)
@@ -65,6 +79,18 @@ impl Config {
     /// The whole configuration as TOML (what `seat-testbed config` prints).
     pub fn to_toml_string(&self) -> String {
         toml::to_string_pretty(self).expect("config serialises")
+    }
+}
+
+/// `user` over `base`: tables merged key by key, anything else replaced.
+fn merge(base: &mut toml::Table, user: toml::Table) {
+    for (k, v) in user {
+        match (base.get_mut(&k), v) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(u)) => merge(b, u),
+            (_, v) => {
+                base.insert(k, v);
+            }
+        }
     }
 }
 
@@ -97,6 +123,19 @@ mod tests {
             let e = Config::from_toml_str(text).unwrap_err().to_string();
             assert!(e.contains(name), "{e}");
         }
+    }
+
+    #[test]
+    fn a_sensor_table_overrides_its_own_channel_only() {
+        let c = Config::from_toml_str("[sensors.stroke]\nrate = 5000.0\n[sensors]\nseed = 9\n").unwrap();
+        let d = Sensors::default();
+        assert_eq!((c.sensors.stroke.rate, c.sensors.seed), (5000.0, 9));
+        assert_eq!(c.sensors.stroke.range, d.stroke.range);
+        assert_eq!(c.sensors.floor_accelerometer, d.floor_accelerometer);
+        let e = Config::from_toml_str("[sensors.stroke]\nrte = 5000.0\n").unwrap_err().to_string();
+        assert!(e.contains("rte"), "{e}");
+        let e = Config::from_toml_str("[sensors.stroke]\nrate = 3.0\n").unwrap_err().to_string();
+        assert!(e.contains("sensors.stroke.rate"), "{e}");
     }
 
     #[test]

@@ -4,7 +4,8 @@
 //!   (end-stop, free travel, λ1, λ2, F_max, τ, δ, the hydraulic damper); the only part exposed as
 //!   `model.*` ROS parameters;
 //! - [`Scenario`]: the load cases (the crash pulse, the vibration study) and the run window;
-//! - [`Numerics`]: the integration step and the control period.
+//! - [`Numerics`]: the integration step and the control period;
+//! - [`Sensors`]: the rig's instruments (a drop tower's DAQ) and the state estimator's assumptions.
 //!
 //! [`Config`] holds all three as a user's TOML file does (any subset overridden; unknown keys
 //! and out-of-range values refused naming the key). [`limits`] is the one table of ranges that
@@ -19,6 +20,7 @@ pub mod limits;
 mod model;
 mod numerics;
 mod scenario;
+mod sensors;
 mod validate;
 
 pub use config::Config;
@@ -26,6 +28,7 @@ pub use limits::{Bound, Limit};
 pub use model::*;
 pub use numerics::Numerics;
 pub use scenario::{Crash, Gravity, Scenario, Vibration};
+pub use sensors::{Channel, EstimatorConfig, LightGate, Sensors, LIMITS as SENSOR_LIMITS};
 pub use validate::{check_pulse, check_window, check_yield_force, limit, ConfigError, Named};
 
 /// Standard gravity, m/s² (the g of every deceleration reported in g).

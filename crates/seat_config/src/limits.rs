@@ -186,6 +186,44 @@ pub const STARTUP_TIMEOUT: Limit =
 pub const YIELD_FORCE: Limit =
     Limit::new("yield_force", "N", NONNEG, Free, "a yield-force magnitude F0, at most mr_damper.max_yield_force");
 
+// ---- The rig's instruments and the estimator ([`crate::Sensors`]); keys per channel table. ----
+pub const SENSOR_RATE: Limit = Limit::new("sensors.<channel>.rate", "Hz", Incl(10.0), Incl(1e6), "samples per second of a DAQ channel");
+pub const NOISE_DENSITY: Limit =
+    Limit::new("sensors.<channel>.noise_density", "unit/sqrt(Hz)", NONNEG, Free, "white-noise density at the transducer (one-sided)");
+pub const SENSOR_BIAS: Limit = Limit::new("sensors.<channel>.bias", "unit", Free, Free, "offset added to every reading");
+pub const SCALE_ERROR: Limit =
+    Limit::new("sensors.<channel>.scale_error", "", Incl(-0.5), Incl(0.5), "sensitivity error: reading = (1 + e) truth + bias + noise");
+pub const SENSOR_RANGE: Limit =
+    Limit::new("sensors.<channel>.range", "unit", POS, Free, "full scale +-range; beyond it the reading saturates");
+pub const RESOLUTION_BITS: Limit =
+    Limit::new("sensors.<channel>.resolution_bits", "bit", Incl(1.0), Incl(32.0), "converter resolution over [-range, range]");
+pub const ANTIALIAS_CUTOFF: Limit =
+    Limit::new("sensors.<channel>.antialias_cutoff", "Hz", POS, Free, "-3 dB frequency of the two-pole Butterworth anti-alias filter");
+pub const SENSOR_LATENCY: Limit =
+    Limit::new("sensors.<channel>.latency", "s", NONNEG, Incl(0.1), "acquisition to availability at the bridge");
+pub const PRE_TRIGGER: Limit = Limit::new("sensors.pre_trigger", "s", NONNEG, Incl(10.0), "DAQ record before impact (biases, rest stroke)");
+pub const GATE_NOISE: Limit = Limit::new("sensors.impact_velocity.noise", "m/s", NONNEG, Incl(10.0), "1-sigma error of the light gate");
+pub const GATE_BIAS: Limit =
+    Limit::new("sensors.impact_velocity.bias", "m/s", Incl(-10.0), Incl(10.0), "systematic error of the light gate");
+pub const PRE_IMPACT_ACCELERATION: Limit = Limit::new(
+    "sensors.estimator.pre_impact_acceleration",
+    "m/s^2",
+    Incl(0.0),
+    Incl(20.0),
+    "true downward acceleration before impact: 0 at a constant sink rate, 9.80665 in free fall",
+);
+pub const ACCELERATION_NOISE: Limit = Limit::new(
+    "sensors.estimator.acceleration_noise",
+    "m/s^2/sqrt(Hz)",
+    POS,
+    Free,
+    "estimator: process noise of the seat acceleration input",
+);
+pub const STROKE_NOISE: Limit = Limit::new("sensors.estimator.stroke_noise", "m", POS, Free, "estimator: stroke measurement noise, rms");
+/// The controller's fallback when no light-gate message came (`impact_velocity` parameter).
+pub const IMPACT_VELOCITY: Limit =
+    Limit::new("impact_velocity", "m/s", POS, Incl(100.0), "impact velocity v0 when no light-gate sample arrives (downward positive)");
+
 /// Most physics steps one run may record (25 f64 each: 10 M steps = 2 GB). More is refused
 /// before the run starts, naming the run length and the step, instead of aborting on allocation.
 pub const MAX_RECORDED_STEPS: f64 = 1e7;

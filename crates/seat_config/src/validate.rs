@@ -143,6 +143,7 @@ impl Config {
         self.model.validate()?;
         self.scenario.validate()?;
         self.numerics.validate()?;
+        self.sensors.validate()?;
         check_window(
             ("crash.run_duration", self.scenario.crash.run_duration),
             ("numerics.time_step", self.numerics.time_step),
@@ -163,7 +164,7 @@ impl Config {
 
 /// Looks up a limit by key among every table (model, scenario, numerics, run settings).
 pub fn limit(key: &str) -> Option<&'static Limit> {
-    limits::model(key).or_else(|| limits::OTHER.iter().copied().find(|l| l.key == key))
+    limits::model(key).or_else(|| limits::OTHER.iter().chain(crate::SENSOR_LIMITS.iter()).copied().find(|l| l.key == key))
 }
 
 #[cfg(test)]

@@ -9,5 +9,5 @@ mod run;
 
 pub use history::{History, HistoryRow};
 pub use measures::{DecelPeak, EndStopHit, ForcesKn, RunMeasures, SegmentPeaks, SEGMENTS};
-pub use run::{vibration_window, DelayLine, ForceChange, Recording, RunError, RunResult, RunSpec, SeatSample, Simulation};
+pub use run::{vibration_window, DelayLine, ForceChange, Recording, RunError, RunResult, RunSpec, SeatSample, Simulation, StepSample};
 pub use seat_physics::Suspension;

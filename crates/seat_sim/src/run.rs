@@ -128,6 +128,22 @@ pub struct Simulation {
     /// once per instant, not again by every reader).
     floor_now: FloorMotion,
     history: History,
+    /// Every instant integrated by the last `advance` (an instrument's view of the period).
+    last_period: Vec<StepSample>,
+}
+
+/// The plant at one physics step, as instruments on it would see it (paper signs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepSample {
+    /// Physics step index (time = step * time_step).
+    pub step: u64,
+    pub time: f64,
+    /// z̈0, m/s².
+    pub floor_acceleration: f64,
+    /// z̈1..z̈5, m/s².
+    pub accelerations: [f64; 5],
+    /// z1 - z0 as the seat sits (rest stroke included), m.
+    pub stroke: f64,
 }
 
 impl Simulation {
@@ -162,6 +178,7 @@ impl Simulation {
             record_from,
             floor_now,
             history: History::with_capacity(n),
+            last_period: Vec::new(),
         })
     }
 
@@ -220,6 +237,9 @@ impl Simulation {
     fn sample(&mut self, t: f64, floor: &FloorMotion) -> [f64; 5] {
         let f = self.plant.forces(floor, &self.y, self.f0);
         let a = self.plant.accelerations_from(&f);
+        let step = (t / self.spec.time_step).round() as u64;
+        let stroke = self.y[0] - floor.position;
+        self.last_period.push(StepSample { step, time: t, floor_acceleration: floor.acceleration, accelerations: a, stroke });
         if t >= self.record_from {
             self.record(t, floor, &f, &a);
         }
@@ -286,6 +306,7 @@ impl Simulation {
         let first = self.k * self.steps_per_period;
         let dt = self.spec.time_step;
         let mut floor = self.floor_now;
+        self.last_period.clear();
         let mut next_change = changes.iter().peekable();
         for j in 0..self.steps_per_period {
             while let Some(c) = next_change.next_if(|c| c.step <= j) {
@@ -310,6 +331,12 @@ impl Simulation {
 
     pub fn history(&self) -> &History {
         &self.history
+    }
+
+    /// The instants the last `advance` integrated, in order (the period's steps, and the final
+    /// instant after the last period).
+    pub fn last_period(&self) -> &[StepSample] {
+        &self.last_period
     }
 
     /// Ends the run and computes its measures (needs [`Recording::Full`]).
