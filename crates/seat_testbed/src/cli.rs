@@ -79,8 +79,39 @@ pub enum Command {
     /// seat_plant_node (output_dir) and prints the same tables as `shock`; --out DIR2 also
     /// writes shock.json and Fig. 4 from the recorded DIR/<suspension>.csv.
     Report(ReportArgs),
+    /// The loop through a drop tower's instruments and the state estimator ([sensors] of the
+    /// config) against the ideal loop: every injury measure, the estimate's error, and where
+    /// worse instruments stop the semi-active seat beating the passive MR one.
+    Sensing(SensingArgs),
+    /// A simulated drop test as raw DAQ channels (CSV: time_s, floor_g, seat_g, stroke_mm, the
+    /// pre-trigger record first; specific force z up in g) and its light-gate velocity (JSON
+    /// beside it): the sample input of the rig bridge's replay. Needs --out DIR.
+    DropRecord(DropRecordArgs),
     /// Print the effective model configuration as TOML (same as --dump-config).
     Config,
+}
+
+#[derive(Debug, Args)]
+pub struct SensingArgs {
+    /// Sink rate v0, m/s, in (0, 100] [default: crash.sink_rate of the config]
+    #[arg(long, value_name = "M_S", value_parser = parse_sink_rate)]
+    pub v0: Option<f64>,
+    /// Control periods to compare at, s (comma-separated)
+    #[arg(long, value_name = "S", value_delimiter = ',', default_values_t = vec![1e-3, 1e-4])]
+    pub control_periods: Vec<f64>,
+    /// Only the default instruments (no degradation variants)
+    #[arg(long)]
+    pub default_only: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct DropRecordArgs {
+    /// Sink rate v0, m/s, in (0, 100] [default: crash.sink_rate of the config]
+    #[arg(long, value_name = "M_S", value_parser = parse_sink_rate)]
+    pub v0: Option<f64>,
+    /// The seat that was dropped
+    #[arg(long, value_enum, default_value_t = SuspensionArg::PassiveMr)]
+    pub suspension: SuspensionArg,
 }
 
 #[derive(Debug, Args)]

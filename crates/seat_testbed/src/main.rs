@@ -65,7 +65,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
     }
     let Some(command) = cli.command else {
         let _ = Cli::command().print_help();
-        return Err(Failure::Usage("no subcommand given (shock, sweep, vibration, figures, report, config)".into()));
+        return Err(Failure::Usage("no subcommand given (shock, sweep, vibration, figures, report, sensing, drop-record, config)".into()));
     };
     let th = Thresholds::default();
     let format = cli.common.format;
@@ -139,6 +139,50 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     plots::fig4(&pr.shock, &dir.join("fig4_shock_response.png")).map_err(run_err("plotting Fig. 4"))?;
                 }
             }
+        }
+        Command::Sensing(a) => {
+            let v0 = a.v0.unwrap_or(cfg.scenario.crash.sink_rate);
+            check_crash(&cfg, v0, cfg.scenario.crash.duration)?;
+            for &p in &a.control_periods {
+                seat_config::limits::CONTROL_PERIOD.check("--control-periods", p).map_err(|e| Failure::Usage(e.to_string()))?;
+            }
+            let mut variants = seat_studies::sensed::sensing_variants();
+            if a.default_only {
+                variants.truncate(1);
+            }
+            let rows = seat_studies::sensed::sensing_study(&cfg, v0, &a.control_periods, &variants).map_err(run_err("sensing run"))?;
+            emit(format, || output::table::sensing(&rows), &rows);
+            if let Some(dir) = out {
+                write_json(&rows, &dir.join("sensing.json"))?;
+            }
+        }
+        Command::DropRecord(a) => {
+            let Some(dir) = out else {
+                return Err(Failure::Usage("drop-record needs --out DIR (where drop.csv and drop.json go)".into()));
+            };
+            let v0 = a.v0.unwrap_or(cfg.scenario.crash.sink_rate);
+            check_crash(&cfg, v0, cfg.scenario.crash.duration)?;
+            let suspension = a.suspension.list();
+            let [suspension] = suspension[..] else {
+                return Err(Failure::Usage("drop-record records one seat: --suspension hydraulic | passive-mr | semi-active".into()));
+            };
+            let spec = seat_sim::RunSpec::crash(&cfg, suspension, v0, cfg.scenario.crash.duration);
+            let rec = seat_studies::sensed::record_drop(&cfg, spec, &cfg.sensors).map_err(run_err("drop record"))?;
+            let csv_path = dir.join("drop.csv");
+            let mut w = csv::Writer::from_path(&csv_path).map_err(|e| Failure::Run(format!("{}: {e}", csv_path.display())))?;
+            for f in &rec.frames {
+                w.serialize(f).map_err(|e| Failure::Run(format!("{}: {e}", csv_path.display())))?;
+            }
+            w.flush().map_err(|e| Failure::Run(format!("{}: {e}", csv_path.display())))?;
+            let meta = serde_json::json!({
+                "impact_velocity_m_s": rec.impact_velocity,
+                "sink_rate_m_s": v0,
+                "suspension": suspension.name(),
+                "source": "simulated by `seat-testbed drop-record` through the [sensors] DAQ models, not a measured drop",
+                "columns": {"time_s": "s, 0 at impact", "floor_g": "floor accelerometer, specific force z up, g", "seat_g": "seat-pan accelerometer, specific force z up, g", "stroke_mm": "stroke z1 - z0, compression positive, mm"},
+            });
+            write_json(&meta, &dir.join("drop.json"))?;
+            eprintln!("drop-record: {} frames -> {}, light gate {:.3} m/s -> {}", rec.frames.len(), csv_path.display(), rec.impact_velocity, dir.join("drop.json").display());
         }
         Command::Config => unreachable!("handled above"),
     }

@@ -194,3 +194,31 @@ pub fn vibration(r: &VibrationReport) -> String {
     out.push_str(&body);
     out
 }
+
+/// The sensing study: one line per instrument variant and control period.
+pub fn sensing(rows: &[seat_studies::sensed::SensingRow]) -> String {
+    let mut out = String::from(
+        "Semi-active seat through the instruments and the estimator vs reading the state itself\n\
+         (worst = largest relative change of seat peak, pelvis, upper torso, viscera, HIC15, stroke)\n\n",
+    );
+    out.push_str(&format!(
+        "{:<44} {:>8} {:>8} {:>10} {:>10} {:>10} {:>10}  {}\n",
+        "instruments", "period", "worst %", "ż1 rms", "ż1 max", "z1-z0 rms", "z1-z0 max", "beats passive MR"
+    ));
+    out.push_str(&format!("{:<44} {:>8} {:>8} {:>10} {:>10} {:>10} {:>10}\n", "", "ms", "", "m/s", "m/s", "mm", "mm"));
+    for r in rows {
+        let e = &r.errors;
+        out.push_str(&format!(
+            "{:<44} {:>8} {:>8.2} {:>10.3} {:>10.3} {:>10.3} {:>10.3}  {}\n",
+            r.variant,
+            r.control_period_s * 1e3,
+            r.worst_relative * 100.0,
+            e.seat_velocity_rms,
+            e.seat_velocity_max,
+            e.stroke_rms * 1e3,
+            e.stroke_max * 1e3,
+            if r.beats_passive_mr { "yes" } else { "NO" }
+        ));
+    }
+    out
+}
