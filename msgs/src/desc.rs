@@ -29,6 +29,10 @@ pub enum FieldType {
     String,
     /// A nested message: its descriptor.
     Nested(fn() -> &'static MsgDesc),
+    /// A fixed-size array `T[N]` (sensor_msgs/Imu's covariances).
+    Array(&'static FieldType, u32),
+    /// An unbounded sequence `T[]` (sensor_msgs/JointState's names and values).
+    Sequence(&'static FieldType),
 }
 
 impl PartialEq for FieldType {
@@ -36,6 +40,8 @@ impl PartialEq for FieldType {
         match (self, other) {
             // Compare nested types by name: fn pointers are not reliably comparable.
             (FieldType::Nested(a), FieldType::Nested(b)) => a().full_name() == b().full_name(),
+            (FieldType::Array(a, n), FieldType::Array(b, m)) => n == m && a == b,
+            (FieldType::Sequence(a), FieldType::Sequence(b)) => a == b,
             (a, b) => std::mem::discriminant(a) == std::mem::discriminant(b),
         }
     }
@@ -60,6 +66,24 @@ impl FieldType {
             FieldType::Float64 => "float64".into(),
             FieldType::String => "string".into(),
             FieldType::Nested(d) => format!("{}/{}", d().package, d().name),
+            FieldType::Array(t, n) => format!("{}[{n}]", t.msg_name()),
+            FieldType::Sequence(t) => format!("{}[]", t.msg_name()),
+        }
+    }
+
+    /// The element type of an array or sequence (the type itself otherwise).
+    pub fn element(&self) -> &FieldType {
+        match self {
+            FieldType::Array(t, _) | FieldType::Sequence(t) => t,
+            t => t,
+        }
+    }
+
+    /// `capacity` of REP-2011's FieldType: the array size (0 for everything else).
+    pub fn capacity(&self) -> u32 {
+        match self {
+            FieldType::Array(_, n) => *n,
+            _ => 0,
         }
     }
 
@@ -72,6 +96,8 @@ impl FieldType {
             FieldType::Float32 => "float".into(),
             FieldType::Float64 => "double".into(),
             FieldType::Nested(d) => format!("{}::msg::{}", d().package, d().name),
+            FieldType::Array(t, n) => format!("{}[{n}]", t.idl_name()),
+            FieldType::Sequence(t) => format!("sequence<{}>", t.idl_name()),
             other => other.msg_name(),
         }
     }
@@ -79,6 +105,9 @@ impl FieldType {
     /// `type_id` of type_description_interfaces/msg/FieldType (REP-2011).
     pub fn type_id(&self) -> u8 {
         match self {
+            // REP 2011: arrays are the element's id + 48, unbounded sequences + 144.
+            FieldType::Array(t, _) => t.type_id() + 48,
+            FieldType::Sequence(t) => t.type_id() + 144,
             FieldType::Nested(_) => 1,
             FieldType::Int8 => 2,
             FieldType::UInt8 => 3,
@@ -142,7 +171,7 @@ impl MsgDesc {
     pub fn dependencies(&self) -> Vec<&'static MsgDesc> {
         fn walk(d: &MsgDesc, out: &mut Vec<&'static MsgDesc>) {
             for f in d.fields {
-                if let FieldType::Nested(sub) = f.ty {
+                if let FieldType::Nested(sub) = *f.ty.element() {
                     let sub = sub();
                     if !out.iter().any(|o| o.full_name() == sub.full_name()) {
                         out.push(sub);
@@ -181,15 +210,16 @@ impl MsgDesc {
                 .fields
                 .iter()
                 .map(|f| {
-                    let nested = match f.ty {
+                    let nested = match *f.ty.element() {
                         FieldType::Nested(sub) => sub().full_name(),
                         _ => String::new(),
                     };
                     format!(
-                        "{{\"name\": {}, \"type\": {{\"type_id\": {}, \"capacity\": 0, \"string_capacity\": 0, \
+                        "{{\"name\": {}, \"type\": {{\"type_id\": {}, \"capacity\": {}, \"string_capacity\": 0, \
              \"nested_type_name\": {}}}}}",
                         json_str(f.name),
                         f.ty.type_id(),
+                        f.ty.capacity(),
                         json_str(&nested)
                     )
                 })
@@ -242,6 +272,14 @@ macro_rules! prim {
 prim!(bool => Bool, i8 => Int8, u8 => UInt8, i16 => Int16, u16 => UInt16, i32 => Int32,
       u32 => UInt32, i64 => Int64, u64 => UInt64, f32 => Float32, f64 => Float64,
       String => String);
+
+impl<T: RosFieldType, const N: usize> RosFieldType for [T; N] {
+    const TYPE: FieldType = FieldType::Array(&T::TYPE, N as u32);
+}
+
+impl<T: RosFieldType> RosFieldType for Vec<T> {
+    const TYPE: FieldType = FieldType::Sequence(&T::TYPE);
+}
 
 /// A ROS 2 message type of this crate.
 pub trait RosMsg: ros2_client::Message + Clone + std::fmt::Debug + 'static {

@@ -167,6 +167,127 @@ pub mod rosgraph_msgs {
     }
 }
 
+/// `geometry_msgs` (from ROS itself): what the sensor messages below are made of.
+pub mod geometry_msgs {
+    use super::std_msgs::Header;
+
+    ros_message! {
+      /// geometry_msgs/msg/Vector3.
+      pub struct Vector3 in "geometry_msgs",
+        definition = "# This represents a vector in free space.\n\n\
+                      # This is semantically different than a point.\n\
+                      # A vector is always anchored at the origin.\n\
+                      # When a transform is applied to a vector, only the rotational component is applied.\n\n\
+                      float64 x\nfloat64 y\nfloat64 z\n",
+      {
+        pub x: f64,
+        pub y: f64,
+        pub z: f64,
+      }
+    }
+
+    ros_message! {
+      /// geometry_msgs/msg/Quaternion (the .msg defaults w to 1; Rust's Default gives 0).
+      pub struct Quaternion in "geometry_msgs",
+        definition = "# This represents an orientation in free space in quaternion form.\n\n\
+                      float64 x 0\nfloat64 y 0\nfloat64 z 0\nfloat64 w 1\n",
+      {
+        pub x: f64,
+        pub y: f64,
+        pub z: f64,
+        pub w: f64,
+      }
+    }
+
+    ros_message! {
+      /// geometry_msgs/msg/Twist.
+      pub struct Twist in "geometry_msgs",
+        definition = "# This expresses velocity in free space broken into its linear and angular parts.\n\n\
+                      Vector3  linear\nVector3  angular\n",
+      {
+        pub linear: Vector3,
+        pub angular: Vector3,
+      }
+    }
+
+    ros_message! {
+      /// geometry_msgs/msg/TwistStamped.
+      pub struct TwistStamped in "geometry_msgs",
+        definition = "# A twist with reference coordinate frame and timestamp\n\n\
+                      std_msgs/Header header\nTwist twist\n",
+      {
+        pub header: Header,
+        pub twist: Twist,
+      }
+    }
+}
+
+/// `sensor_msgs` (from ROS itself): the rig's instruments on standard topics.
+pub mod sensor_msgs {
+    use super::geometry_msgs::{Quaternion, Vector3};
+    use super::std_msgs::Header;
+
+    ros_message! {
+      /// sensor_msgs/msg/Imu. An accelerometer alone marks orientation and angular velocity
+      /// unknown (element 0 of their covariance = -1, the message's own convention).
+      pub struct Imu in "sensor_msgs",
+        definition = "# This is a message to hold data from an IMU (Inertial Measurement Unit)\n#\n\
+                      # Accelerations should be in m/s^2 (not in g's), and rotational velocity should be in rad/sec\n#\n\
+                      # If the covariance of the measurement is known, it should be filled in (if all you know is the\n\
+                      # variance of each measurement, e.g. from the datasheet, just put those along the diagonal)\n\
+                      # A covariance matrix of all zeros will be interpreted as \"covariance unknown\", and to use the\n\
+                      # data a covariance will have to be assumed or gotten from some other source\n#\n\
+                      # If you have no estimate for one of the data elements (e.g. your IMU doesn't produce an\n\
+                      # orientation estimate), please set element 0 of the associated covariance matrix to -1\n\
+                      # If you are interpreting this message, please check for a value of -1 in the first element of each\n\
+                      # covariance matrix, and disregard the associated estimate.\n\n\
+                      std_msgs/Header header\n\n\
+                      geometry_msgs/Quaternion orientation\n\
+                      float64[9] orientation_covariance # Row major about x, y, z axes\n\n\
+                      geometry_msgs/Vector3 angular_velocity\n\
+                      float64[9] angular_velocity_covariance # Row major about x, y, z axes\n\n\
+                      geometry_msgs/Vector3 linear_acceleration\n\
+                      float64[9] linear_acceleration_covariance # Row major x, y z\n",
+      {
+        pub header: Header,
+        pub orientation: Quaternion,
+        pub orientation_covariance: [f64; 9],
+        pub angular_velocity: Vector3,
+        pub angular_velocity_covariance: [f64; 9],
+        pub linear_acceleration: Vector3,
+        pub linear_acceleration_covariance: [f64; 9],
+      }
+    }
+
+    ros_message! {
+      /// sensor_msgs/msg/JointState: the stroke as a prismatic joint (position m, velocity m/s).
+      pub struct JointState in "sensor_msgs",
+        definition = "# This is a message that holds data to describe the state of a set of torque controlled joints.\n#\n\
+                      # The state of each joint (revolute or prismatic) is defined by:\n\
+                      #  * the position of the joint (rad or m),\n\
+                      #  * the velocity of the joint (rad/s or m/s) and\n\
+                      #  * the effort that is applied in the joint (Nm or N).\n#\n\
+                      # Each joint is uniquely identified by its name\n\
+                      # The header specifies the time at which the joint states were recorded. All the joint states\n\
+                      # in one message have to be recorded at the same time.\n#\n\
+                      # This message consists of a multiple arrays, one for each part of the joint state.\n\
+                      # The goal is to make each of the fields optional. When e.g. your joints have no\n\
+                      # effort associated with them, you can leave the effort array empty.\n#\n\
+                      # All arrays in this message should have the same size, or be empty.\n\
+                      # This is the only way to uniquely associate the joint name with the correct\n\
+                      # states.\n\n\
+                      std_msgs/Header header\n\n\
+                      string[] name\nfloat64[] position\nfloat64[] velocity\nfloat64[] effort\n",
+      {
+        pub header: Header,
+        pub name: Vec<String>,
+        pub position: Vec<f64>,
+        pub velocity: Vec<f64>,
+        pub effort: Vec<f64>,
+      }
+    }
+}
+
 /// `seat_msgs`: this package. Field docs repeat the .msg comments in short; the .msg files say it
 /// in full.
 pub mod msg {
@@ -311,6 +432,20 @@ pub use builtin_interfaces::Time;
 pub use msg::{BodyAccelerations, InjuryAssessment, InjuryMeasure, SeatState, SegmentPeak, YieldForceCommand};
 pub use rosgraph_msgs::Clock;
 pub use std_msgs::Header;
+
+/// The standard ROS types the rig's sensor topics use (not pinned in [`TYPE_HASHES`]: Debian's
+/// rosidl has no type-description generator to check them against).
+pub fn sensor_types() -> Vec<&'static MsgDesc> {
+    use desc::RosMsg as _;
+    vec![
+        sensor_msgs::Imu::desc(),
+        sensor_msgs::JointState::desc(),
+        geometry_msgs::TwistStamped::desc(),
+        geometry_msgs::Twist::desc(),
+        geometry_msgs::Vector3::desc(),
+        geometry_msgs::Quaternion::desc(),
+    ]
+}
 
 /// Descriptors of the seat_msgs package's own types, one per `msg/*.msg` file.
 pub fn seat_msgs_types() -> Vec<&'static MsgDesc> {
