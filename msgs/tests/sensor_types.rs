@@ -50,15 +50,17 @@ fn imu_is_plain_cdr() {
 fn joint_state_is_plain_cdr() {
     let (h, mut want) = header("seat_base");
     let msg = JointState { header: h, name: vec!["seat_stroke".into()], position: vec![0.095], velocity: vec![], effort: vec![] };
+    while want.len() % 4 != 0 {
+        want.push(0); // the count of `name` aligned to 4
+    }
     want.extend(1u32.to_le_bytes());
     want.extend(12u32.to_le_bytes());
     want.extend(b"seat_stroke\0");
     want.extend(1u32.to_le_bytes());
     pad8(&mut want);
     want.extend(0.095f64.to_le_bytes());
-    want.extend(0u32.to_le_bytes());
-    want.extend(0u32.to_le_bytes());
-    want.extend(0u32.to_le_bytes());
+    want.extend(0u32.to_le_bytes()); // velocity: empty
+    want.extend(0u32.to_le_bytes()); // effort: empty
     assert_eq!(cdr::to_body(&msg).unwrap(), want);
 }
 
