@@ -8,11 +8,20 @@
 //! mr_controller_node [--ros-args -r __ns:=/rig2 -p law:=constant -p constant_force:=1200.0]
 //! ```
 //! Parameters: `law` (rclf | constant | off), `constant_force` (N), `model_config_file`
-//! (TOML), `use_sim_time`, and the law's model parameters `model.*` (K1, C1, the five masses,
-//! λ1, λ2, F_max, τ, δ; defaults: Table 1). Changes apply from the next run (seq 0).
+//! (TOML), `use_sim_time`, `stamp_tolerance` (s), `input` (state | sensors, start-up only),
+//! `impact_velocity` (m/s, 0 = from the light-gate topic), and the law's model parameters
+//! `model.*` (K1, C1, the five masses, λ1, λ2, F_max, τ, δ; defaults: Table 1). Changes apply
+//! from the next run.
+//!
+//! With `input:=sensors` the law's inputs come from the estimator (`seat_estimator`, tuned by the
+//! `[sensors.estimator]` table of `model_config_file`) fed by `seat/sensors/floor_imu`,
+//! `seat/sensors/seat_imu`, `seat/sensors/stroke` and `seat/sensors/impact_velocity`; each
+//! `seat/state` (a tick: only its stamp and seq are read) is answered with the estimate at its
+//! stamp, which is also published on `seat/estimated_state`.
 
 mod params;
 mod responder;
+mod sensors;
 
 use std::error::Error;
 use std::process::ExitCode;
@@ -57,6 +66,9 @@ async fn run() -> Result<(), Box<dyn Error>> {
     let (state_topic, state_name) = seat_node::create_topic(&node, &id, &typed::SEAT_STATE)?;
     let (cmd_topic, cmd_name) = seat_node::create_topic(&node, &id, &typed::YIELD_FORCE_COMMAND)?;
     let (clock_topic, _) = seat_node::create_topic(&node, &id, &typed::CLOCK)?;
+    let sensor_input = first.input == params::Input::Sensors;
+    let sensor_readers = if sensor_input { Some(SensorReaders::create(&mut node, &id)?) } else { None };
+    let mut sensed = sensors::SensorInput::new(&base.sensors.estimator, first.impact_velocity);
     let states = node.create_subscription::<SeatState>(&state_topic, None)?;
     let commands = node.create_publisher::<YieldForceCommand>(&cmd_topic, None)?;
     let clock = node.create_subscription::<Clock>(&clock_topic, None)?;
@@ -87,11 +99,25 @@ async fn run() -> Result<(), Box<dyn Error>> {
                 if store.take_changed() {
                     let p = store.snapshot();
                     match settings(&base.model, &p) {
-                        Ok(st) => { let _ = responder.set_params(st.law, st.stamp_tolerance); rosout(&node, LogLevel::Info, "parameters changed: the law's from the next run"); }
+                        Ok(st) => { let _ = responder.set_params(st.law, st.stamp_tolerance); sensed.set_fallback(st.impact_velocity); rosout(&node, LogLevel::Info, "parameters changed: the law's from the next run"); }
                         Err(e) => rosout(&node, LogLevel::Warn, &format!("parameters not applied: {e}")),
                     }
                 }
-                match responder.on_state(&state) {
+                let response = match &sensor_readers {
+                    None => responder.on_state(&state),
+                    Some(r) => {
+                        r.drain(&mut sensed);
+                        let t = seat_node::stamp_seconds(&state.header);
+                        match sensed.estimate(t) {
+                            Ok(e) => {
+                                let _ = r.estimated.publish(estimated_state(&state, &e));
+                                responder.on_tick(&state, mr_control::Measured { seat_position: e.seat_position, seat_velocity: e.seat_velocity, floor_position: e.floor_position, floor_velocity: e.floor_velocity })
+                            }
+                            Err(why) => Response::Reject(format!("SeatState seq {}: {why}", state.seq)),
+                        }
+                    }
+                };
+                match response {
                     Response::Command { state_seq, desired_force, yield_force } | Response::Repeat { state_seq, desired_force, yield_force } => {
                         // The command's stamp: sim time from /clock under use_sim_time, else
                         // the state's own stamp (the instant the command answers).
@@ -113,7 +139,76 @@ async fn run() -> Result<(), Box<dyn Error>> {
             }
         }
     };
-    println!("{}", serde_json::json!({"event": "exit", "signal": format!("{signal:?}"), "counters": responder.counters}));
+    println!(
+        "{}",
+        serde_json::json!({"event": "exit", "signal": format!("{signal:?}"), "counters": responder.counters, "sensors": sensor_input.then_some(sensed.counters)})
+    );
     close_node((states, commands, clock), node, Some(spinner), context).await;
     Ok(())
+}
+
+/// The sensor topics' readers and the estimate's publisher (`input:=sensors`).
+struct SensorReaders {
+    floor: ros2_client::Subscription<seat_msgs::sensor_msgs::Imu>,
+    seat: ros2_client::Subscription<seat_msgs::sensor_msgs::Imu>,
+    stroke: ros2_client::Subscription<seat_msgs::sensor_msgs::JointState>,
+    gate: ros2_client::Subscription<seat_msgs::geometry_msgs::TwistStamped>,
+    estimated: ros2_client::Publisher<SeatState>,
+}
+
+impl SensorReaders {
+    fn create(node: &mut ros2_client::Node, id: &ros_node_kit::NodeIdentity) -> Result<Self, Box<dyn Error>> {
+        let (floor, _) = seat_node::create_topic(node, id, &typed::FLOOR_IMU)?;
+        let (seat, _) = seat_node::create_topic(node, id, &typed::SEAT_IMU)?;
+        let (stroke, _) = seat_node::create_topic(node, id, &typed::STROKE)?;
+        let (gate, _) = seat_node::create_topic(node, id, &typed::IMPACT_VELOCITY)?;
+        let (est, _) = seat_node::create_topic(node, id, &typed::ESTIMATED_STATE)?;
+        Ok(SensorReaders {
+            floor: node.create_subscription(&floor, None)?,
+            seat: node.create_subscription(&seat, None)?,
+            stroke: node.create_subscription(&stroke, None)?,
+            gate: node.create_subscription(&gate, None)?,
+            estimated: node.create_publisher(&est, None)?,
+        })
+    }
+
+    /// Everything that arrived since the last tick, into the estimator in acquisition order (the
+    /// writer published them before the tick, so by the tick they are here).
+    fn drain(&self, input: &mut sensors::SensorInput) {
+        use seat_node::sensor_wire as w;
+        while let Ok(Some((g, _))) = self.gate.take() {
+            input.on_impact_velocity(w::impact_velocity(&g));
+        }
+        let mut samples = Vec::new();
+        while let Ok(Some((m, _))) = self.floor.take() {
+            samples.push(w::floor_reading(&m));
+        }
+        while let Ok(Some((m, _))) = self.seat.take() {
+            samples.push(w::seat_reading(&m));
+        }
+        while let Ok(Some((m, _))) = self.stroke.take() {
+            match w::stroke_reading(&m) {
+                Some(r) => samples.push(r),
+                None => input.on_unusable_stroke(),
+            }
+        }
+        sensors::in_acquisition_order(&mut samples);
+        for (t, r) in samples {
+            input.on_sample(t, r);
+        }
+    }
+}
+
+/// The estimate at a tick, as a SeatState (the tick's header and seq; accelerations as estimated).
+fn estimated_state(tick: &SeatState, e: &seat_estimator::Estimate) -> SeatState {
+    SeatState {
+        header: tick.header.clone(),
+        seq: tick.seq,
+        floor_position: e.floor_position,
+        floor_velocity: e.floor_velocity,
+        floor_acceleration: e.floor_acceleration,
+        seat_position: e.seat_position,
+        seat_velocity: e.seat_velocity,
+        seat_acceleration: e.seat_acceleration,
+    }
 }

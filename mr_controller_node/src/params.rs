@@ -30,6 +30,8 @@ pub fn defaults(cfg: &Config, file: &str) -> Params {
         ("model_config_file".into(), ParameterValue::String(file.into())),
         ("use_sim_time".into(), ParameterValue::Boolean(false)),
         ("stamp_tolerance".into(), ParameterValue::Double(0.001)),
+        ("input".into(), ParameterValue::String("state".into())),
+        ("impact_velocity".into(), ParameterValue::Double(0.0)),
     ];
     d.extend(seat_node::model_parameters(&cfg.model, Some(&LAW_KEYS)));
     d
@@ -37,7 +39,7 @@ pub fn defaults(cfg: &Config, file: &str) -> Params {
 
 /// Why a parameter cannot be set at run time (None: it can; it applies from the next run).
 pub fn refusal(name: &str) -> Option<String> {
-    (name == "model_config_file" || name == "use_sim_time")
+    (name == "model_config_file" || name == "use_sim_time" || name == "input")
         .then(|| format!("`{name}` is read at start-up only; restart the node to change it"))
 }
 
@@ -46,12 +48,28 @@ pub fn refusal(name: &str) -> Option<String> {
 pub struct Settings {
     pub law: ControllerParams,
     pub stamp_tolerance: f64,
+    /// `input`: read the law's inputs from `seat/state`, or estimate them from the sensor topics.
+    pub input: Input,
+    /// `impact_velocity` (m/s downward) when no light-gate message comes; None when 0 (unset).
+    pub impact_velocity: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Input {
+    State,
+    Sensors,
 }
 
 /// The node's settings from its parameters; errors name the parameter and its range.
 pub fn settings(base: &ModelConfig, p: &Params) -> Result<Settings, String> {
     let stamp_tolerance = seat_node::param_f64(p, "stamp_tolerance", &seat_config::limits::STAMP_TOLERANCE).map_err(|e| e.to_string())?;
-    Ok(Settings { law: controller_params(base, p)?, stamp_tolerance })
+    let input = match seat_node::param_string(p, "input").map_err(|e| e.to_string())?.as_str() {
+        "state" => Input::State,
+        "sensors" => Input::Sensors,
+        other => return Err(format!("parameter `input` = `{other}`: allowed state (seat/state), sensors (seat/sensors/*)")),
+    };
+    let v = seat_node::param_f64(p, "impact_velocity", &seat_config::limits::IMPACT_VELOCITY).map_err(|e| e.to_string())?;
+    Ok(Settings { law: controller_params(base, p)?, stamp_tolerance, input, impact_velocity: (v > 0.0).then_some(v) })
 }
 
 /// The controller's parameters from the node's parameters; errors name the parameter.
@@ -91,6 +109,7 @@ mod tests {
             let mut before = defaults.clone();
             let other = match (name.as_str(), value) {
                 ("law", _) => ParameterValue::String("constant".into()),
+                ("impact_velocity", _) => ParameterValue::Double(6.0),
                 ("constant_force", ParameterValue::Double(f)) => {
                     // Only the constant law reads it.
                     set(&mut before, "law", ParameterValue::String("constant".into()));
@@ -106,7 +125,7 @@ mod tests {
             let b = settings(&cfg.model, &after).unwrap_or_else(|e| panic!("{name} = {other:?} refused: {e}"));
             assert_ne!(a, b, "{name}: setting it changes nothing");
         }
-        assert_eq!(refused, ["model_config_file", "use_sim_time"]);
+        assert_eq!(refused, ["model_config_file", "use_sim_time", "input"]);
     }
 
     #[test]

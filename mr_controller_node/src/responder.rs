@@ -95,6 +95,17 @@ impl Responder {
     ///   far-future stamp therefore costs one rejected state, never a lock-out; `seq` alone
     ///   restarts nothing.
     pub fn on_state(&mut self, s: &SeatState) -> Response {
+        self.respond(s, None)
+    }
+
+    /// `input:=sensors`: `s` is only the tick (its stamp and seq say which instant to answer;
+    /// its values are not read and may be NaN); `m` is the estimate at that instant. Re-sends,
+    /// jitter and new runs are recognised on the tick exactly as for a state.
+    pub fn on_tick(&mut self, s: &SeatState, m: Measured) -> Response {
+        self.respond(s, Some(m))
+    }
+
+    fn respond(&mut self, s: &SeatState, estimate: Option<Measured>) -> Response {
         self.counters.states_received += 1;
         let t = seat_node::stamp_seconds(&s.header);
         let fields = [
@@ -104,7 +115,8 @@ impl Responder {
             ("seat_position", s.seat_position),
             ("seat_velocity", s.seat_velocity),
         ];
-        if let Some((name, v)) = fields.iter().find(|(_, v)| !v.is_finite()) {
+        let read = if estimate.is_some() { &fields[..1] } else { &fields[..] };
+        if let Some((name, v)) = read.iter().find(|(_, v)| !v.is_finite()) {
             self.counters.rejected_non_finite += 1;
             return Response::Reject(format!("SeatState seq {}: `{name}` is {v}, must be finite", s.seq));
         }
@@ -137,12 +149,12 @@ impl Responder {
             }
             Some(_) => self.pending_restart = None,
         }
-        let m = Measured {
+        let m = estimate.unwrap_or(Measured {
             seat_position: s.seat_position,
             seat_velocity: s.seat_velocity,
             floor_position: s.floor_position,
             floor_velocity: s.floor_velocity,
-        };
+        });
         match self.controller.step(step_time, &m) {
             Ok(out) => {
                 self.counters.commands_sent += 1;

@@ -6,6 +6,9 @@
 //! | `seat/state`, `seat/body_accelerations` | best effort | volatile | keep last 5 | REP 2003 sensor data (`rmw_qos_profile_sensor_data`): a 1 kHz stream where only the newest sample matters; a retransmitted state would arrive after the step it describes, and the plant tolerates a lost sample (the command for it is counted missing). |
 //! | `seat/yield_force_command` | reliable | volatile | keep last 1 | An actuator command (ROS keeps commands reliable, e.g. `cmd_vel`): a lost UDP datagram is repaired if it can be, keep-last 1 means a writer never blocks on old commands and a reader only ever holds the newest; lateness is detected by `state_seq`, not by QoS. A reliable writer also matches best-effort readers, so every tool can listen. |
 //! | `seat/injury_assessment` | reliable | transient local | keep last 1 | One result per run, like REP 2003's map: latched, so a subscriber that joins after the run still gets it. |
+//! | `seat/sensors/floor_imu`, `seat/sensors/seat_imu`, `seat/sensors/stroke` | best effort | volatile | keep last 1000 | REP 2003 sensor data, deeper: a DAQ channel at 10 kHz delivers 10 samples per 1 ms control period and the estimator wants all of them, and the 50 ms pre-trigger record (500 samples a channel) arrives in one burst at the trigger; 1000 holds 0.1 s of a 10 kHz channel. A best-effort reader matches a rig bridge's reliable or best-effort writer alike. |
+//! | `seat/sensors/impact_velocity` | reliable | transient local | keep last 1 | Once per drop (the light gate): latched, so a controller started after the gate fired still gets it. |
+//! | `seat/estimated_state` | best effort | volatile | keep last 5 | As `seat/state`, which it mirrors (the controller's estimate, for plotting against the truth). |
 //! | `/clock` | best effort | volatile | keep last 1 | rclcpp's `ClockQoS`, what ROS 2 sim-time subscribers and `ros2 bag play --clock` use. |
 //!
 //! Deadline, lifespan and liveliness are left at their defaults (infinite, automatic): the
@@ -42,6 +45,13 @@ pub const YIELD_FORCE_COMMAND: QosProfile = BASE.reliability_reliable(WhenFull::
 pub const INJURY_ASSESSMENT: QosProfile =
     BASE.reliability_reliable(WhenFull::Wait(Duration::from_millis(100))).durability(Durability::TransientLocal);
 
+/// The DAQ channels: sensor data, keep last 1000.
+pub const SENSOR_CHANNEL: QosProfile = BASE.history(History::KeepLast { depth: 1000 });
+/// `seat/sensors/impact_velocity`: latched like the injury assessment.
+pub const IMPACT_VELOCITY: QosProfile = INJURY_ASSESSMENT;
+/// `seat/estimated_state`: as `seat/state`.
+pub const ESTIMATED_STATE: QosProfile = SENSOR_DATA;
+
 /// `/clock`: rclcpp's ClockQoS (best effort, volatile, keep last 1).
 pub const CLOCK: QosProfile = BASE;
 
@@ -54,6 +64,9 @@ pub fn for_topic(name: &str) -> Option<QosProfile> {
         t::YIELD_FORCE_COMMAND => Some(YIELD_FORCE_COMMAND),
         t::INJURY_ASSESSMENT => Some(INJURY_ASSESSMENT),
         t::CLOCK => Some(CLOCK),
+        t::FLOOR_IMU | t::SEAT_IMU | t::STROKE => Some(SENSOR_CHANNEL),
+        t::IMPACT_VELOCITY => Some(IMPACT_VELOCITY),
+        t::ESTIMATED_STATE => Some(ESTIMATED_STATE),
         _ => None,
     }
 }

@@ -10,6 +10,19 @@ pub const BODY_ACCELERATIONS: &str = "seat/body_accelerations";
 pub const YIELD_FORCE_COMMAND: &str = "seat/yield_force_command";
 /// InjuryAssessment, plant -> anyone, once per finished crash run (latched).
 pub const INJURY_ASSESSMENT: &str = "seat/injury_assessment";
+/// sensor_msgs/Imu, the floor (carriage) accelerometer: specific force along z up (REP 103),
+/// frame `floor_accelerometer`; plant (`publish_sensors`) or a rig bridge -> controller.
+pub const FLOOR_IMU: &str = "seat/sensors/floor_imu";
+/// sensor_msgs/Imu, the seat-pan accelerometer, frame `seat_accelerometer`.
+pub const SEAT_IMU: &str = "seat/sensors/seat_imu";
+/// sensor_msgs/JointState, the stroke z1 - z0 as prismatic joint `seat_stroke` (axis down:
+/// compression positive), m.
+pub const STROKE: &str = "seat/sensors/stroke";
+/// geometry_msgs/TwistStamped, the light gate: the carriage velocity at impact, REP 103
+/// (twist.linear.z < 0 moving down), latched, once per drop.
+pub const IMPACT_VELOCITY: &str = "seat/sensors/impact_velocity";
+/// SeatState, controller -> anyone: its estimate of the law's inputs when it reads the sensors.
+pub const ESTIMATED_STATE: &str = "seat/estimated_state";
 /// rosgraph_msgs/Clock, absolute: ROS 2 sim time is always `/clock`.
 pub const CLOCK: &str = "/clock";
 
@@ -41,15 +54,22 @@ impl<M: crate::RosMsg> Topic<M> {
 /// The table of the pair's topics.
 pub mod typed {
     use super::Topic;
+    use crate::geometry_msgs::TwistStamped;
     use crate::msg::{BodyAccelerations, InjuryAssessment, SeatState, YieldForceCommand};
     use crate::qos;
     use crate::rosgraph_msgs::Clock;
+    use crate::sensor_msgs::{Imu, JointState};
 
     pub const SEAT_STATE: Topic<SeatState> = Topic::new(super::SEAT_STATE, qos::SEAT_STATE);
     pub const BODY_ACCELERATIONS: Topic<BodyAccelerations> = Topic::new(super::BODY_ACCELERATIONS, qos::BODY_ACCELERATIONS);
     pub const YIELD_FORCE_COMMAND: Topic<YieldForceCommand> = Topic::new(super::YIELD_FORCE_COMMAND, qos::YIELD_FORCE_COMMAND);
     pub const INJURY_ASSESSMENT: Topic<InjuryAssessment> = Topic::new(super::INJURY_ASSESSMENT, qos::INJURY_ASSESSMENT);
     pub const CLOCK: Topic<Clock> = Topic::new(super::CLOCK, qos::CLOCK);
+    pub const FLOOR_IMU: Topic<Imu> = Topic::new(super::FLOOR_IMU, qos::SENSOR_CHANNEL);
+    pub const SEAT_IMU: Topic<Imu> = Topic::new(super::SEAT_IMU, qos::SENSOR_CHANNEL);
+    pub const STROKE: Topic<JointState> = Topic::new(super::STROKE, qos::SENSOR_CHANNEL);
+    pub const IMPACT_VELOCITY: Topic<TwistStamped> = Topic::new(super::IMPACT_VELOCITY, qos::IMPACT_VELOCITY);
+    pub const ESTIMATED_STATE: Topic<SeatState> = Topic::new(super::ESTIMATED_STATE, qos::ESTIMATED_STATE);
 }
 
 /// The absolute ROS name of `name` for a node in namespace `ns` ("/" or "/lab1"). Create topics

@@ -38,7 +38,13 @@ fn imu_is_plain_cdr() {
         linear_acceleration_covariance: [0.25, 0.0, 0.0, 0.0, 0.25, 0.0, 0.0, 0.0, 0.25],
     };
     pad8(&mut want);
-    for v in [0.0, 0.0, 0.0, 1.0].into_iter().chain(cov).chain([0.0; 3]).chain(cov).chain([0.0, 0.0, 9.80665]).chain(msg.linear_acceleration_covariance)
+    for v in [0.0, 0.0, 0.0, 1.0]
+        .into_iter()
+        .chain(cov)
+        .chain([0.0; 3])
+        .chain(cov)
+        .chain([0.0, 0.0, 9.80665])
+        .chain(msg.linear_acceleration_covariance)
     {
         want.extend(f64::to_le_bytes(v));
     }

@@ -8,10 +8,13 @@ use std::time::Instant;
 
 use ros2_client::{Node, Publisher, Subscription};
 use seat_loop::{Command, CommandLink, Level};
+use seat_msgs::geometry_msgs::TwistStamped;
 use seat_msgs::msg::{BodyAccelerations, SeatState, YieldForceCommand};
 use seat_msgs::rosgraph_msgs::Clock;
+use seat_msgs::sensor_msgs::{Imu, JointState};
 use seat_msgs::topics::typed;
 use seat_msgs::McapRecorder;
+use seat_node::sensor_wire::{self, SensorMessage};
 use seat_sim::SeatSample;
 
 /// Resolved topic names, for the recording and the logs.
@@ -22,6 +25,31 @@ pub struct Names {
     pub body: String,
     pub injury: String,
     pub commands: String,
+    pub floor_imu: String,
+    pub seat_imu: String,
+    pub stroke: String,
+    pub impact_velocity: String,
+}
+
+/// The rig's instruments' topics (published when a run has `publish_sensors`).
+pub struct SensorPublishers {
+    pub floor: Publisher<Imu>,
+    pub seat: Publisher<Imu>,
+    pub stroke: Publisher<JointState>,
+    pub gate: Publisher<TwistStamped>,
+}
+
+/// One run's DAQ: its setup, the physics step, and the DAQ itself once the run started.
+pub struct SensorRun {
+    pub setup: crate::settings::SensorSetup,
+    pub dt: f64,
+    daq: Option<seat_sensors::Daq>,
+}
+
+impl SensorRun {
+    pub fn new(setup: crate::settings::SensorSetup, dt: f64) -> Self {
+        SensorRun { setup, dt, daq: None }
+    }
 }
 
 pub struct DdsLink {
@@ -35,6 +63,9 @@ pub struct DdsLink {
     /// Where `recorder` writes (for error messages).
     pub mcap_path: std::path::PathBuf,
     pub publish_clock: bool,
+    pub sensor_topics: SensorPublishers,
+    /// Set per run when the run publishes the instruments.
+    pub sensor_run: Option<SensorRun>,
     last_state: Option<SeatState>,
     /// Sim time of the last state written, s: received commands are recorded at it.
     now: f64,
@@ -110,15 +141,26 @@ impl DdsLink {
         let (body_t, body) = seat_node::create_topic(node, id, &typed::BODY_ACCELERATIONS)?;
         let (inj_t, injury) = seat_node::create_topic(node, id, &typed::INJURY_ASSESSMENT)?;
         let (cmd_t, commands) = seat_node::create_topic(node, id, &typed::YIELD_FORCE_COMMAND)?;
+        let (floor_t, floor_imu) = seat_node::create_topic(node, id, &typed::FLOOR_IMU)?;
+        let (seat_t, seat_imu) = seat_node::create_topic(node, id, &typed::SEAT_IMU)?;
+        let (stroke_t, stroke) = seat_node::create_topic(node, id, &typed::STROKE)?;
+        let (gate_t, impact_velocity) = seat_node::create_topic(node, id, &typed::IMPACT_VELOCITY)?;
         let link = DdsLink {
             clock: node.create_publisher(&clock_t, None)?,
             state: std::sync::Arc::new(node.create_publisher(&state_t, None)?),
             body: node.create_publisher(&body_t, None)?,
             commands: std::sync::Arc::new(node.create_subscription(&cmd_t, None)?),
-            names: Names { clock, state, body, injury, commands },
+            names: Names { clock, state, body, injury, commands, floor_imu, seat_imu, stroke, impact_velocity },
             recorder: None,
             mcap_path: std::path::PathBuf::new(),
             publish_clock: true,
+            sensor_topics: SensorPublishers {
+                floor: node.create_publisher(&floor_t, None)?,
+                seat: node.create_publisher(&seat_t, None)?,
+                stroke: node.create_publisher(&stroke_t, None)?,
+                gate: node.create_publisher(&gate_t, None)?,
+            },
+            sensor_run: None,
             last_state: None,
             now: 0.0,
             attached: None,
@@ -222,8 +264,59 @@ impl DdsLink {
     }
 }
 
+impl DdsLink {
+    /// The instruments' samples available by the state about to be written (so a controller
+    /// reading them has, at state k, exactly what a rig's DAQ would have delivered by t_k); at
+    /// the run's first state the light gate and the pre-trigger record first.
+    fn publish_sensors(&mut self, sample: &SeatSample) {
+        let Some(run) = self.sensor_run.as_mut() else { return };
+        let mut out = Vec::new();
+        if sample.seq == 0 || run.daq.is_none() {
+            let mut daq = match seat_sensors::Daq::new(&run.setup.sensors, run.dt, sample.floor.velocity) {
+                Ok(d) => d,
+                Err(e) => {
+                    // Checked when the parameters were set; say so rather than panic if not.
+                    self.sensor_run = None;
+                    self.notice(Level::Error, &format!("publish_sensors: {e}"));
+                    return;
+                }
+            };
+            let rest = seat_sensors::Truth { floor_acceleration: 0.0, seat_acceleration: 0.0, stroke: run.setup.rest_stroke };
+            out = daq.pre_trigger(&rest);
+            let gate = sensor_wire::impact_velocity_message(daq.impact_velocity());
+            run.daq = Some(daq);
+            let _ = self.sensor_topics.gate.publish(gate.clone());
+            self.record(|n| &n.impact_velocity, &gate, 0.0);
+        }
+        let run = self.sensor_run.as_mut().expect("checked above");
+        out.extend(run.daq.as_mut().expect("created above").available(sample.time));
+        let noise = {
+            let c = &run.setup.sensors;
+            [c.floor_accelerometer.noise_rms(), c.seat_accelerometer.noise_rms(), c.stroke.noise_rms()]
+        };
+        for s in out {
+            let rms = noise[s.channel as usize];
+            match sensor_wire::to_message(&s, rms) {
+                SensorMessage::Floor(m) => {
+                    let _ = self.sensor_topics.floor.publish(m.clone());
+                    self.record(|n| &n.floor_imu, &m, s.time);
+                }
+                SensorMessage::Seat(m) => {
+                    let _ = self.sensor_topics.seat.publish(m.clone());
+                    self.record(|n| &n.seat_imu, &m, s.time);
+                }
+                SensorMessage::Stroke(m) => {
+                    let _ = self.sensor_topics.stroke.publish(m.clone());
+                    self.record(|n| &n.stroke, &m, s.time);
+                }
+            }
+        }
+    }
+}
+
 impl CommandLink for DdsLink {
     fn write(&mut self, sample: &SeatSample, a: &[f64; 5]) {
+        self.publish_sensors(sample);
         let header = seat_node::header(sample.time);
         let state = SeatState {
             header: header.clone(),
@@ -278,6 +371,18 @@ impl CommandLink for DdsLink {
     }
 
     fn after_period(&mut self, sim: &seat_sim::Simulation) {
+        if let Some(daq) = self.sensor_run.as_mut().and_then(|r| r.daq.as_mut()) {
+            for s in sim.last_period() {
+                daq.step(
+                    s.step,
+                    &seat_sensors::Truth {
+                        floor_acceleration: s.floor_acceleration,
+                        seat_acceleration: s.accelerations[0],
+                        stroke: s.stroke,
+                    },
+                );
+            }
+        }
         // Stream the history to the CSV as it grows; flush both recordings at a bounded interval.
         if self.last_flush.elapsed() >= FLUSH_INTERVAL {
             self.flush_recordings(sim.history());

@@ -171,6 +171,7 @@ async fn one_run(
     stop: &Arc<AtomicBool>,
 ) -> (Option<DdsLink>, Result<(), Box<dyn Error>>) {
     link.publish_clock = s.publish_clock;
+    link.sensor_run = s.sensors.clone().map(|setup| dds_link::SensorRun::new(setup, s.spec.time_step));
     link.output_errors.clear();
     if !s.output_dir.is_empty() {
         if let Err(e) = open_outputs(&mut link, s) {

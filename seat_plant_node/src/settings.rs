@@ -61,6 +61,7 @@ pub fn defaults(cfg: &Config, model_config_file: &str) -> Params {
         ("start_run".into(), b(false)),
         ("exit_after_run".into(), b(false)),
         ("publish_clock".into(), b(true)),
+        ("publish_sensors".into(), b(false)),
         ("model_config_file".into(), s(model_config_file)),
     ];
     let plant_keys: Vec<String> =
@@ -88,6 +89,16 @@ pub struct RunSettings {
     pub output_dir: String,
     pub exit_after_run: bool,
     pub publish_clock: bool,
+    /// `publish_sensors`: the rig's instruments ([sensors] of the config) on their topics.
+    pub sensors: Option<SensorSetup>,
+}
+
+/// What the DAQ of a run needs besides the run: its configuration and the rest stroke (the
+/// pre-trigger record's stroke reading).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SensorSetup {
+    pub sensors: seat_config::Sensors,
+    pub rest_stroke: f64,
 }
 
 fn err(name: &str, why: String) -> NodeError {
@@ -157,7 +168,16 @@ pub fn run_settings(base: &Config, p: &Params) -> Result<RunSettings, NodeError>
         fallback_yield_force: param_yield_force(p, "fallback_yield_force", &cfg.model)?,
         command_delay: param_f64(p, "command_delay", &limits::COMMAND_DELAY)?,
     };
+    let sensors = if param_bool(p, "publish_sensors")? {
+        // Refused now, naming the channel, if a rate is off the physics step's grid.
+        seat_sensors::Daq::new(&cfg.sensors, step, sink_rate).map_err(|e| err("publish_sensors", e.to_string()))?;
+        let rest_stroke = seat_physics::Plant::new(&cfg.model, suspension, spec.gravity).rest_stroke();
+        Some(SensorSetup { sensors: cfg.sensors.clone(), rest_stroke })
+    } else {
+        None
+    };
     Ok(RunSettings {
+        sensors,
         suspension,
         scenario,
         spec,

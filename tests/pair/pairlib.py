@@ -14,6 +14,7 @@ BIN = REPO / "target" / "release"
 PLANT = BIN / "seat_plant_node"
 CONTROLLER = BIN / "mr_controller_node"
 TESTBED = BIN / "seat-testbed"
+BRIDGE = BIN / "seat_rig_bridge"
 SUSPENSIONS = ["hydraulic", "passive-mr", "semi-active"]
 
 
@@ -25,9 +26,9 @@ def non_loopback_links():
 class Node:
     """One node process: stdout JSON lines collected by a thread, stderr into a file."""
 
-    def __init__(self, exe, ros_args, env, log_dir, name):
+    def __init__(self, exe, ros_args, env, log_dir, name, args=()):
         self.name = name
-        self.args = [str(exe)] + (["--ros-args", *ros_args] if ros_args else [])
+        self.args = [str(exe), *map(str, args)] + (["--ros-args", *ros_args] if ros_args else [])
         self.stderr_path = pathlib.Path(log_dir) / f"{name}.stderr"
         self._err = open(self.stderr_path, "wb")
         self.lines = []  # parsed JSON objects, in order
@@ -140,9 +141,9 @@ def p(**params):
     return out
 
 
-def offline_shock(v0, suspension):
+def offline_shock(v0, suspension, *extra):
     """`seat-testbed shock --format json` for one suspension: its entry, and the whole JSON."""
-    o = subprocess.run([str(TESTBED), "shock", "--v0", str(v0), "--suspension", suspension, "--format", "json"],
+    o = subprocess.run([str(TESTBED), "shock", "--v0", str(v0), "--suspension", suspension, "--format", "json", *extra],
                        capture_output=True, text=True, check=True)
     j = json.loads(o.stdout)
     return j["suspensions"][suspension]

@@ -221,8 +221,13 @@ pub const ACCELERATION_NOISE: Limit = Limit::new(
 );
 pub const STROKE_NOISE: Limit = Limit::new("sensors.estimator.stroke_noise", "m", POS, Free, "estimator: stroke measurement noise, rms");
 /// The controller's fallback when no light-gate message came (`impact_velocity` parameter).
-pub const IMPACT_VELOCITY: Limit =
-    Limit::new("impact_velocity", "m/s", POS, Incl(100.0), "impact velocity v0 when no light-gate sample arrives (downward positive)");
+pub const IMPACT_VELOCITY: Limit = Limit::new(
+    "impact_velocity",
+    "m/s",
+    NONNEG,
+    Incl(100.0),
+    "impact velocity v0 when no light-gate message arrives (downward positive; 0 = unset)",
+);
 
 /// Most physics steps one run may record (25 f64 each: 10 M steps = 2 GB). More is refused
 /// before the run starts, naming the run length and the step, instead of aborting on allocation.

@@ -2,7 +2,9 @@
 //! thin shell: the physical model exposed as ROS parameters (`model.<section>.<key>`, the
 //! paper's Table 1 as their defaults, a `model_config_file` TOML in between), range-checked
 //! run parameters from [`seat_config::limits`], topic creation from the [`seat_msgs::topics`]
-//! table, and header stamps.
+//! table, header stamps, and the rig's instruments on standard topics ([`sensor_wire`]).
+
+pub mod sensor_wire;
 
 use ros2_client::{Node, ParameterValue};
 use ros_node_kit::NodeIdentity;

@@ -108,17 +108,20 @@ pub fn sensed_loop(
     let mut est = Estimator::new(&sensors.estimator);
     est.set_impact_velocity(daq.impact_velocity());
     let rest = Truth { floor_acceleration: 0.0, seat_acceleration: 0.0, stroke: sim.plant().rest_stroke() };
+    // Times as the node pair carries them (ROS stamps, whole ns), so a pair reading the sensor
+    // topics reproduces this loop bit for bit.
+    let stamp = sim_time::stamp_seconds;
     for s in daq.pre_trigger(&rest) {
-        est.add(s.time, reading(&s));
+        est.add(stamp(s.time), reading(&s));
     }
     let mut line = DelayLine::default();
     let mut errors = ErrorSums::default();
     while !sim.is_finished() {
         let now = sim.sample_now();
         for s in daq.available(now.time) {
-            est.add(s.time, reading(&s));
+            est.add(stamp(s.time), reading(&s));
         }
-        let e = est.estimate(now.time).ok_or_else(|| RunError::Control("estimator: no impact velocity".into()))?;
+        let e = est.estimate(stamp(now.time)).ok_or_else(|| RunError::Control("estimator: no impact velocity".into()))?;
         errors.add(&e, &now);
         let first = sim.step_index();
         let (f0, desired) = controller.command(&estimated_sample(now.seq, &e))?;

@@ -16,6 +16,23 @@ pub fn shock(cfg: &Config, sink_rate: f64, duration: f64, suspensions: &[Suspens
     suspensions.iter().map(|&s| offline_run(cfg, RunSpec::crash(cfg, s, sink_rate, duration))).collect()
 }
 
+/// As [`shock`], the semi-active seat's controller reading the estimate built from the rig's
+/// instruments (`cfg.sensors`) instead of the state (the passive seats have no controller).
+pub fn shock_through_sensors(cfg: &Config, sink_rate: f64, duration: f64, suspensions: &[Suspension]) -> Result<Vec<RunResult>, RunError> {
+    suspensions
+        .iter()
+        .map(|&s| {
+            let spec = RunSpec::crash(cfg, s, sink_rate, duration);
+            if s.is_controlled() {
+                let mut law = crate::RclfController::from_model(&cfg.model)?;
+                Ok(crate::sensed::sensed_loop(&cfg.model, spec, &cfg.sensors, &mut law)?.simulation.finish(&cfg.model))
+            } else {
+                offline_run(cfg, spec)
+            }
+        })
+        .collect()
+}
+
 /// One sink rate of the sweep.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SweepRow {

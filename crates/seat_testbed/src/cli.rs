@@ -133,6 +133,16 @@ pub struct ShockArgs {
     pub ts: Option<f64>,
     #[arg(long, value_enum, default_value_t = SuspensionArg::All)]
     pub suspension: SuspensionArg,
+    /// What the semi-active seat's controller reads: the state itself, or the estimate from the
+    /// rig's instruments ([sensors] of the config), as mr_controller_node's `input` parameter
+    #[arg(long, value_enum, default_value_t = InputArg::State)]
+    pub input: InputArg,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum InputArg {
+    State,
+    Sensors,
 }
 
 #[derive(Debug, Args)]

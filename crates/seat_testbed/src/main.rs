@@ -78,7 +78,8 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let v0 = a.v0.unwrap_or(cfg.scenario.crash.sink_rate);
             let ts = a.ts.unwrap_or(cfg.scenario.crash.duration);
             check_crash(&cfg, v0, ts)?;
-            let r = report::shock(&cfg, v0, ts, &a.suspension.list(), &th).map_err(run_err("shock run"))?;
+            let r =
+                report::shock(&cfg, v0, ts, &a.suspension.list(), &th, a.input == cli::InputArg::Sensors).map_err(run_err("shock run"))?;
             emit(format, || output::table::shock(&r), &r);
             if let Some(dir) = out {
                 write_shock(&r, dir)?;
@@ -110,7 +111,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let ts = a.ts.unwrap_or(cfg.scenario.crash.duration);
             check_crash(&cfg, v0, ts)?;
             let all = seat_sim::Suspension::ALL;
-            let shock = report::shock(&cfg, v0, ts, &all, &th).map_err(run_err("shock run"))?;
+            let shock = report::shock(&cfg, v0, ts, &all, &th, false).map_err(run_err("shock run"))?;
             let mut files = write_shock(&shock, dir)?;
             let sweep = report::sweep(&cfg, 6.1, 12.2, a.step, ts, &all, &th).map_err(run_err("sweep run"))?;
             files.extend(write_sweep(&sweep, dir)?);
@@ -182,7 +183,13 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 "columns": {"time_s": "s, 0 at impact", "floor_g": "floor accelerometer, specific force z up, g", "seat_g": "seat-pan accelerometer, specific force z up, g", "stroke_mm": "stroke z1 - z0, compression positive, mm"},
             });
             write_json(&meta, &dir.join("drop.json"))?;
-            eprintln!("drop-record: {} frames -> {}, light gate {:.3} m/s -> {}", rec.frames.len(), csv_path.display(), rec.impact_velocity, dir.join("drop.json").display());
+            eprintln!(
+                "drop-record: {} frames -> {}, light gate {:.3} m/s -> {}",
+                rec.frames.len(),
+                csv_path.display(),
+                rec.impact_velocity,
+                dir.join("drop.json").display()
+            );
         }
         Command::Config => unreachable!("handled above"),
     }

@@ -55,8 +55,8 @@ pub struct ShockReport {
     pub runs: Vec<RunResult>,
 }
 
-pub fn shock(cfg: &Config, v0: f64, ts: f64, which: &[Suspension], th: &Thresholds) -> Result<ShockReport, RunError> {
-    let runs = studies::shock(cfg, v0, ts, which)?;
+pub fn shock(cfg: &Config, v0: f64, ts: f64, which: &[Suspension], th: &Thresholds, sensed: bool) -> Result<ShockReport, RunError> {
+    let runs = if sensed { studies::shock_through_sensors(cfg, v0, ts, which)? } else { studies::shock(cfg, v0, ts, which)? };
     let entries = runs
         .iter()
         .map(|r| {

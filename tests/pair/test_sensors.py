@@ -1,0 +1,72 @@
+"""The controller closing the loop on the rig's instruments (issue 9): the plant publishes the
+simulated DAQ on the standard sensor topics (publish_sensors), the controller estimates the law's
+inputs from them (input:=sensors) and answers each seat/state as a tick. In lockstep the pair
+equals the offline loop through the same DAQ and estimator (`seat-testbed shock --input
+sensors`); the rig bridge replays a recorded drop to the same controller binary."""
+import json
+import subprocess
+
+import pytest
+
+from pairlib import TESTBED, compare_measures, offline_shock, p, run_plant
+
+V0 = 6.71
+
+
+def test_lockstep_through_the_sensors_equals_the_offline_sensed_loop(launch, tmp_path):
+    plant, rep = run_plant(launch, *p(publish_sensors=True, output_dir=tmp_path), controller=["-p", "input:=sensors"], timeout=60)
+    c = rep["counters"]
+    assert c["commands_missing"] == 0 and c["fallback_activations"] == 0 and c["commands_rejected"] == 0, c
+    sensed = offline_shock(V0, "semi-active", "--input", "sensors")
+    bad, n = compare_measures(rep, sensed, rel=1e-9)
+    assert n >= 40 and not bad, "\n".join(bad)
+    # ... and not the ideal loop's (the instruments cost something, within 2 %).
+    ideal = offline_shock(V0, "semi-active")
+    bad, n = compare_measures(rep, ideal, rel=1e-12)
+    assert bad, "the sensed pair equals the ideal loop exactly: were the sensors read at all?"
+    _, within = compare_measures(rep, ideal, rel=0.02)
+    bad2, _ = compare_measures(rep, ideal, rel=0.02)
+    assert not [b for b in bad2 if "tension" not in b and "time" not in b], bad2
+    s = plant.controller["sensors"]
+    # 50 ms pre-trigger + 150 ms at 10 kHz on three channels, every one used or counted.
+    assert s["samples"] >= 3 * 1990 and s["samples_out_of_order"] == 0 and s["samples_non_finite"] == 0, s
+    assert s["light_gate_messages"] == 1 and s["no_impact_velocity"] == 0, s
+    assert plant.controller["counters"]["commands_sent"] == 1500
+
+
+def test_a_controller_on_sensors_without_a_light_gate_says_why_and_the_plant_falls_back(launch, tmp_path):
+    # The plant publishes no sensors: every tick is refused with the reason, counted; the plant's
+    # watchdog takes over.
+    plant, rep = run_plant(launch, *p(lockstep_timeout=0.002), controller=["-p", "input:=sensors"], timeout=60)
+    assert rep["counters"]["commands_received"] == 0 and rep["counters"]["fallback_activations"] >= 1, rep["counters"]
+    s = plant.controller["sensors"]
+    assert s["no_impact_velocity"] >= 100, s
+
+
+def test_the_rig_bridge_replays_a_recorded_drop_open_loop(launch, tmp_path, domain):
+    subprocess.run([str(TESTBED), "--out", str(tmp_path), "drop-record"], check=True, capture_output=True)
+    ctrl = launch("controller", "-p", "input:=sensors")
+    ctrl.wait_event("start", 15)
+    from pairlib import BRIDGE, Node, base_env
+    out = tmp_path / "replay.csv"
+    # A fifth of the recorded rate: four messages per 0.1 ms frame is more than this 2-core
+    # machine's DDS stack carries at full speed (the summary says how long it took).
+    bridge = Node(BRIDGE, [], base_env(domain), tmp_path, "bridge",
+                  args=["--drop", tmp_path / "drop.csv", "--out", out, "--speed", "0.2"])
+    try:
+        assert bridge.wait(60) == 0, bridge.stderr_tail()
+    finally:
+        bridge.kill()
+    ctrl.stop()
+    rows = out.read_text().splitlines()
+    head = rows[0].split(",")
+    assert head[:3] == ["time_s", "state_seq", "yield_force_n"], head
+    body = [r.split(",") for r in rows[1:]]
+    # One tick per frame after impact (1501), nearly all answered over DDS.
+    assert len(body) == 1501
+    answered = [b for b in body if b[2] != ""]
+    assert len(answered) >= 1490, len(answered)
+    forces = [float(b[2]) for b in answered]
+    assert all(0.0 <= f <= 1500.0 for f in forces) and max(forces) > 750.0
+    summary = bridge.wait_event("summary", 1)
+    assert summary["ticks"] == 1501 and summary["commands"] >= 1490, summary
