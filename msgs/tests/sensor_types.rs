@@ -18,7 +18,7 @@ fn header(frame: &str) -> (Header, Vec<u8>) {
 }
 
 fn pad8(b: &mut Vec<u8>) {
-    while b.len() % 8 != 0 {
+    while !b.len().is_multiple_of(8) {
         b.push(0);
     }
 }
@@ -56,7 +56,7 @@ fn imu_is_plain_cdr() {
 fn joint_state_is_plain_cdr() {
     let (h, mut want) = header("seat_base");
     let msg = JointState { header: h, name: vec!["seat_stroke".into()], position: vec![0.095], velocity: vec![], effort: vec![] };
-    while want.len() % 4 != 0 {
+    while !want.len().is_multiple_of(4) {
         want.push(0); // the count of `name` aligned to 4
     }
     want.extend(1u32.to_le_bytes());

@@ -268,6 +268,10 @@ async fn one_run(
         rosout(node, LogLevel::Warn, "no controller matched at the end of the run (no YieldForceCommand publisher)");
     }
     rep.peers = peers;
+    rep.problems = problems(&rep, s);
+    for p in &rep.problems {
+        rosout(node, LogLevel::Error, p);
+    }
     let msg = report::assessment(&rep);
     link.record(|n| &n.injury, &msg, rep.sim_time_s);
     // Finish every recording (each attempted whatever happened to the others), then the report,
@@ -291,6 +295,7 @@ async fn one_run(
         Err(e) => eprintln!("seat_plant_node: report: {e}"),
     }
     let mut failed = rep.output_errors.clone();
+    failed.extend(rep.problems.iter().cloned());
     if rep.diverged {
         failed.push("the run diverged: a measure is not finite (see the report); its numbers mean nothing".into());
     }
@@ -310,6 +315,34 @@ async fn one_run(
     }
     let result = if failed.is_empty() { Ok(()) } else { Err(failed.join("; ").into()) };
     (Some(link), result)
+}
+
+/// Why a completed controlled run still failed: its controller never answered (every period on
+/// the fail-safe), or more than `max_fallback_share` of its periods ran on it.
+fn problems(rep: &RunReport, s: &RunSettings) -> Vec<String> {
+    let c = &rep.counters;
+    if !s.suspension.is_controlled() || c.states_published == 0 {
+        return Vec::new();
+    }
+    let accepted = c.commands_received.saturating_sub(c.commands_rejected + c.commands_duplicate);
+    if accepted == 0 {
+        return vec![format!(
+            "the controller never answered: all {} periods ran on the fail-safe (is mr_controller_node running, on this \
+             ROS_DOMAIN_ID and namespace, with matching QoS?)",
+            c.states_published
+        )];
+    }
+    let share = c.fallback_periods as f64 / c.states_published as f64;
+    if share > s.max_fallback_share {
+        return vec![format!(
+            "{} of {} periods ({:.1} %) ran on the fail-safe: more than max_fallback_share = {}",
+            c.fallback_periods,
+            c.states_published,
+            share * 100.0,
+            s.max_fallback_share
+        )];
+    }
+    Vec::new()
 }
 
 /// `dir` exists (created if missing) and a file can be written in it; the error names the path.

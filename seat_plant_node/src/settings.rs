@@ -62,6 +62,7 @@ pub fn defaults(cfg: &Config, model_config_file: &str) -> Params {
         ("exit_after_run".into(), b(false)),
         ("publish_clock".into(), b(true)),
         ("publish_sensors".into(), b(false)),
+        ("max_fallback_share".into(), d(0.05)),
         ("model_config_file".into(), s(model_config_file)),
     ];
     let plant_keys: Vec<String> =
@@ -91,6 +92,8 @@ pub struct RunSettings {
     pub publish_clock: bool,
     /// `publish_sensors`: the rig's instruments ([sensors] of the config) on their topics.
     pub sensors: Option<SensorSetup>,
+    /// A controlled run with a larger share of its periods on the fail-safe fails.
+    pub max_fallback_share: f64,
 }
 
 /// What the DAQ of a run needs besides the run: its configuration and the rest stroke (the
@@ -178,6 +181,7 @@ pub fn run_settings(base: &Config, p: &Params) -> Result<RunSettings, NodeError>
     };
     Ok(RunSettings {
         sensors,
+        max_fallback_share: param_f64(p, "max_fallback_share", &limits::FALLBACK_SHARE)?,
         suspension,
         scenario,
         spec,
@@ -231,6 +235,7 @@ mod tests {
             ("fallback_yield_force", _) => (ParameterValue::Double(100.0), none),
             ("command_timeout", _) => (ParameterValue::Double(0.05), vec![("mode", s("realtime"))]),
             ("command_delay", _) => (ParameterValue::Double(0.002), none),
+            ("max_fallback_share", _) => (ParameterValue::Double(0.5), none),
             ("vibration_frequency" | "vibration_amplitude", ParameterValue::Double(x)) => {
                 (ParameterValue::Double(x * 0.9), vec![("scenario", s("vibration"))])
             }
@@ -370,7 +375,8 @@ mod tests {
         // The edges of each range, the next f64 beyond them, and NaN/inf: either a run or an
         // error naming the parameter, never a panic or a silently clamped value.
         let cfg = Config::default();
-        let table: [(&str, &seat_config::Limit); 12] = [
+        let table: [(&str, &seat_config::Limit); 13] = [
+            ("max_fallback_share", &limits::FALLBACK_SHARE),
             ("command_delay", &limits::COMMAND_DELAY),
             ("sink_rate", &limits::SINK_RATE),
             ("shock_duration", &limits::PULSE_DURATION),

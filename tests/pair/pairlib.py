@@ -206,10 +206,11 @@ def check_counter_identities(c, fallback, controlled=True):
     assert (c["fallback_activations"] == 0) == (c["fallback_periods"] == 0), c
 
 
-def run_plant(launch, *ros_args, controller=None, timeout=30, env=None):
+def run_plant(launch, *ros_args, controller=None, timeout=30, env=None, expect_rc=0):
     """Starts the plant with exit_after_run, waits for it to exit 0, returns (plant, report).
     `controller`: ROS args of a controller to start first (None: no controller); it is stopped
-    with SIGTERM (exit 0 asserted) after the run, and its exit line is in `plant.controller`."""
+    with SIGTERM (exit 0 asserted) after the run, and its exit line is in `plant.controller`.
+    `expect_rc`: the plant's exit code (1: a run that failed, e.g. its controller never answered)."""
     ctrl = None
     if controller is not None:
         ctrl = launch("controller", *controller, env=env)
@@ -217,7 +218,7 @@ def run_plant(launch, *ros_args, controller=None, timeout=30, env=None):
     plant = launch("plant", *ros_args, *p(exit_after_run=True), env=env)
     plant.wait_event("start", 15)
     rc = plant.wait(timeout)
-    assert rc == 0, f"plant exit code {rc}\n{plant.stderr_tail()}"
+    assert rc == expect_rc, f"plant exit code {rc}, expected {expect_rc}\n{plant.stderr_tail()}"
     reports = plant.events("report")
     assert len(reports) == 1, f"plant printed {len(reports)} report lines: {plant.raw[-3:]}"
     plant.controller = None

@@ -44,7 +44,8 @@ def loss():
 def test_controller_killed_and_restarted_closes_the_loop_again(launch, kill_at):
     ctrl = launch("controller")
     ctrl.wait_event("start", 15)
-    plant = launch("plant", *p(mode="realtime", run_duration=3.0, realtime_period=0.001, exit_after_run=True))
+    plant = launch("plant", *p(mode="realtime", run_duration=3.0, realtime_period=0.001, exit_after_run=True,
+                                max_fallback_share=1.0))
     plant.wait_stderr("real-time clock started: state 0 answered", 15)
     time.sleep(kill_at)
     ctrl.signal(signal.SIGKILL)
@@ -67,7 +68,7 @@ def test_controller_killed_and_restarted_closes_the_loop_again(launch, kill_at):
 def test_killed_plant_leaves_readable_recordings(launch, tmp_path):
     ctrl = launch("controller")
     ctrl.wait_event("start", 15)
-    plant = launch("plant", *p(mode="realtime", run_duration=5.0, realtime_period=0.001, output_dir=tmp_path,
+    plant = launch("plant", *p(mode="realtime", run_duration=5.0, realtime_period=0.001, output_dir=tmp_path, max_fallback_share=1.0,
                                exit_after_run=True))
     plant.wait_stderr("real-time clock started: state 0 answered", 15)
     time.sleep(1.6)
@@ -110,7 +111,7 @@ def test_random_loss(launch, loss, mode, percent):
     # The default lockstep_timeout (0.5 s): at 50% loss a command lost on the reliable topic
     # holds up the ones after it until it is repaired (head-of-line blocking), which takes
     # longer than 0.1 s often enough to leave most of the run on the fail-safe.
-    plant = launch("plant", *p(mode=mode, run_duration=0.5 if mode == "realtime" else 0.15, exit_after_run=True,
+    plant = launch("plant", *p(mode=mode, run_duration=0.5 if mode == "realtime" else 0.15, exit_after_run=True, max_fallback_share=1.0,
                                discovery_settle=0.5))
     plant.wait_stderr("run: semi-active crash", 15)
     loss(percent)

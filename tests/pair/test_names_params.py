@@ -17,6 +17,8 @@ def assert_closed_loop(rep):
 
 
 def assert_open_loop(rep):
+    # A controlled run nobody answered fails (exit 1, run_plant's expect_rc) and says why.
+    assert rep["problems"] and "never answered" in rep["problems"][0], rep["problems"]
     c = rep["counters"]
     assert c["commands_received"] == 0, c
     assert c["fallback_activations"] >= 1 and rep["fallback_active_at_end"] is True, c
@@ -34,13 +36,17 @@ def test_namespace_moves_every_topic(launch):
         "commands": "/rig2/seat/yield_force_command",
         "injury": "/rig2/seat/injury_assessment",
         "clock": "/clock",  # absolute: a namespace does not move sim time
+        "floor_imu": "/rig2/seat/sensors/floor_imu",
+        "seat_imu": "/rig2/seat/sensors/seat_imu",
+        "stroke": "/rig2/seat/sensors/stroke",
+        "impact_velocity": "/rig2/seat/sensors/impact_velocity",
     }
     assert_closed_loop(rep)
 
 
 def test_namespace_isolates_rigs(launch):
     # The plant in /rig2, the controller in the root namespace: they must not talk.
-    plant, rep = run_plant(launch, "-r", "__ns:=/rig2", *FAST_FAIL, controller=[])
+    plant, rep = run_plant(launch, "-r", "__ns:=/rig2", *FAST_FAIL, controller=[], expect_rc=1)
     assert plant.controller["counters"]["states_received"] == 0
     assert_open_loop(rep)
 
@@ -63,7 +69,7 @@ def test_topic_remap_on_both_sides(launch):
 
 
 def test_topic_remap_on_one_side_only_falls_back(launch):
-    plant, rep = run_plant(launch, "-r", "seat/state:=/rig/seat_state", *FAST_FAIL, controller=[])
+    plant, rep = run_plant(launch, "-r", "seat/state:=/rig/seat_state", *FAST_FAIL, controller=[], expect_rc=1)
     assert plant.controller["counters"]["states_received"] == 0
     assert_open_loop(rep)
     assert "no controller matched within startup_timeout" in plant.stderr()

@@ -67,7 +67,7 @@ def start_realtime_pair(launch, timeout, period, duration=2.0):
     ctrl = launch("controller")
     ctrl.wait_event("start", 15)
     plant = launch("plant", *p(mode="realtime", run_duration=duration, realtime_period=period,
-                               command_timeout=timeout, exit_after_run=True))
+                               command_timeout=timeout, exit_after_run=True, max_fallback_share=1.0))
     plant.wait_event("start", 15)
     # The run starts (after discovery and discovery_settle) when the plant logs "run: ...";
     # its clock starts once the controller has answered state 0 (the start-up handshake).

@@ -37,7 +37,8 @@ def test_lockstep_through_the_sensors_equals_the_offline_sensed_loop(launch, tmp
 def test_a_controller_on_sensors_without_a_light_gate_says_why_and_the_plant_falls_back(launch, tmp_path):
     # The plant publishes no sensors: every tick is refused with the reason, counted; the plant's
     # watchdog takes over.
-    plant, rep = run_plant(launch, *p(lockstep_timeout=0.002), controller=["-p", "input:=sensors"], timeout=60)
+    plant, rep = run_plant(launch, *p(lockstep_timeout=0.002), controller=["-p", "input:=sensors"], timeout=60, expect_rc=1)
+    assert "never answered" in rep["problems"][0], rep["problems"]
     assert rep["counters"]["commands_received"] == 0 and rep["counters"]["fallback_activations"] >= 1, rep["counters"]
     s = plant.controller["sensors"]
     assert s["no_impact_velocity"] >= 100, s

@@ -28,7 +28,8 @@ def stall(node, seconds):
 def start_pair(launch, *plant_args):
     ctrl = launch("controller")
     ctrl.wait_event("start", 15)
-    plant = launch("plant", *plant_args, *p(exit_after_run=True))
+    # The stalls are the point here: a long fail-safe share must not fail the run.
+    plant = launch("plant", *plant_args, *p(exit_after_run=True, max_fallback_share=1.0))
     plant.wait_event("start", 15)
     return ctrl, plant
 

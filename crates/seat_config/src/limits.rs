@@ -182,6 +182,13 @@ pub const COMMAND_DELAY: Limit = Limit::new(
 );
 pub const STARTUP_TIMEOUT: Limit =
     Limit::new("startup_timeout", "s", NONNEG, Incl(3600.0), "wait at most this long for a controller to match");
+pub const FALLBACK_SHARE: Limit = Limit::new(
+    "max_fallback_share",
+    "",
+    NONNEG,
+    Incl(1.0),
+    "a controlled run with more of its periods on the fail-safe than this fails (exit 1); a run never answered always fails",
+);
 /// Checked against [0, mr_damper.max_yield_force] as well.
 pub const YIELD_FORCE: Limit =
     Limit::new("yield_force", "N", NONNEG, Free, "a yield-force magnitude F0, at most mr_damper.max_yield_force");
@@ -234,7 +241,7 @@ pub const IMPACT_VELOCITY: Limit = Limit::new(
 pub const MAX_RECORDED_STEPS: f64 = 1e7;
 
 /// Every limit outside the model table: the scenario, the numerics, the nodes' run settings.
-pub const OTHER: [&Limit; 18] = [
+pub const OTHER: [&Limit; 19] = [
     &SINK_RATE,
     &PULSE_DURATION,
     &RUN_DURATION,
@@ -253,6 +260,7 @@ pub const OTHER: [&Limit; 18] = [
     &YIELD_FORCE,
     &COMMAND_DELAY,
     &STAMP_TOLERANCE,
+    &FALLBACK_SHARE,
 ];
 
 /// The model entry for a dotted key.
@@ -270,8 +278,11 @@ mod tests {
         for l in OTHER {
             assert_eq!(crate::limit(l.key), Some(l), "{}", l.key);
         }
-        let all: Vec<&Limit> = MODEL.iter().chain(OTHER).collect();
-        assert_eq!(all.len(), MODEL.len() + 18);
+        for l in crate::SENSOR_LIMITS {
+            assert_eq!(crate::limit(l.key), Some(l), "{}", l.key);
+        }
+        let all: Vec<&Limit> = MODEL.iter().chain(OTHER).chain(crate::SENSOR_LIMITS).collect();
+        assert_eq!(all.len(), MODEL.len() + 19 + 15);
         for l in all {
             for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
                 assert!(!l.contains(bad), "{} takes {bad}", l.key);

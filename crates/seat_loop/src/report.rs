@@ -55,6 +55,10 @@ pub struct RunReport {
     /// Round trips, the delay commands took effect with, tick lateness (wall clock).
     #[serde(default)]
     pub timing: Timing,
+    /// Why a completed run still failed (the plant exits 1 with `exit_after_run`): its controller
+    /// never answered, or too many of its periods ran on the fail-safe. Empty when it did not.
+    #[serde(default)]
+    pub problems: Vec<String>,
 }
 
 /// Self-supervision of the plant's DDS: how many endpoints its command reader and state writer
@@ -140,6 +144,7 @@ impl RunReport {
             diverged: !m.is_finite(),
             peers: Peers::default(),
             timing: outcome.timing.clone(),
+            problems: Vec::new(),
         }
     }
 }

@@ -43,9 +43,9 @@ impl ErrorSums {
             e.floor_velocity - truth.floor.velocity,
         ];
         self.n += 1.0;
-        for i in 0..3 {
-            self.sq[i] += d[i] * d[i];
-            self.max[i] = self.max[i].max(d[i].abs());
+        for (i, d) in d.iter().enumerate() {
+            self.sq[i] += d * d;
+            self.max[i] = self.max[i].max(d.abs());
         }
     }
 
@@ -206,9 +206,7 @@ pub fn sensing_variants() -> Vec<(String, Sensors)> {
         s.impact_velocity.bias = 0.2;
         v.push(("light gate +0.2 m/s".into(), s));
     }
-    for k in [1000.0] {
-        v.push((format!("noise x{k}"), each(&|c| c.noise_density *= k)));
-    }
+    v.push(("noise x1000".into(), each(&|c| c.noise_density *= 1000.0)));
     v
 }
 
