@@ -72,6 +72,21 @@ async fn run() -> Result<(), Box<dyn Error>> {
     let states = node.create_subscription::<SeatState>(&state_topic, None)?;
     let commands = node.create_publisher::<YieldForceCommand>(&cmd_topic, None)?;
     let clock = node.create_subscription::<Clock>(&clock_topic, None)?;
+    // Incompatible-QoS matches of this node's endpoints, named (a bridge with the wrong
+    // reliability would otherwise leave the controller silent without a word).
+    let mut endpoints =
+        vec![(states.guid(), state_name.clone()), (commands.guid(), cmd_name.clone()), (clock.guid(), "/clock".to_string())];
+    if let Some(r) = &sensor_readers {
+        endpoints.extend(r.endpoints(&id));
+    }
+    let incompatible = std::sync::Arc::new(std::sync::atomic::AtomicU64::new(0));
+    let qos_task = {
+        let n = incompatible.clone();
+        tokio::spawn(seat_node::qos_watch::watch(node.status_receiver().expect("spinner running"), endpoints, move |m| {
+            tracing::warn!("{m}");
+            n.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        }))
+    };
     rosout(
         &node,
         LogLevel::Info,
@@ -139,9 +154,11 @@ async fn run() -> Result<(), Box<dyn Error>> {
             }
         }
     };
+    qos_task.abort();
+    let incompatible_qos = incompatible.load(std::sync::atomic::Ordering::Relaxed);
     println!(
         "{}",
-        serde_json::json!({"event": "exit", "signal": format!("{signal:?}"), "counters": responder.counters, "sensors": sensor_input.then_some(sensed.counters)})
+        serde_json::json!({"event": "exit", "signal": format!("{signal:?}"), "counters": responder.counters, "sensors": sensor_input.then_some(sensed.counters), "incompatible_qos_matches": incompatible_qos})
     );
     close_node((states, commands, clock), node, Some(spinner), context).await;
     Ok(())
@@ -170,6 +187,19 @@ impl SensorReaders {
             gate: node.create_subscription(&gate, None)?,
             estimated: node.create_publisher(&est, None)?,
         })
+    }
+
+    /// The endpoints' GUIDs with their resolved topic names.
+    fn endpoints(&self, id: &ros_node_kit::NodeIdentity) -> Vec<(seat_node::qos_watch::GUID, String)> {
+        use seat_msgs::topics as t;
+        let name = |n: &str| id.resolve_topic(n).unwrap_or_else(|_| n.to_string());
+        vec![
+            (self.floor.guid(), name(t::FLOOR_IMU)),
+            (self.seat.guid(), name(t::SEAT_IMU)),
+            (self.stroke.guid(), name(t::STROKE)),
+            (self.gate.guid(), name(t::IMPACT_VELOCITY)),
+            (self.estimated.guid(), name(t::ESTIMATED_STATE)),
+        ]
     }
 
     /// Everything that arrived since the last tick, into the estimator in acquisition order (the

@@ -265,6 +265,23 @@ impl DdsLink {
 }
 
 impl DdsLink {
+    /// Every endpoint of the plant with its resolved topic name (for the QoS watch's messages).
+    pub fn endpoints(&self, injury: &Publisher<seat_msgs::msg::InjuryAssessment>) -> Vec<(seat_node::qos_watch::GUID, String)> {
+        let n = &self.names;
+        let t = &self.sensor_topics;
+        vec![
+            (self.state.guid(), n.state.clone()),
+            (self.commands.guid(), n.commands.clone()),
+            (self.body.guid(), n.body.clone()),
+            (self.clock.guid(), n.clock.clone()),
+            (injury.guid(), n.injury.clone()),
+            (t.floor.guid(), n.floor_imu.clone()),
+            (t.seat.guid(), n.seat_imu.clone()),
+            (t.stroke.guid(), n.stroke.clone()),
+            (t.gate.guid(), n.impact_velocity.clone()),
+        ]
+    }
+
     /// The instruments' samples available by the state about to be written (so a controller
     /// reading them has, at state k, exactly what a rig's DAQ would have delivered by t_k); at
     /// the run's first state the light gate and the pre-trigger record first.

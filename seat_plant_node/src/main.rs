@@ -80,6 +80,15 @@ async fn run() -> Result<ExitCode, Box<dyn Error>> {
     let mut node = context.new_node(id.node_name()?, options)?;
     let spinner = ros_node_kit::spawn_spinner(node.spinner()?);
     let (link, injury) = DdsLink::create(&mut node, &id)?;
+    // Incompatible-QoS matches, named (logged at once, and listed in every later report).
+    let incompatible = Arc::new(std::sync::Mutex::new(Vec::<String>::new()));
+    let qos_task = {
+        let seen = incompatible.clone();
+        tokio::spawn(seat_node::qos_watch::watch(node.status_receiver().expect("spinner running"), link.endpoints(&injury), move |m| {
+            tracing::warn!("{m}");
+            seen.lock().unwrap().push(m);
+        }))
+    };
     println!(
         "{}",
         serde_json::json!({"event": "start", "node": id.fully_qualified_name(), "topics": link.names, "domain_id": dds.domain_id, "localhost_only": dds.localhost_only})
@@ -134,7 +143,7 @@ async fn run() -> Result<ExitCode, Box<dyn Error>> {
         };
         let Some(l) = link.take() else { break };
         running.store(true, Ordering::SeqCst);
-        let (back, result) = one_run(&node, l, &injury, &s, &stop).await;
+        let (back, result) = one_run(&node, l, &injury, &s, &stop, &incompatible).await;
         running.store(false, Ordering::SeqCst);
         link = back;
         if let Err(e) = result {
@@ -146,6 +155,7 @@ async fn run() -> Result<ExitCode, Box<dyn Error>> {
         }
     }
     stop_task.abort();
+    qos_task.abort();
     if let Some(DdsLink { clock, state, body, commands, .. }) = link {
         // The run's watch has dropped its clones: these are the last handles.
         close_node(
@@ -169,6 +179,7 @@ async fn one_run(
     injury: &Publisher<InjuryAssessment>,
     s: &RunSettings,
     stop: &Arc<AtomicBool>,
+    incompatible: &std::sync::Mutex<Vec<String>>,
 ) -> (Option<DdsLink>, Result<(), Box<dyn Error>>) {
     link.publish_clock = s.publish_clock;
     link.sensor_run = s.sensors.clone().map(|setup| dds_link::SensorRun::new(setup, s.spec.time_step));
@@ -267,6 +278,7 @@ async fn one_run(
     if s.suspension.is_controlled() && peers.command_publishers_at_end == 0 {
         rosout(node, LogLevel::Warn, "no controller matched at the end of the run (no YieldForceCommand publisher)");
     }
+    peers.incompatible_qos = incompatible.lock().unwrap().clone();
     rep.peers = peers;
     rep.problems = problems(&rep, s);
     for p in &rep.problems {

@@ -74,6 +74,10 @@ pub struct Peers {
     pub controller_lost_at_s: Vec<f64>,
     /// ... and at which one was matched again.
     pub controller_back_at_s: Vec<f64>,
+    /// Every incompatible-QoS match of the plant's endpoints so far (topic, policy, both values):
+    /// a peer that matched nothing because of its QoS.
+    #[serde(default)]
+    pub incompatible_qos: Vec<String>,
 }
 
 fn yes() -> bool {
