@@ -156,10 +156,11 @@ async fn run() -> Result<ExitCode, Box<dyn Error>> {
     }
     stop_task.abort();
     qos_task.abort();
-    if let Some(DdsLink { clock, state, body, commands, .. }) = link {
-        // The run's watch has dropped its clones: these are the last handles.
+    if let Some(DdsLink { clock, state, body, commands, sensor_topics, .. }) = link {
+        // The run's watch has dropped its clones: these are the last handles (every endpoint
+        // goes before the node and the context, or RustDDS cannot remove it cleanly).
         close_node(
-            (clock, std::sync::Arc::try_unwrap(state).ok(), body, std::sync::Arc::try_unwrap(commands).ok(), injury),
+            (clock, std::sync::Arc::try_unwrap(state).ok(), body, std::sync::Arc::try_unwrap(commands).ok(), injury, sensor_topics),
             node,
             Some(spinner),
             context,

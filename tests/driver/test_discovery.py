@@ -84,11 +84,9 @@ def test_parameter_services_advertised(graph):
             assert f"rq{node}/{srv}Request" in names and f"rr{node}/{srv}Reply" in names, (node, srv)
 
 
-@pytest.mark.xfail(strict=True, reason="ros2-client 0.12.1's Spinner subscribes /clock with its own "
-                   "type builtin_interfaces/msg/Time (node.rs: `create_topic(/clock, builtin_interfaces/Time)`), "
-                   "so `ros2 topic list -t` shows two types on /clock (and that reader is missing from "
-                   "ros_discovery_info, so no node owns it). Fix in the ros2-client dependency: "
-                   "use rosgraph_msgs/msg/Clock for the sim-time reader (or skip it unless use_sim_time).")
+# ros2-client's spinner subscribed /clock as builtin_interfaces/msg/Time, a second type on the
+# topic (ros2cli refuses `ros2 topic hz /clock` then); vendored ros2-client fix 2 uses
+# rosgraph_msgs/msg/Clock and only with use_sim_time.
 def test_every_topic_has_one_type(graph):
     tl, _, _ = graph
     multi = {t: ty for t, ty in tl.items() if len(ty) > 1}

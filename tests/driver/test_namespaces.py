@@ -35,7 +35,10 @@ def test_namespace_moves_all_topics(procs, driver, domain, reference_run):
     assert p_start["node"] == "/rig2/seat_plant_node" and c_start["node"] == "/rig2/mr_controller_node"
     assert p_start["topics"] == {"state": "/rig2/seat/state", "body": "/rig2/seat/body_accelerations",
                                  "commands": "/rig2/seat/yield_force_command",
-                                 "injury": "/rig2/seat/injury_assessment", "clock": "/clock"}
+                                 "injury": "/rig2/seat/injury_assessment", "clock": "/clock",
+                                 "floor_imu": "/rig2/seat/sensors/floor_imu", "seat_imu": "/rig2/seat/sensors/seat_imu",
+                                 "stroke": "/rig2/seat/sensors/stroke",
+                                 "impact_velocity": "/rig2/seat/sensors/impact_velocity"}
     assert wait_until(lambda: {"/rig2/seat_plant_node", "/rig2/mr_controller_node"} <= set(driver.nodes()), 10)
     # the graph: every seat topic under /rig2, none at the root
     tl = wait_until(lambda: (lambda t: t if all(f"/rig2/{x}" in t for x in SEAT_TOPICS) else None)(driver.topic_list()), 10)

@@ -68,19 +68,14 @@ def test_model_parameter_refused_during_a_run(procs, driver, domain):
 
 @pytest.mark.skipif(not ros_types_available() or seat_driver.backend_name() != "cyclonedds",
                     reason="crafts raw rmw_cyclonedds bytes with the cyclonedds backend's types")
-@pytest.mark.xfail(strict=True, reason=(
-    "rmw_cyclonedds_cpp's service wire form (16-byte request header in the payload) is not "
-    "understood: ros2-client 0.12.1 hard-codes ServiceMapping::Enhanced for the parameter "
-    "services (node.rs `let service_mapping = ServiceMapping::Enhanced; //TODO: parameterize`), "
-    "so `ros2 param get` on a ROS 2 machine running RMW_IMPLEMENTATION=rmw_cyclonedds_cpp gets no "
-    "answer (measured: the plant logs `GetParameter request error Deserialization { reason: \"unexpected end of input\" }` and sends nothing). Fix: in ros2-client, let "
-    "NodeOptions choose the mapping (or detect it per request: a Cyclone-mapped request has no "
-    "related-sample-identity inline QoS and a payload that starts with the writer GUID's last 8 "
-    "bytes) and answer in the same mapping; until then use rmw_fastrtps_cpp (the Jazzy default)."))
+# rmw_cyclonedds_cpp's service wire form (the 16-byte request header in the payload): the nodes
+# answer in it when they run with RMW_IMPLEMENTATION=rmw_cyclonedds_cpp, as they do when started
+# from a lab shell set up for Cyclone (vendored ros2-client fix 3, third_party/PATCHES.md; before
+# it, the plant logged `GetParameter request error Deserialization` and answered nothing).
 def test_rmw_cyclonedds_wire_form(procs, domain):
     from seat_driver.cyclone_backend import CycloneDriver
     from seat_driver import ros_types
-    procs(launch.plant, domain, "autostart:=false")
+    procs(launch.plant, domain, "autostart:=false", env={"RMW_IMPLEMENTATION": "rmw_cyclonedds_cpp"})
     d = CycloneDriver(domain)
     try:
         # rmw_cyclonedds: header = last 8 bytes of the client's request-writer GUID + seq (i64)

@@ -125,6 +125,7 @@ async fn run() -> Result<(), Box<dyn Error>> {
     let matched = async {
         ticks.wait_for_subscription(&node).await;
         stroke.wait_for_subscription(&node).await;
+        gate.wait_for_subscription(&node).await;
         commands.wait_for_publisher(&node).await;
     };
     if tokio::time::timeout(Duration::from_secs_f64(args.startup_timeout), matched).await.is_err() {
@@ -151,7 +152,11 @@ async fn run() -> Result<(), Box<dyn Error>> {
         ]
         .map(|(channel, value)| SensorSample { channel, time: f.time_s, available: f.time_s, value })
     };
+    // The light gate first, and time for its reliable delivery (the first sample of a fresh
+    // reliable writer waits for the reader's handshake): without it the first ticks find no
+    // impact velocity and are refused.
     let _ = gate.publish(sensor_wire::impact_velocity_message(v0));
+    tokio::time::sleep(Duration::from_millis(200)).await;
     let mut answers: BTreeMap<u64, YieldForceCommand> = BTreeMap::new();
     let take = |answers: &mut BTreeMap<u64, YieldForceCommand>| {
         while let Ok(Some((c, _))) = commands.take() {
