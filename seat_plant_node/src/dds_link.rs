@@ -63,6 +63,10 @@ pub struct DdsLink {
     /// Where `recorder` writes (for error messages).
     pub mcap_path: std::path::PathBuf,
     pub publish_clock: bool,
+    /// Sim time between two /clock messages, s (0: every state).
+    pub clock_period: f64,
+    /// Sim time of the last /clock sent in this run.
+    last_clock: Option<f64>,
     pub sensor_topics: SensorPublishers,
     /// Set per run when the run publishes the instruments.
     pub sensor_run: Option<SensorRun>,
@@ -154,6 +158,8 @@ impl DdsLink {
             recorder: None,
             mcap_path: std::path::PathBuf::new(),
             publish_clock: true,
+            clock_period: 0.0,
+            last_clock: None,
             sensor_topics: SensorPublishers {
                 floor: node.create_publisher(&floor_t, None)?,
                 seat: node.create_publisher(&seat_t, None)?,
@@ -358,7 +364,13 @@ impl CommandLink for DdsLink {
         let _ = self.state.publish(state.clone());
         let t = sample.time;
         self.now = t;
-        if self.publish_clock {
+        if sample.seq == 0 {
+            self.last_clock = None;
+        }
+        // On the clock's own grid (a hair of slack for the float sum of periods).
+        let due = self.last_clock.is_none_or(|c| t - c >= self.clock_period * (1.0 - 1e-9));
+        if self.publish_clock && due {
+            self.last_clock = Some(t);
             let c = Clock { clock: state.header.stamp.clone() };
             let _ = self.clock.publish(c.clone());
             self.record(|n| &n.clock, &c, t);

@@ -183,6 +183,7 @@ async fn one_run(
     incompatible: &std::sync::Mutex<Vec<String>>,
 ) -> (Option<DdsLink>, Result<(), Box<dyn Error>>) {
     link.publish_clock = s.publish_clock;
+    link.clock_period = s.clock_period;
     link.sensor_run = s.sensors.clone().map(|setup| dds_link::SensorRun::new(setup, s.spec.time_step));
     link.output_errors.clear();
     if !s.output_dir.is_empty() {
@@ -229,18 +230,22 @@ async fn one_run(
     let (done_tx, mut done_rx) = tokio::sync::oneshot::channel();
     let (note_tx, mut note_rx) = tokio::sync::mpsc::unbounded_channel();
     let (model, spec, pacing, stop_flag) = (s.model.clone(), s.spec.clone(), s.pacing, stop.clone());
+    let rt_wanted = s.realtime_scheduling;
     let spawned = std::thread::Builder::new().name("plant-loop".into()).spawn(move || {
+        // Before the command reader thread starts, which inherits the class (arrivals are
+        // stamped as promptly as the loop runs).
+        let scheduling = (pacing.mode == seat_loop::Mode::Realtime).then(|| seat_loop::rt::enter(rt_wanted));
         let out = match link.attach(note_tx) {
             Ok(()) => seat_loop::run(&model, spec, &pacing, &mut link, &stop_flag).map_err(|e| e.to_string()),
             Err(e) => Err(format!("loop runtime: {e}")),
         };
         link.detach();
-        let _ = done_tx.send((link, out));
+        let _ = done_tx.send((link, out, scheduling));
     });
     if let Err(e) = spawned {
         return (None, Err(format!("loop thread: {e}").into()));
     }
-    let (mut link, outcome) = loop {
+    let (mut link, outcome, scheduling) = loop {
         tokio::select! {
             Some((level, text)) = note_rx.recv() => rosout(node, log_level(level), &text),
             _ = watch.tick(), if s.suspension.is_controlled() => {
@@ -264,6 +269,9 @@ async fn one_run(
     while let Ok((level, text)) = note_rx.try_recv() {
         rosout(node, log_level(level), &text);
     }
+    if let Some(sc) = &scheduling {
+        rosout(node, LogLevel::Info, &format!("real-time loop ran {}, memory {}", sc.class, sc.memory));
+    }
     let outcome = match outcome {
         Ok(o) => o,
         Err(e) => {
@@ -281,6 +289,7 @@ async fn one_run(
     }
     peers.incompatible_qos = incompatible.lock().unwrap().clone();
     rep.peers = peers;
+    rep.timing.scheduling = scheduling;
     rep.problems = problems(&rep, s);
     for p in &rep.problems {
         rosout(node, LogLevel::Error, p);

@@ -61,6 +61,8 @@ pub fn defaults(cfg: &Config, model_config_file: &str) -> Params {
         ("start_run".into(), b(false)),
         ("exit_after_run".into(), b(false)),
         ("publish_clock".into(), b(true)),
+        ("clock_period".into(), d(0.0)),
+        ("realtime_scheduling".into(), b(true)),
         ("publish_sensors".into(), b(false)),
         ("max_fallback_share".into(), d(0.05)),
         ("model_config_file".into(), s(model_config_file)),
@@ -90,6 +92,10 @@ pub struct RunSettings {
     pub output_dir: String,
     pub exit_after_run: bool,
     pub publish_clock: bool,
+    /// Sim time between two /clock messages, s (0: every control period).
+    pub clock_period: f64,
+    /// Real time: the loop thread asks for SCHED_FIFO 50 and locked memory.
+    pub realtime_scheduling: bool,
     /// `publish_sensors`: the rig's instruments ([sensors] of the config) on their topics.
     pub sensors: Option<SensorSetup>,
     /// A controlled run with a larger share of its periods on the fail-safe fails.
@@ -191,6 +197,8 @@ pub fn run_settings(base: &Config, p: &Params) -> Result<RunSettings, NodeError>
         output_dir: param_string(p, "output_dir")?,
         exit_after_run: param_bool(p, "exit_after_run")?,
         publish_clock: param_bool(p, "publish_clock")?,
+        clock_period: param_f64(p, "clock_period", &limits::CLOCK_PERIOD)?,
+        realtime_scheduling: param_bool(p, "realtime_scheduling")?,
         model: cfg.model,
     })
 }
@@ -234,8 +242,10 @@ mod tests {
             ("physics_step", _) => (ParameterValue::Double(5e-5), none),
             ("fallback_yield_force", _) => (ParameterValue::Double(100.0), none),
             ("command_timeout", _) => (ParameterValue::Double(0.05), vec![("mode", s("realtime"))]),
+            ("realtime_scheduling", _) => (ParameterValue::Boolean(false), vec![("mode", s("realtime"))]),
             ("command_delay", _) => (ParameterValue::Double(0.002), none),
             ("max_fallback_share", _) => (ParameterValue::Double(0.5), none),
+            ("clock_period", _) => (ParameterValue::Double(0.01), none),
             ("vibration_frequency" | "vibration_amplitude", ParameterValue::Double(x)) => {
                 (ParameterValue::Double(x * 0.9), vec![("scenario", s("vibration"))])
             }
@@ -375,8 +385,9 @@ mod tests {
         // The edges of each range, the next f64 beyond them, and NaN/inf: either a run or an
         // error naming the parameter, never a panic or a silently clamped value.
         let cfg = Config::default();
-        let table: [(&str, &seat_config::Limit); 13] = [
+        let table: [(&str, &seat_config::Limit); 14] = [
             ("max_fallback_share", &limits::FALLBACK_SHARE),
+            ("clock_period", &limits::CLOCK_PERIOD),
             ("command_delay", &limits::COMMAND_DELAY),
             ("sink_rate", &limits::SINK_RATE),
             ("shock_duration", &limits::PULSE_DURATION),

@@ -28,6 +28,11 @@ def test_realtime_1khz_run(launch):
     rt, applied, lateness = t["round_trip_s"], t["applied_delay_s"], t["tick_lateness_s"]
     print(f"round trip {rt}\napplied delay {applied}\ntick lateness {lateness}")
     assert rt["count"] == applied["count"] >= 100 and lateness["count"] == 150, t
+    # The loop thread asked for SCHED_FIFO 50 and locked memory, and says what it got.
+    sc = t["scheduling"]
+    print(f"scheduling {sc}")
+    assert sc["class"] == "SCHED_FIFO 50" or sc["class"].startswith("SCHED_OTHER (SCHED_FIFO 50 refused: "), sc
+    assert sc["memory"] == "locked (on fault)" or sc["memory"].startswith("not locked: "), sc
     assert applied["median"] >= rt["median"] and applied["median"] - rt["median"] <= 1e-4 + 1e-9, t
     assert 0 < rt["median"] <= rt["p99"] <= rt["p999"] <= rt["max"], t
     # Late and missing commands happen on a loaded 2-core machine (5-15% measured); they must be

@@ -10,6 +10,7 @@ mod link;
 mod lockstep;
 mod realtime;
 mod report;
+pub mod rt;
 mod supervisor;
 mod timing;
 

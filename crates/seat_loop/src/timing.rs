@@ -28,6 +28,9 @@ pub struct Timing {
     pub applied_delay_s: Option<Stats>,
     /// Real time: how late each tick started against its grid.
     pub tick_lateness_s: Option<Stats>,
+    /// Real time: the loop thread's scheduling class and memory locking (None in lockstep).
+    #[serde(default)]
+    pub scheduling: Option<crate::rt::Scheduling>,
 }
 
 /// The samples behind [`Timing`].
@@ -81,6 +84,7 @@ impl TimingLog {
             round_trip_s: self.round_trip.stats(),
             applied_delay_s: self.applied_delay.stats(),
             tick_lateness_s: self.tick_lateness.stats(),
+            scheduling: None,
         }
     }
 }
