@@ -121,11 +121,15 @@ impl CsvStream {
         Ok(CsvStream { path, writer: csv::Writer::from_writer(std::io::BufWriter::new(file)), rows: 0 })
     }
 
-    /// Writes the history's rows not yet written, and flushes them to the file when `flush`.
-    fn write_new(&mut self, h: &seat_sim::History, flush: bool) -> Result<(), csv::Error> {
+    /// Writes the history's rows not yet written and a streamed run's newest rows, and flushes
+    /// them to the file when `flush`.
+    fn write_new(&mut self, h: &seat_sim::History, streamed: &[seat_sim::HistoryRow], flush: bool) -> Result<(), csv::Error> {
         while self.rows < h.len() {
             self.writer.serialize(h.row(self.rows))?;
             self.rows += 1;
+        }
+        for r in streamed {
+            self.writer.serialize(r)?;
         }
         if flush {
             self.writer.flush()?;
@@ -244,8 +248,8 @@ impl DdsLink {
 
     /// Streams the history's new rows to the CSV (flushed to the file when `flush`); a failed
     /// write stops the CSV and says so, naming the file.
-    fn stream_csv(&mut self, h: &seat_sim::History, flush: bool) {
-        if let Some(Err(e)) = self.csv.as_mut().map(|c| c.write_new(h, flush)) {
+    fn stream_csv(&mut self, h: &seat_sim::History, streamed: &[seat_sim::HistoryRow], flush: bool) {
+        if let Some(Err(e)) = self.csv.as_mut().map(|c| c.write_new(h, streamed, flush)) {
             let path = self.csv.take().map(|c| c.path.display().to_string()).unwrap_or_default();
             self.output_failed(format!("{path}: {e} (CSV recording stopped)"));
         }
@@ -262,7 +266,7 @@ impl DdsLink {
 
     /// Writes what the CSV has not got yet and flushes both recordings (also at the end of a run).
     pub fn flush_recordings(&mut self, h: &seat_sim::History) {
-        self.stream_csv(h, true);
+        self.stream_csv(h, &[], true);
         if let Some(Err(e)) = self.recorder.as_mut().map(|r| r.flush()) {
             self.mcap_failed(e);
         }
@@ -413,10 +417,11 @@ impl CommandLink for DdsLink {
             }
         }
         // Stream the history to the CSV as it grows; flush both recordings at a bounded interval.
-        if self.last_flush.elapsed() >= FLUSH_INTERVAL {
+        // (A streamed run's rows are handed out once, after their period.)
+        let flush = self.last_flush.elapsed() >= FLUSH_INTERVAL;
+        self.stream_csv(sim.history(), sim.streamed_rows(), false);
+        if flush {
             self.flush_recordings(sim.history());
-        } else {
-            self.stream_csv(sim.history(), false);
         }
     }
 

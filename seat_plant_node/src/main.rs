@@ -229,7 +229,10 @@ async fn one_run(
     let mut controller_there = peers.command_publishers_at_start > 0;
     let (done_tx, mut done_rx) = tokio::sync::oneshot::channel();
     let (note_tx, mut note_rx) = tokio::sync::mpsc::unbounded_channel();
-    let (model, spec, pacing, stop_flag) = (s.model.clone(), s.spec.clone(), s.pacing, stop.clone());
+    let (model, mut spec, pacing, stop_flag) = (s.model.clone(), s.spec.clone(), s.pacing, stop.clone());
+    // Streamed: the rows go to the CSV as each period ends and the measures are computed as
+    // they come, so memory stays flat however long the run.
+    spec.recording = seat_sim::Recording::Stream;
     let rt_wanted = s.realtime_scheduling;
     let spawned = std::thread::Builder::new().name("plant-loop".into()).spawn(move || {
         // Before the command reader thread starts, which inherits the class (arrivals are

@@ -136,3 +136,35 @@ def test_controller_killed_mid_crash_falls_back(launch):
     # periods back to back to keep sim time = wall time on average (printed, not asserted).
     gap = last["at_s"] - last["last_valid_s"]
     assert gap > 0, ft
+
+
+def rss_kib(pid):
+    with open(f"/proc/{pid}/status") as f:
+        return int(next(line for line in f if line.startswith("VmRSS:")).split()[1])
+
+
+def test_memory_stays_flat_in_a_long_realtime_run(launch, tmp_path):
+    # 8 s at 1 kHz, recorded (CSV + MCAP streamed): the plant keeps no history (Recording::Stream,
+    # measures computed as the steps come), so its resident memory after the start-up transient
+    # does not grow with the run. Before: 1.9 MB per second (25 f64 per 0.1 ms step kept).
+    ctrl = launch("controller")
+    ctrl.wait_event("start", 15)
+    plant = launch("plant", *p(mode="realtime", run_duration=8.0, realtime_period=0.001, output_dir=tmp_path,
+                               exit_after_run=True))
+    plant.wait_stderr("real-time clock started: state 0 answered", 15)
+    time.sleep(1.5)
+    early = rss_kib(plant.proc.pid)
+    time.sleep(5.0)
+    late = rss_kib(plant.proc.pid)
+    assert plant.wait(30) == 0, plant.stderr_tail()
+    rep = plant.wait_event("report", 1)
+    ctrl.stop()
+    growth_mb_s = (late - early) / 1024 / 5.0
+    print(f"\nplant RSS {early} KiB at 1.5 s -> {late} KiB at 6.5 s: {growth_mb_s:.3f} MB/s "
+          f"(CSV {(tmp_path / 'semi-active.csv').stat().st_size / 1e6:.0f} MB on disk)")
+    assert rep["counters"]["states_published"] == 8000, rep["counters"]
+    # 80,000 CSV rows were written; in memory they would be 16 MB (25 f64 each). Allow 0.2 MB/s
+    # (the per-period timing samples kept for the report's percentiles: 24 bytes a period).
+    assert growth_mb_s < 0.2, (early, late)
+    # The streamed measures are the run's: a complete report with a finite HIC.
+    assert rep["complete"] is True and rep["hic15"] > 0

@@ -278,3 +278,136 @@ mod tests {
         assert!((h.t2 - h.t1 - 0.015).abs() < 1e-12);
     }
 }
+
+/// [`hic`] computed as the samples come, in memory bounded by one window: for each new sample
+/// the windows ending at it are bounded first (I <= Ī over the window, average <= the largest
+/// |a| in it, so HIC <= Ī·Â^1.5) and evaluated only when that bound beats the best so far. The
+/// prefix integral and every window's value are computed exactly as [`hic`] computes them, so
+/// the result is the same (to the few ulps [`hic`]'s own pruning allows). For a run streamed to
+/// disk: no head-acceleration history is kept.
+#[derive(Debug, Clone)]
+pub struct HicStream {
+    w: f64,
+    /// (t, P) of the samples within a window of the newest, oldest first.
+    window: VecDeque<(f64, f64)>,
+    /// (t, |a|) with decreasing |a|: the front is the window's largest.
+    maxima: VecDeque<(f64, f64)>,
+    last: Option<(f64, f64)>,
+    acc: f64,
+    first_t: Option<f64>,
+    best: (f64, f64, f64),
+    non_finite: bool,
+}
+
+impl HicStream {
+    /// Windows of at most `max_window` s (finite, > 0).
+    pub fn new(max_window: f64) -> Self {
+        assert!(max_window.is_finite() && max_window > 0.0, "HicStream: max_window must be finite and > 0, got {max_window}");
+        HicStream {
+            w: max_window * (1.0 + WINDOW_REL_TOL),
+            window: VecDeque::new(),
+            maxima: VecDeque::new(),
+            last: None,
+            acc: 0.0,
+            first_t: None,
+            best: (0.0, 0.0, 0.0),
+            non_finite: false,
+        }
+    }
+
+    /// HIC15's 15 ms window.
+    pub fn hic15() -> Self {
+        Self::new(HIC15_WINDOW)
+    }
+
+    /// The next sample: time `t` (s, non-decreasing) and head acceleration `a_g` (g).
+    pub fn push(&mut self, t: f64, a_g: f64) {
+        if !(t.is_finite() && a_g.is_finite()) {
+            self.non_finite = true;
+        }
+        if self.non_finite {
+            return;
+        }
+        self.first_t.get_or_insert(t);
+        let a = a_g.abs();
+        if let Some((tp, ap)) = self.last {
+            assert!(t >= tp, "HicStream: t must be non-decreasing");
+            self.acc += 0.5 * (ap + a) * (t - tp);
+        }
+        self.last = Some((t, a));
+        let p = self.acc;
+        while self.window.front().is_some_and(|&(ti, _)| t - ti > self.w) {
+            self.window.pop_front();
+        }
+        while self.maxima.front().is_some_and(|&(ti, _)| t - ti > self.w) {
+            self.maxima.pop_front();
+        }
+        while self.maxima.back().is_some_and(|&(_, m)| m <= a) {
+            self.maxima.pop_back();
+        }
+        self.maxima.push_back((t, a));
+        if let Some(&(_, p0)) = self.window.front() {
+            let am = self.maxima.front().map_or(0.0, |&(_, m)| m);
+            if (p - p0) * (am * am.sqrt()) > self.best.0 {
+                for &(ti, pi) in &self.window {
+                    let d = t - ti;
+                    if d > 0.0 {
+                        let h = pow25_over_pow15(p - pi, d);
+                        if h > self.best.0 {
+                            self.best = (h, ti, t);
+                        }
+                    }
+                }
+            }
+        }
+        self.window.push_back((t, p));
+    }
+
+    /// The HIC of the samples so far, as [`hic`] reports it.
+    pub fn result(&self) -> Hic {
+        if self.non_finite {
+            return Hic { value: f64::NAN, t1: f64::NAN, t2: f64::NAN };
+        }
+        match self.first_t {
+            None => Hic { value: 0.0, t1: f64::NAN, t2: f64::NAN },
+            Some(t0) if self.best.0 <= 0.0 => Hic { value: 0.0, t1: t0, t2: t0 },
+            Some(_) => Hic { value: self.best.0, t1: self.best.1, t2: self.best.2 },
+        }
+    }
+}
+
+#[cfg(test)]
+mod stream_tests {
+    use super::*;
+
+    fn streamed(t: &[f64], a: &[f64], w: f64) -> Hic {
+        let mut s = HicStream::new(w);
+        for (&ti, &ai) in t.iter().zip(a) {
+            s.push(ti, ai);
+        }
+        s.result()
+    }
+
+    #[test]
+    fn equals_the_batch_on_pulses_and_noise() {
+        let dt = 1e-4;
+        let t: Vec<f64> = (0..3000).map(|k| k as f64 * dt).collect();
+        let cases: Vec<Vec<f64>> = vec![
+            t.iter().map(|&x| if x < 0.03 { 40.0 * (std::f64::consts::PI * x / 0.03).sin() } else { 0.0 }).collect(),
+            t.iter().map(|&x| 20.0 * (-((x - 0.1) / 0.004).powi(2)).exp() + 5.0 * (-((x - 0.16) / 0.02).powi(2)).exp()).collect(),
+            t.iter().enumerate().map(|(k, _)| ((k * 7919 % 1000) as f64 / 100.0) - 3.0).collect(),
+            vec![0.0; 3000],
+        ];
+        for a in &cases {
+            let (b, s) = (hic15(&t, a), streamed(&t, a, HIC15_WINDOW));
+            assert!((b.value - s.value).abs() <= 1e-12 * b.value.abs(), "{b:?} vs {s:?}");
+            if b.value > 0.0 {
+                assert_eq!((b.t1, b.t2), (s.t1, s.t2));
+            } else {
+                assert_eq!((s.value, s.t1, s.t2), (0.0, 0.0, 0.0));
+            }
+        }
+        assert!(streamed(&[], &[], HIC15_WINDOW).t1.is_nan());
+        assert!(streamed(&[0.0, 1e-4], &[1.0, f64::NAN], HIC15_WINDOW).value.is_nan());
+    }
+}

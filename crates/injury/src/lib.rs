@@ -38,7 +38,7 @@ mod thresholds;
 mod transmissibility;
 
 pub use crossing::first_crossing;
-pub use hic::{hic, hic15, Hic, HIC15_WINDOW};
+pub use hic::{hic, hic15, Hic, HicStream, HIC15_WINDOW};
 pub use peaks::{peak_abs, peak_force, upper_torso_split, Peak, SegmentForces};
 pub use table::{format_injury_table, format_injury_tables, injury_table, InjuryRow};
 pub use thresholds::{InjuryLevel, Threshold, ThresholdError, Thresholds};

@@ -4,7 +4,7 @@
 use seat_config::{check_window, Config, ConfigError, Gravity, ModelConfig};
 use seat_physics::{rk4_step_with, Excitation, FloorMotion, Forces, Plant, State, Suspension};
 
-use crate::history::History;
+use crate::history::{History, HistoryRow};
 use crate::measures::RunMeasures;
 
 /// Everything that defines a run besides the model parameters.
@@ -35,6 +35,10 @@ pub enum Recording {
     /// transmissibility needs, at a fraction of the memory traffic. [`Simulation::finish`]
     /// needs `Full`.
     Accelerations,
+    /// Nothing kept: each period's rows are handed out ([`Simulation::streamed_rows`]) and the
+    /// measures computed as they come ([`crate::MeasureStream`]), so memory stays flat however
+    /// long the run (the node's real-time runs, streamed to their CSV).
+    Stream,
 }
 
 impl RunSpec {
@@ -130,6 +134,9 @@ pub struct Simulation {
     history: History,
     /// Every instant integrated by the last `advance` (an instrument's view of the period).
     last_period: Vec<StepSample>,
+    /// [`Recording::Stream`]: the last `advance`'s rows and the running measures.
+    stream_rows: Vec<HistoryRow>,
+    stream: Option<crate::MeasureStream>,
 }
 
 /// The plant at one physics step, as instruments on it would see it (paper signs).
@@ -165,6 +172,8 @@ impl Simulation {
         let recorded = ((spec.duration - record_from.max(0.0)) / spec.time_step).max(0.0);
         let n = (recorded as usize).min((periods * steps_per_period) as usize) + 1;
         let floor_now = spec.excitation.at(0.0);
+        let streamed = spec.recording == Recording::Stream;
+        let stream = streamed.then(|| crate::MeasureStream::new(cfg, &plant));
         Ok(Simulation {
             spec,
             plant,
@@ -177,8 +186,10 @@ impl Simulation {
             desired: f0,
             record_from,
             floor_now,
-            history: History::with_capacity(n),
+            history: History::with_capacity(if streamed { 0 } else { n }),
             last_period: Vec::new(),
+            stream_rows: Vec::new(),
+            stream,
         })
     }
 
@@ -247,6 +258,39 @@ impl Simulation {
     }
 
     fn record(&mut self, t: f64, floor: &FloorMotion, f: &Forces, a: &[f64; 5]) {
+        if let Some(m) = self.stream.as_mut() {
+            let (y, s) = (&self.y, &self.start);
+            let row = HistoryRow {
+                time_s: t,
+                floor_position_m: floor.position,
+                floor_velocity_m_s: floor.velocity,
+                floor_acceleration_m_s2: floor.acceleration,
+                seat_position_m: y[0] - s[0],
+                pelvis_position_m: y[1] - s[1],
+                upper_torso_position_m: y[2] - s[2],
+                viscera_position_m: y[3] - s[3],
+                head_position_m: y[4] - s[4],
+                seat_velocity_m_s: y[5],
+                pelvis_velocity_m_s: y[6],
+                upper_torso_velocity_m_s: y[7],
+                viscera_velocity_m_s: y[8],
+                head_velocity_m_s: y[9],
+                seat_acceleration_m_s2: a[0],
+                pelvis_acceleration_m_s2: a[1],
+                upper_torso_acceleration_m_s2: a[2],
+                viscera_acceleration_m_s2: a[3],
+                head_acceleration_m_s2: a[4],
+                stroke_m: y[0] - floor.position,
+                yield_force_command_n: self.f0,
+                desired_force_n: self.desired,
+                damper_yield_force_n: f.yield_force,
+                end_stop_force_n: f.end_stop,
+                neck_compression_m: y[4] - y[2],
+            };
+            m.push(&row);
+            self.stream_rows.push(row);
+            return;
+        }
         let h = &mut self.history;
         if self.spec.recording == Recording::Accelerations {
             h.time.push(t);
@@ -307,6 +351,7 @@ impl Simulation {
         let dt = self.spec.time_step;
         let mut floor = self.floor_now;
         self.last_period.clear();
+        self.stream_rows.clear();
         let mut next_change = changes.iter().peekable();
         for j in 0..self.steps_per_period {
             while let Some(c) = next_change.next_if(|c| c.step <= j) {
@@ -333,6 +378,11 @@ impl Simulation {
         &self.history
     }
 
+    /// [`Recording::Stream`]: the rows the last `advance` recorded (empty otherwise).
+    pub fn streamed_rows(&self) -> &[HistoryRow] {
+        &self.stream_rows
+    }
+
     /// The instants the last `advance` integrated, in order (the period's steps, and the final
     /// instant after the last period).
     pub fn last_period(&self) -> &[StepSample] {
@@ -341,8 +391,11 @@ impl Simulation {
 
     /// Ends the run and computes its measures (needs [`Recording::Full`]).
     pub fn finish(self, cfg: &ModelConfig) -> RunResult {
-        assert_eq!(self.spec.recording, Recording::Full, "Simulation::finish needs a full recording");
-        let measures = RunMeasures::from_history(cfg, &self.plant, &self.history);
+        let measures = match (&self.stream, self.spec.recording) {
+            (Some(m), _) => m.measures(),
+            (None, Recording::Full) => RunMeasures::from_history(cfg, &self.plant, &self.history),
+            (None, _) => panic!("Simulation::finish needs a full or streamed recording"),
+        };
         let rest_stroke = self.plant.rest_stroke();
         RunResult { suspension: self.spec.suspension, spec: self.spec, history: self.history, measures, rest_stroke }
     }

@@ -1,0 +1,101 @@
+//! A run's measures computed as its steps come ([`Recording::Stream`]): the same numbers
+//! [`RunMeasures::from_history`] gives, without keeping the history (a real-time run of any length
+//! holds one HIC window, not its whole time series).
+
+use injury::{HicStream, Peak};
+use seat_config::{ModelConfig, G};
+use seat_physics::Plant;
+
+use crate::history::HistoryRow;
+use crate::measures::{DecelPeak, EndStopHit, ForcesKn, RunMeasures, SegmentPeaks};
+
+/// Running maxima, first crossing and HIC of a run.
+#[derive(Debug, Clone)]
+pub struct MeasureStream {
+    masses: [f64; 5],
+    z_st: f64,
+    /// max |z̈i| and its first time, per body (NaN once a NaN came).
+    peaks: [Option<Peak>; 5],
+    /// Upper torso max |z̈3| with the neck in compression / in tension.
+    torso: (f64, f64),
+    torso_nan: bool,
+    hic: HicStream,
+    max_stroke: f64,
+    hit_at: Option<f64>,
+    end_stop: f64,
+    damper: f64,
+}
+
+impl MeasureStream {
+    pub fn new(cfg: &ModelConfig, plant: &Plant) -> Self {
+        MeasureStream {
+            masses: plant.masses(),
+            z_st: cfg.end_stop.free_travel,
+            peaks: [None; 5],
+            torso: (0.0, 0.0),
+            torso_nan: false,
+            hic: HicStream::hic15(),
+            max_stroke: f64::NEG_INFINITY,
+            hit_at: None,
+            end_stop: 0.0,
+            damper: 0.0,
+        }
+    }
+
+    /// One recorded step.
+    pub fn push(&mut self, r: &HistoryRow) {
+        let a = [r.seat_acceleration_m_s2, r.pelvis_acceleration_m_s2, r.upper_torso_acceleration_m_s2, r.viscera_acceleration_m_s2, r.head_acceleration_m_s2];
+        for (p, &ai) in self.peaks.iter_mut().zip(&a) {
+            let v = ai.abs();
+            // As peak_abs: the first NaN wins for good, else a strict `>` keeps the first tie.
+            match p {
+                Some(b) if b.value.is_nan() => {}
+                _ if v.is_nan() => *p = Some(Peak { value: f64::NAN, time: r.time_s }),
+                Some(b) if !(v > b.value) => {}
+                _ => *p = Some(Peak { value: v, time: r.time_s }),
+            }
+        }
+        let (v, d) = (a[2].abs(), r.neck_compression_m);
+        if v.is_nan() || d.is_nan() {
+            self.torso_nan = true;
+        } else if d >= 0.0 {
+            self.torso.0 = self.torso.0.max(v);
+        } else {
+            self.torso.1 = self.torso.1.max(v);
+        }
+        self.hic.push(r.time_s, a[4] / G);
+        self.max_stroke = self.max_stroke.max(r.stroke_m);
+        if self.hit_at.is_none() && r.stroke_m.abs() > self.z_st {
+            self.hit_at = Some(r.time_s);
+        }
+        self.end_stop = self.end_stop.max(r.end_stop_force_n.abs());
+        self.damper = self.damper.max(r.damper_yield_force_n.abs());
+    }
+
+    /// The measures of every step pushed.
+    pub fn measures(&self) -> RunMeasures {
+        let m = self.masses;
+        let peak = |i: usize| {
+            let p = self.peaks[i].unwrap_or(Peak { value: f64::NAN, time: f64::NAN });
+            DecelPeak { decel_g: p.value / G, time_s: p.time }
+        };
+        // peak_force: mass × max |a| (NaN if any was NaN, 0 for no samples).
+        let force = |i: usize| m[i] * self.peaks[i].map_or(0.0, |p| p.value);
+        let (utc, utt) = if self.torso_nan { (f64::NAN, f64::NAN) } else { (m[2] * self.torso.0, m[2] * self.torso.1) };
+        let h = self.hic.result();
+        RunMeasures {
+            peaks: SegmentPeaks { seat: peak(0), pelvis: peak(1), upper_torso: peak(2), viscera: peak(3), head: peak(4) },
+            forces_kn: ForcesKn {
+                pelvis: force(1) / 1e3,
+                upper_torso_compression: utc / 1e3,
+                upper_torso_tension: utt / 1e3,
+                viscera: force(3) / 1e3,
+            },
+            hic15: h.value,
+            hic15_window_s: [h.t1, h.t2],
+            max_stroke_m: self.max_stroke,
+            end_stop: EndStopHit { hit: self.hit_at.is_some(), time_s: self.hit_at, peak_force_n: self.end_stop },
+            peak_damper_yield_force_n: self.damper,
+        }
+    }
+}
