@@ -5,6 +5,7 @@
 //! |---|---|---|---|---|
 //! | `seat/state`, `seat/body_accelerations` | best effort | volatile | keep last 5 | REP 2003 sensor data (`rmw_qos_profile_sensor_data`): a 1 kHz stream where only the newest sample matters; a retransmitted state would arrive after the step it describes, and the plant tolerates a lost sample (the command for it is counted missing). |
 //! | `seat/yield_force_command` | reliable | volatile | keep last 1 | An actuator command (ROS keeps commands reliable, e.g. `cmd_vel`): a lost UDP datagram is repaired if it can be, keep-last 1 means a writer never blocks on old commands and a reader only ever holds the newest; lateness is detected by `state_seq`, not by QoS. A reliable writer also matches best-effort readers, so every tool can listen. |
+//! | (the plant's reader of it) | best effort | volatile | keep last 16 | It matches the controller's reliable writer without waiting on its repairs: a command repaired by retransmission comes periods late, and the reliable reader held every newer one back until then (head-of-line blocking: 73 % of real-time periods unanswered at 20 % loss, now 36 %, what the loss itself costs). Lockstep repairs a loss by re-sending the state. |
 //! | `seat/injury_assessment` | reliable | transient local | keep last 1 | One result per run, like REP 2003's map: latched, so a subscriber that joins after the run still gets it. |
 //! | `seat/sensors/floor_imu`, `seat/sensors/seat_imu`, `seat/sensors/stroke` | best effort | volatile | keep last 1000 | REP 2003 sensor data, deeper: a DAQ channel at 10 kHz delivers 10 samples per 1 ms control period and the estimator wants all of them, and the 50 ms pre-trigger record (500 samples a channel) arrives in one burst at the trigger; 1000 holds 0.1 s of a 10 kHz channel. A best-effort reader matches a rig bridge's reliable or best-effort writer alike. |
 //! | `seat/sensors/impact_velocity` | reliable | transient local | keep last 1 | Once per drop (the light gate): latched, so a controller started after the gate fired still gets it. |
@@ -40,6 +41,15 @@ pub const BODY_ACCELERATIONS: QosProfile = SENSOR_DATA;
 /// `seat/yield_force_command`: reliable, volatile, keep last 1. `publish` waits at most 1 ms for
 /// send-buffer space (at 1 kHz a longer wait would stall the loop it serves).
 pub const YIELD_FORCE_COMMAND: QosProfile = BASE.reliability_reliable(WhenFull::Wait(Duration::from_millis(1)));
+
+/// The plant's reader of `seat/yield_force_command`: best effort, keep last 16. It matches the
+/// controller's reliable writer (so a rig's reliable damper driver still gets repaired delivery),
+/// but takes what arrives without the writer's repair: a command repaired by retransmission comes
+/// periods late, and while it is awaited the reliable reader holds back every newer one
+/// (head-of-line blocking; measured at 20 % loss in real time: 73 % of periods without their
+/// answer, against 1 - 0.8² = 36 % for the loss itself). Lockstep repairs a loss its own way (it
+/// re-sends the state; the controller repeats its answer). 16: a burst after a stall.
+pub const YIELD_FORCE_COMMAND_READER: QosProfile = BASE.history(History::KeepLast { depth: 16 });
 
 /// `seat/injury_assessment`: reliable, transient local ("latched"), keep last 1.
 pub const INJURY_ASSESSMENT: QosProfile =

@@ -157,7 +157,7 @@ impl DdsLink {
             clock: node.create_publisher(&clock_t, None)?,
             state: std::sync::Arc::new(node.create_publisher(&state_t, None)?),
             body: node.create_publisher(&body_t, None)?,
-            commands: std::sync::Arc::new(node.create_subscription(&cmd_t, None)?),
+            commands: std::sync::Arc::new(node.create_subscription(&cmd_t, Some(seat_msgs::qos::YIELD_FORCE_COMMAND_READER))?),
             names: Names { clock, state, body, injury, commands, floor_imu, seat_imu, stroke, impact_velocity },
             recorder: None,
             mcap_path: std::path::PathBuf::new(),

@@ -4,6 +4,7 @@ ros_discovery_info under their names."""
 import pytest
 
 from seat_driver import TOPIC_QOS, TOPIC_TYPES, launch, wait_until
+from seat_driver.base import READER_QOS
 
 #: who publishes / subscribes what (README, node docs)
 ROLES = {
@@ -64,8 +65,10 @@ def test_documented_qos_and_owner(graph, rel):
     # Reliability and durability travel in discovery (SEDP); the history depth does not (DDS
     # leaves it out of the discovered endpoint data, so `ros2 topic info -v` prints UNKNOWN
     # for it too): depth is checked by behaviour in test_echo (keep-last-1 latched report).
-    doc = TOPIC_QOS[rel]
     for e in mine:
+        doc = TOPIC_QOS[rel]
+        if e.kind == "subscription":
+            doc = READER_QOS.get((rel, e.node.rsplit("/", 1)[-1]), doc)
         assert (e.qos.reliability, e.qos.durability) == (doc.reliability, doc.durability), \
             f"{topic} {e.kind} of {e.node}: {e.qos} != documented {doc}"
 

@@ -107,14 +107,15 @@ def test_killed_plant_leaves_readable_recordings(launch, tmp_path):
 def test_random_loss(launch, loss, mode, percent):
     ctrl = launch("controller")
     ctrl.wait_event("start", 15)
-    # Discovery first, loss after: what is measured is the loop, not a lossy discovery.
-    # The default lockstep_timeout (0.5 s): at 50% loss a command lost on the reliable topic
-    # holds up the ones after it until it is repaired (head-of-line blocking), which takes
-    # longer than 0.1 s often enough to leave most of the run on the fail-safe.
+    # Discovery first, loss after (but before the run starts, so the crash itself is under
+    # loss): what is measured is the loop, not a lossy discovery. The plant reads commands best
+    # effort (msgs/src/qos.rs): no head-of-line blocking behind a command being repaired.
     plant = launch("plant", *p(mode=mode, run_duration=0.5 if mode == "realtime" else 0.15, exit_after_run=True, max_fallback_share=1.0,
-                               discovery_settle=0.5))
-    plant.wait_stderr("run: semi-active crash", 15)
+                               discovery_settle=2.0))
+    plant.wait_event("start", 15)
+    time.sleep(1.0)
     loss(percent)
+    plant.wait_stderr("run: semi-active crash", 15)
     assert plant.wait(120) == 0, plant.stderr_tail()
     rep = plant.wait_event("report", 1)
     ctrl.stop()

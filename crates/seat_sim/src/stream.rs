@@ -44,7 +44,13 @@ impl MeasureStream {
 
     /// One recorded step.
     pub fn push(&mut self, r: &HistoryRow) {
-        let a = [r.seat_acceleration_m_s2, r.pelvis_acceleration_m_s2, r.upper_torso_acceleration_m_s2, r.viscera_acceleration_m_s2, r.head_acceleration_m_s2];
+        let a = [
+            r.seat_acceleration_m_s2,
+            r.pelvis_acceleration_m_s2,
+            r.upper_torso_acceleration_m_s2,
+            r.viscera_acceleration_m_s2,
+            r.head_acceleration_m_s2,
+        ];
         for (p, &ai) in self.peaks.iter_mut().zip(&a) {
             let v = ai.abs();
             // As peak_abs: the first NaN wins for good, else a strict `>` keeps the first tie.

@@ -46,6 +46,11 @@ fn streamed_equals_full() {
         assert_eq!(mf, ms2, "{s:?}: measures differ");
     }
     // And the offline loop helper agrees with it (the same engine).
-    let full = closed_loop(&cfg.model, RunSpec::crash(&cfg, Suspension::SemiActive, 6.71, 0.03), &mut RclfController::from_model(&cfg.model).unwrap()).unwrap();
+    let full = closed_loop(
+        &cfg.model,
+        RunSpec::crash(&cfg, Suspension::SemiActive, 6.71, 0.03),
+        &mut RclfController::from_model(&cfg.model).unwrap(),
+    )
+    .unwrap();
     assert_eq!(full.history().len(), 1501);
 }

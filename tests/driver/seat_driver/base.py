@@ -45,6 +45,11 @@ TOPIC_QOS = {
     "seat/injury_assessment": QosSpec("reliable", "transient_local", 1),
     "/clock": QosSpec("best_effort", "volatile", 1),
 }
+#: Readers that deliberately differ from their topic's writers (msgs/src/qos.rs): the plant reads
+#: commands best effort (it matches the reliable writer, without head-of-line blocking).
+READER_QOS = {
+    ("seat/yield_force_command", "seat_plant_node"): QosSpec("best_effort", "volatile", 16),
+}
 #: ROS type of each topic (msgs/README.md).
 TOPIC_TYPES = {
     "seat/state": "seat_msgs/msg/SeatState",
