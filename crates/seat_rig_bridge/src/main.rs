@@ -152,47 +152,63 @@ async fn run() -> Result<(), Box<dyn Error>> {
         ]
         .map(|(channel, value)| SensorSample { channel, time: f.time_s, available: f.time_s, value })
     };
-    // The light gate first, and time for its reliable delivery (the first sample of a fresh
-    // reliable writer waits for the reader's handshake): without it the first ticks find no
-    // impact velocity and are refused.
+    // The light gate first (reliable, latched: delivered once the reader has the writer).
     let _ = gate.publish(sensor_wire::impact_velocity_message(v0));
-    tokio::time::sleep(Duration::from_millis(200)).await;
     let mut answers: BTreeMap<u64, YieldForceCommand> = BTreeMap::new();
     let take = |answers: &mut BTreeMap<u64, YieldForceCommand>| {
         while let Ok(Some((c, _))) = commands.take() {
             answers.insert(c.state_seq, c);
         }
     };
-    let start = Instant::now();
+    let tick = |f: &DropFrame, seq: u64| {
+        let nan = f64::NAN;
+        SeatState {
+            header: seat_node::header(f.time_s),
+            seq,
+            floor_position: nan,
+            floor_velocity: nan,
+            floor_acceleration: nan,
+            seat_position: nan,
+            seat_velocity: nan,
+            seat_acceleration: nan,
+        }
+    };
     let first_after = frames.iter().position(|f| f.time_s >= 0.0).expect("checked");
-    let mut seq_times = Vec::new();
-    for (i, f) in frames.iter().enumerate() {
-        if i >= first_after {
-            // Paced from impact: frame at t goes out t / speed after the first one.
-            let due = start + Duration::from_secs_f64((f.time_s - frames[first_after].time_s).max(0.0) / args.speed);
-            if let Some(wait) = due.checked_duration_since(Instant::now()) {
-                std::thread::sleep(wait);
-            }
+    // The start-up handshake, as the plant's real-time mode does it: the pre-trigger record and
+    // the first frame, then its tick re-sent every 5 ms until it is answered (a re-sent tick gets
+    // the same answer; one that came before the light gate had arrived is refused, so the gate's
+    // reliable delivery is awaited here rather than guessed), then the replay is paced from there.
+    for f in &frames[..=first_after] {
+        for s in frame_samples(f) {
+            publish(s);
+        }
+    }
+    let handshake = Instant::now();
+    loop {
+        let _ = ticks.publish(tick(&frames[first_after], 0));
+        tokio::time::sleep(Duration::from_millis(5)).await;
+        take(&mut answers);
+        if answers.contains_key(&0) {
+            break;
+        }
+        if handshake.elapsed().as_secs_f64() > args.startup_timeout {
+            return Err(format!("the first tick got no answer within {} s (see the controller's log for why)", args.startup_timeout).into());
+        }
+    }
+    let start = Instant::now();
+    let mut seq_times = vec![(0u64, frames[first_after].time_s)];
+    for (i, f) in frames.iter().enumerate().skip(first_after + 1) {
+        // Paced from impact: the frame at t goes out t / speed after the first one.
+        let due = start + Duration::from_secs_f64((f.time_s - frames[first_after].time_s).max(0.0) / args.speed);
+        if let Some(wait) = due.checked_duration_since(Instant::now()) {
+            std::thread::sleep(wait);
         }
         for s in frame_samples(f) {
             publish(s);
         }
-        if i >= first_after {
-            let seq = (i - first_after) as u64;
-            let nan = f64::NAN;
-            let tick = SeatState {
-                header: seat_node::header(f.time_s),
-                seq,
-                floor_position: nan,
-                floor_velocity: nan,
-                floor_acceleration: nan,
-                seat_position: nan,
-                seat_velocity: nan,
-                seat_acceleration: nan,
-            };
-            let _ = ticks.publish(tick);
-            seq_times.push((seq, f.time_s));
-        }
+        let seq = (i - first_after) as u64;
+        let _ = ticks.publish(tick(f, seq));
+        seq_times.push((seq, f.time_s));
         take(&mut answers);
     }
     // Stragglers: answers still on their way.
