@@ -58,7 +58,9 @@ async fn run() -> Result<(), Box<dyn Error>> {
     // next run.
     let store = seat_node::ParameterStore::new(&params);
     let vbase = base.model.clone();
-    let options = store.hooks(node_options(&ros, &params), params::refusal, move |p| settings(&vbase, &p.to_vec()).map(|_| ()));
+    let options = store.hooks(node_options(&ros, &params).describe_parameters(params::descriptors(&base)), params::refusal, move |p| {
+        settings(&vbase, &p.to_vec()).map(|_| ())
+    });
 
     let context = make_context(&dds)?;
     let mut node = context.new_node(id.node_name()?, options)?;

@@ -37,6 +37,31 @@ pub fn defaults(cfg: &Config, file: &str) -> Params {
     d
 }
 
+/// Every declared parameter's descriptor (`ros2 param describe`), from the limits table.
+pub fn descriptors(cfg: &Config) -> Vec<ros2_client::parameters::ParameterDescriptor> {
+    use seat_config::limits;
+    defaults(cfg, "")
+        .iter()
+        .map(|(name, _)| {
+            let read_only = refusal(name).is_some();
+            if let Some(d) = seat_node::model_descriptor(name) {
+                return d;
+            }
+            let (text, limit) = match name.as_str() {
+                "law" => ("the yield-force law: rclf (the paper's Sontag RCLF, Eqs. 22-30) | constant | off", None),
+                "constant_force" => ("F0 of the constant law, at most model.mr_damper.max_yield_force", Some(&limits::YIELD_FORCE)),
+                "model_config_file" => ("TOML file of the model (Table 1 overrides) and [sensors.estimator]", None),
+                "use_sim_time" => ("stamp commands with /clock's sim time", None),
+                "stamp_tolerance" => (limits::STAMP_TOLERANCE.description, Some(&limits::STAMP_TOLERANCE)),
+                "input" => ("state (read seat/state) | sensors (estimate from seat/sensors/*, seat/state as the tick)", None),
+                "impact_velocity" => (limits::IMPACT_VELOCITY.description, Some(&limits::IMPACT_VELOCITY)),
+                other => panic!("parameter `{other}` has no description"),
+            };
+            seat_node::descriptor(name, text, limit, read_only)
+        })
+        .collect()
+}
+
 /// Why a parameter cannot be set at run time (None: it can; it applies from the next run).
 pub fn refusal(name: &str) -> Option<String> {
     (name == "model_config_file" || name == "use_sim_time" || name == "input")
@@ -126,6 +151,16 @@ mod tests {
             assert_ne!(a, b, "{name}: setting it changes nothing");
         }
         assert_eq!(refused, ["model_config_file", "use_sim_time", "input"]);
+    }
+
+    #[test]
+    fn every_parameter_describes_itself() {
+        let cfg = Config::default();
+        let d = descriptors(&cfg);
+        assert_eq!(d.len(), defaults(&cfg, "").len());
+        assert!(d.iter().all(|x| x.description.len() > 10 && x.read_only == refusal(&x.name).is_some()), "{d:?}");
+        let tau = d.iter().find(|x| x.name == "model.mr_damper.tau").unwrap();
+        assert!(tau.description.contains("lag") && tau.description.ends_with("[s]"), "{tau:?}");
     }
 
     #[test]

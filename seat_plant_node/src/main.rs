@@ -71,7 +71,7 @@ async fn run() -> Result<ExitCode, Box<dyn Error>> {
     let running = Arc::new(AtomicBool::new(false));
     let (vbase, vrunning) = (base.clone(), running.clone());
     let options = store.hooks(
-        node_options(&ros, &params),
+        node_options(&ros, &params).describe_parameters(settings::descriptors(&base)),
         move |name| settings::refusal(name, vrunning.load(Ordering::SeqCst)),
         move |p| settings::run_settings(&vbase, &p.to_vec()).map(|_| ()).map_err(|e| e.to_string()),
     );

@@ -74,6 +74,62 @@ pub fn defaults(cfg: &Config, model_config_file: &str) -> Params {
     p
 }
 
+/// The plant's numeric run parameters and the limit each is checked against (one table: the
+/// settings, the parameter descriptors and the edge tests read it).
+pub const NUMERIC: [(&str, &seat_config::Limit); 16] = [
+    ("max_fallback_share", &limits::FALLBACK_SHARE),
+    ("clock_period", &limits::CLOCK_PERIOD),
+    ("command_delay", &limits::COMMAND_DELAY),
+    ("sink_rate", &limits::SINK_RATE),
+    ("shock_duration", &limits::PULSE_DURATION),
+    ("run_duration", &limits::RUN_DURATION),
+    ("physics_step", &limits::TIME_STEP),
+    ("control_period", &limits::CONTROL_PERIOD),
+    ("vibration_frequency", &limits::VIBRATION_FREQUENCY),
+    ("vibration_amplitude", &limits::VIBRATION_AMPLITUDE),
+    ("command_timeout", &limits::COMMAND_TIMEOUT),
+    ("lockstep_timeout", &limits::LOCKSTEP_TIMEOUT),
+    ("discovery_settle", &limits::DISCOVERY_SETTLE),
+    ("startup_timeout", &limits::STARTUP_TIMEOUT),
+    ("realtime_period", &limits::REALTIME_PERIOD),
+    ("fallback_yield_force", &limits::YIELD_FORCE),
+];
+
+/// What each non-numeric parameter is (the descriptors' text).
+const TEXT: [(&str, &str); 13] = [
+    ("mode", "lockstep (wait for each answer; reproducible) | realtime (wall-clock loop at realtime_period)"),
+    ("suspension", "hydraulic | passive-mr | semi-active (the paper's three seats)"),
+    ("scenario", "crash (half-sine pulse, Eq. 8) | vibration (z0 = A sin 2 pi f t) | floor_csv (a measured pulse)"),
+    ("gravity", "auto (crash none, vibration static) | none | static"),
+    ("floor_csv", "CSV of a measured floor pulse (time_s, acceleration_m_s2) for scenario floor_csv"),
+    ("output_dir", "where each run writes its CSV, MCAP and report JSON (empty: nothing written)"),
+    ("autostart", "start the first run at start-up"),
+    ("start_run", "set true to start the next run (back to false when it starts)"),
+    ("exit_after_run", "exit after the run (code 1 if it failed)"),
+    ("publish_clock", "publish /clock (sim time) during a run"),
+    ("publish_sensors", "publish the [sensors] DAQ on seat/sensors/* (sensor_msgs/Imu, JointState, TwistStamped)"),
+    ("realtime_scheduling", "real time: run the loop thread SCHED_FIFO 50 with memory locked, where the OS allows"),
+    ("model_config_file", "TOML file of the model (Table 1 overrides) and [sensors]"),
+];
+
+/// Every declared parameter's descriptor (`ros2 param describe`).
+pub fn descriptors(cfg: &Config) -> Vec<ros2_client::parameters::ParameterDescriptor> {
+    defaults(cfg, "")
+        .iter()
+        .map(|(name, _)| {
+            let read_only = refusal(name, false).is_some();
+            if let Some(d) = seat_node::model_descriptor(name) {
+                return d;
+            }
+            if let Some((_, l)) = NUMERIC.iter().find(|(n, _)| n == name) {
+                return seat_node::descriptor(name, l.description, Some(l), read_only);
+            }
+            let text = TEXT.iter().find(|(n, _)| n == name).map_or("", |(_, t)| t);
+            seat_node::descriptor(name, text, None, read_only)
+        })
+        .collect()
+}
+
 /// Model quantities only the controller reads (the lag τ of Eq. 32, δ of Eq. 30): parameters
 /// of mr_controller_node, not of the plant, where setting them would change nothing.
 pub const CONTROLLER_ONLY: [&str; 2] = ["mr_damper.tau", "controller.delta_gain"];
@@ -348,6 +404,29 @@ mod tests {
     }
 
     #[test]
+    fn every_parameter_describes_itself_from_the_limits_table() {
+        use ros2_client::parameters::NumericRange;
+        let cfg = Config::default();
+        let d = descriptors(&cfg);
+        let names: Vec<String> = defaults(&cfg, "").into_iter().map(|(n, _)| n).collect();
+        assert_eq!(d.iter().map(|x| x.name.clone()).collect::<Vec<_>>(), names);
+        for x in &d {
+            assert!(x.description.len() > 10, "{}: {:?}", x.name, x.description);
+            assert_eq!(x.read_only, refusal(&x.name, false).is_some(), "{}", x.name);
+        }
+        let get = |n: &str| d.iter().find(|x| x.name == n).unwrap();
+        let s = get("sink_rate");
+        assert!(s.description.contains("sink rate") && s.description.ends_with("[m/s]"), "{s:?}");
+        assert_eq!(s.additional_constraints, "finite, (0, 100] m/s");
+        assert_eq!(s.range, NumericRange::FloatingPointRange { from_value: 0.0, to_value: 100.0, step: 0.0 });
+        let m = get("model.pelvis.mass");
+        assert!(m.description.contains("M2") && m.description.ends_with("[kg]"), "{m:?}");
+        assert_eq!(m.range, NumericRange::NotSpecified, "> 0 kg has no upper end");
+        assert!(get("model_config_file").read_only && get("model_config_file").additional_constraints.contains("start-up"));
+        assert!(get("mode").description.contains("lockstep"));
+    }
+
+    #[test]
     fn defaults_make_the_papers_crash() {
         let cfg = Config::default();
         let r = run_settings(&cfg, &defaults(&cfg, "")).unwrap();
@@ -385,22 +464,7 @@ mod tests {
         // The edges of each range, the next f64 beyond them, and NaN/inf: either a run or an
         // error naming the parameter, never a panic or a silently clamped value.
         let cfg = Config::default();
-        let table: [(&str, &seat_config::Limit); 14] = [
-            ("max_fallback_share", &limits::FALLBACK_SHARE),
-            ("clock_period", &limits::CLOCK_PERIOD),
-            ("command_delay", &limits::COMMAND_DELAY),
-            ("sink_rate", &limits::SINK_RATE),
-            ("shock_duration", &limits::PULSE_DURATION),
-            ("run_duration", &limits::RUN_DURATION),
-            ("physics_step", &limits::TIME_STEP),
-            ("control_period", &limits::CONTROL_PERIOD),
-            ("vibration_frequency", &limits::VIBRATION_FREQUENCY),
-            ("vibration_amplitude", &limits::VIBRATION_AMPLITUDE),
-            ("command_timeout", &limits::COMMAND_TIMEOUT),
-            ("lockstep_timeout", &limits::LOCKSTEP_TIMEOUT),
-            ("discovery_settle", &limits::DISCOVERY_SETTLE),
-            ("startup_timeout", &limits::STARTUP_TIMEOUT),
-        ];
+        let table = NUMERIC;
         let mut tried = 0;
         for (name, limit) in table {
             let (lo, hi) = limit.bounds();

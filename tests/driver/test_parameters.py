@@ -88,3 +88,26 @@ def test_rmw_cyclonedds_wire_form(procs, domain):
         assert [ros_types.from_parameter_value(v) for v in r.values] == [6.71]
     finally:
         d.close()
+
+
+@pytest.mark.skipif(not ros_types_available() or seat_driver.backend_name() != "cyclonedds",
+                    reason="the describe_parameters call is in the cyclonedds backend")
+def test_parameters_describe_themselves(procs, driver, domain):
+    # `ros2 param describe`: description with its unit, the allowed range in words and as a
+    # floating-point range, read-only for what is read at start-up (vendored ros2-client fix 4;
+    # before it every descriptor read "(description missing, not implemented)").
+    procs(launch.plant, domain, "autostart:=false")
+    procs(launch.controller, domain)
+    d = driver.describe_parameters(PLANT, ["sink_rate", "model.pelvis.mass", "model_config_file", "mode"])
+    s = d["sink_rate"]
+    assert s.type == 3 and "sink rate" in s.description and s.description.endswith("[m/s]"), s
+    assert s.additional_constraints == "finite, (0, 100] m/s" and not s.read_only, s
+    assert [(r.from_value, r.to_value, r.step) for r in s.floating_point_range] == [(0.0, 100.0, 0.0)], s
+    m = d["model.pelvis.mass"]
+    assert "M2" in m.description and m.description.endswith("[kg]") and m.floating_point_range == [], m
+    assert d["model_config_file"].read_only and d["model_config_file"].type == 4
+    assert "lockstep" in d["mode"].description
+    c = driver.describe_parameters(CTL, ["input", "stamp_tolerance", "model.mr_damper.tau"])
+    assert c["input"].read_only and "sensors" in c["input"].description, c["input"]
+    assert [(r.from_value, r.to_value) for r in c["stamp_tolerance"].floating_point_range] == [(0.0, 1.0)]
+    assert "lag" in c["model.mr_damper.tau"].description

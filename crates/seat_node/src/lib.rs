@@ -242,6 +242,54 @@ impl ParameterStore {
     }
 }
 
+/// What `ros2 param describe` and rqt_reconfigure show for a parameter, from the same table that
+/// validates it: the description with its unit, the allowed range as `additional_constraints`
+/// (`finite, (0, 100] m/s`), a floating-point range when both bounds are finite (ROS ranges are
+/// inclusive: an exclusive bound is the range's end and the constraint text says it is excluded),
+/// and `read_only` for what is read at start-up only.
+pub fn descriptor(name: &str, description: &str, limit: Option<&Limit>, read_only: bool) -> ros2_client::parameters::ParameterDescriptor {
+    use ros2_client::parameters::{NumericRange, ParameterDescriptor, ParameterType};
+    let (range, mut constraints) = match limit {
+        Some(l) => match l.bounds() {
+            (Some(from_value), Some(to_value)) => (NumericRange::FloatingPointRange { from_value, to_value, step: 0.0 }, l.allowed()),
+            _ => (NumericRange::NotSpecified, l.allowed()),
+        },
+        None => (NumericRange::NotSpecified, String::new()),
+    };
+    if read_only {
+        constraints = if constraints.is_empty() { "read at start-up only".into() } else { format!("{constraints}; read at start-up only") };
+    }
+    let description = match limit.map(|l| l.unit).filter(|u| !u.is_empty()) {
+        Some(unit) => format!("{description} [{unit}]"),
+        None => description.to_string(),
+    };
+    ParameterDescriptor {
+        name: name.to_string(),
+        // The store fills in the type from the current value.
+        param_type: ParameterType::NotSet,
+        description,
+        additional_constraints: constraints,
+        read_only,
+        dynamic_typing: false,
+        range,
+    }
+}
+
+/// The descriptor of a `model.<key>` parameter, from the model's limits table.
+pub fn model_descriptor(name: &str) -> Option<ros2_client::parameters::ParameterDescriptor> {
+    let key = name.strip_prefix(MODEL_PREFIX)?;
+    match seat_config::limits::model(key) {
+        Some(l) => Some(descriptor(name, l.description, Some(l), false)),
+        None if key == "upper_torso.k3_reading" => Some(descriptor(
+            name,
+            "how Eq. 10's stiff branch is read: stretch_secant (as written), compression_secant, stretch_tangent",
+            None,
+            false,
+        )),
+        None => None,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -218,6 +218,14 @@ class CycloneDriver(base.Driver):
             raise TimeoutError(f"{node}/set_parameters: no reply within {timeout} s")
         return [(x.successful, x.reason) for x in r.results]
 
+    def describe_parameters(self, node, names, timeout=5.0):
+        """`ros2 param describe`: {name: ParameterDescriptor} over rcl_interfaces/DescribeParameters."""
+        r = self.call(node, "describe_parameters", ros_types.DescribeParametersRequest,
+                      ros_types.DescribeParametersResponse, ros_types.DescribeParametersRequest(names=list(names)), timeout)
+        if r is None:
+            raise TimeoutError(f"{node}/describe_parameters: no reply within {timeout} s")
+        return {d.name: d for d in r.descriptors}
+
     def close(self):
         self._services.clear()
         # Entities go with the participant; give the goodbye messages a moment.
