@@ -27,6 +27,10 @@ struct Channel {
     id: u16,
     type_name: String,
     sequence: u32,
+    /// For the bag's metadata.
+    qos_yaml: String,
+    type_hash: String,
+    count: u64,
 }
 
 /// Writes messages of this crate's types to an MCAP file.
@@ -42,6 +46,8 @@ pub struct McapRecorder {
     writer: Option<mcap::Writer<BufWriter<File>>>,
     channels: HashMap<String, Channel>,
     schemas: HashMap<String, u16>,
+    /// First and last log time written, ns.
+    span: Option<(u64, u64)>,
 }
 
 impl McapRecorder {
@@ -55,7 +61,7 @@ impl McapRecorder {
             .library(concat!("seat_msgs-", env!("CARGO_PKG_VERSION")))
             .compression(None)
             .create(BufWriter::new(file))?;
-        Ok(McapRecorder { writer: Some(writer), channels: HashMap::new(), schemas: HashMap::new() })
+        Ok(McapRecorder { writer: Some(writer), channels: HashMap::new(), schemas: HashMap::new(), span: None })
     }
 
     /// Records one message on `topic` (made absolute as rosbag2 stores it: `seat/state` ->
@@ -83,18 +89,28 @@ impl McapRecorder {
             };
             let mut metadata = BTreeMap::new();
             // What rosbag2 (Jazzy) stores per channel; `ros2 bag play` re-offers this QoS.
-            if let Some(q) = crate::qos::for_topic(topic.trim_start_matches('/')).or_else(|| crate::qos::for_topic(&topic)) {
-                metadata.insert("offered_qos_profiles".to_string(), rosbag2_qos_yaml(&q));
+            let qos_yaml = crate::qos::for_topic(topic.trim_start_matches('/'))
+                .or_else(|| crate::qos::for_topic(&topic))
+                .map(|q| rosbag2_qos_yaml(&q))
+                .unwrap_or_default();
+            if !qos_yaml.is_empty() {
+                metadata.insert("offered_qos_profiles".to_string(), qos_yaml.clone());
             }
-            metadata.insert("topic_type_hash".to_string(), desc.type_hash());
+            let type_hash = desc.type_hash();
+            metadata.insert("topic_type_hash".to_string(), type_hash.clone());
             let id = writer.add_channel(schema_id, &topic, "cdr", &metadata)?;
-            self.channels.insert(topic.clone(), Channel { id, type_name: type_name.clone(), sequence: 0 });
+            self.channels.insert(topic.clone(), Channel { id, type_name: type_name.clone(), sequence: 0, qos_yaml, type_hash, count: 0 });
         }
         let ch = self.channels.get_mut(&topic).expect("inserted above");
         if ch.type_name != type_name {
             return Err(RecordError::TypeChanged { topic, first: ch.type_name.clone(), now: type_name });
         }
         ch.sequence = ch.sequence.wrapping_add(1);
+        ch.count += 1;
+        self.span = Some(match self.span {
+            None => (log_time_ns, log_time_ns),
+            Some((a, b)) => (a.min(log_time_ns), b.max(log_time_ns)),
+        });
         writer.write_to_known_channel(
             &mcap::records::MessageHeader {
                 channel_id: ch.id,
@@ -105,6 +121,24 @@ impl McapRecorder {
             &data,
         )?;
         Ok(())
+    }
+
+    /// What has been recorded so far, for a rosbag2 `metadata.yaml` ([`crate::bag`]); topics by name.
+    pub fn summary(&self) -> crate::bag::BagSummary {
+        let mut topics: Vec<crate::bag::BagTopic> = self
+            .channels
+            .iter()
+            .map(|(name, c)| crate::bag::BagTopic {
+                name: name.clone(),
+                type_name: c.type_name.clone(),
+                offered_qos_profiles: c.qos_yaml.clone(),
+                type_hash: c.type_hash.clone(),
+                message_count: c.count,
+            })
+            .collect();
+        topics.sort_by(|a, b| a.name.cmp(&b.name));
+        let (start_ns, end_ns) = self.span.unwrap_or((0, 0));
+        crate::bag::BagSummary { topics, start_ns, end_ns }
     }
 
     /// Closes the current chunk and flushes it to the file, so that everything recorded so far

@@ -62,6 +62,8 @@ pub struct DdsLink {
     pub recorder: Option<McapRecorder>,
     /// Where `recorder` writes (for error messages).
     pub mcap_path: std::path::PathBuf,
+    /// The run's rosbag2 directory and the MCAP's name in it (metadata.yaml goes there at the end).
+    pub bag: Option<(std::path::PathBuf, String)>,
     pub publish_clock: bool,
     /// Sim time between two /clock messages, s (0: every state).
     pub clock_period: f64,
@@ -113,23 +115,46 @@ pub struct CsvStream {
     pub path: std::path::PathBuf,
     writer: csv::Writer<std::io::BufWriter<std::fs::File>>,
     rows: usize,
+    /// Sim time between two rows, s (0: every row); the next row due is the first at or after
+    /// `next · period`.
+    period: f64,
+    next: u64,
 }
 
 impl CsvStream {
-    pub fn create(path: std::path::PathBuf) -> Result<Self, String> {
+    /// `period`: sim time between two rows, s (0: every physics step).
+    pub fn create(path: std::path::PathBuf, period: f64) -> Result<Self, String> {
         let file = std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-        Ok(CsvStream { path, writer: csv::Writer::from_writer(std::io::BufWriter::new(file)), rows: 0 })
+        Ok(CsvStream { path, writer: csv::Writer::from_writer(std::io::BufWriter::new(file)), rows: 0, period, next: 0 })
+    }
+
+    /// Whether the row at sim time `t` is on the decimated grid (always when not decimating).
+    fn due(&mut self, t: f64) -> bool {
+        if self.period <= 0.0 {
+            return true;
+        }
+        // A millionth of a period of slack: step times are k·dt, not exact multiples.
+        if t + 1e-6 * self.period < self.next as f64 * self.period {
+            return false;
+        }
+        self.next = ((t / self.period) + 1e-6).floor() as u64 + 1;
+        true
     }
 
     /// Writes the history's rows not yet written and a streamed run's newest rows, and flushes
     /// them to the file when `flush`.
     fn write_new(&mut self, h: &seat_sim::History, streamed: &[seat_sim::HistoryRow], flush: bool) -> Result<(), csv::Error> {
         while self.rows < h.len() {
-            self.writer.serialize(h.row(self.rows))?;
+            let row = h.row(self.rows);
+            if self.due(row.time_s) {
+                self.writer.serialize(row)?;
+            }
             self.rows += 1;
         }
         for r in streamed {
-            self.writer.serialize(r)?;
+            if self.due(r.time_s) {
+                self.writer.serialize(r)?;
+            }
         }
         if flush {
             self.writer.flush()?;
@@ -161,6 +186,7 @@ impl DdsLink {
             names: Names { clock, state, body, injury, commands, floor_imu, seat_imu, stroke, impact_velocity },
             recorder: None,
             mcap_path: std::path::PathBuf::new(),
+            bag: None,
             publish_clock: true,
             clock_period: 0.0,
             last_clock: None,
@@ -259,8 +285,18 @@ impl DdsLink {
     /// them; a failure is named like any other write.
     pub fn finish_recordings(&mut self) {
         self.csv = None;
-        if let Some(Err(e)) = self.recorder.take().map(|r| r.finish()) {
-            self.output_failed(format!("{}: {e}", self.mcap_path.display()));
+        if let Some(r) = self.recorder.take() {
+            let summary = r.summary();
+            if let Err(e) = r.finish() {
+                self.output_failed(format!("{}: {e}", self.mcap_path.display()));
+            }
+            // The bag's metadata last: the directory opens as a rosbag2 bag once it is there.
+            if let Some((dir, file)) = self.bag.clone() {
+                let path = dir.join("metadata.yaml");
+                if let Err(e) = std::fs::write(&path, summary.metadata_yaml(&file)) {
+                    self.output_failed(format!("{}: {e}", path.display()));
+                }
+            }
         }
     }
 

@@ -393,8 +393,19 @@ fn open_outputs(link: &mut DdsLink, s: &RunSettings) -> Result<(), String> {
     let started = seat_loop::RunStarted::new(name, s.pacing.mode, &s.scenario, s.spec.control_period, s.spec.time_step);
     let path = report_path(s);
     std::fs::write(&path, serde_json::to_string_pretty(&started).expect("serialises")).map_err(|e| format!("{}: {e}", path.display()))?;
-    link.mcap_path = dir.join(format!("{name}.mcap"));
+    // A rosbag2 directory per run (`ros2 bag info DIR/<suspension>`): the MCAP in it, its
+    // metadata.yaml written when the run ends; DIR/<suspension>.mcap links to the MCAP for the
+    // scripts that open it there.
+    let bag = dir.join(name);
+    std::fs::create_dir_all(&bag).map_err(|e| format!("output_dir {}: {e}", bag.display()))?;
+    let _ = std::fs::remove_file(bag.join("metadata.yaml"));
+    let file = format!("{name}_0.mcap");
+    link.mcap_path = bag.join(&file);
     link.recorder = Some(seat_msgs::McapRecorder::create(&link.mcap_path).map_err(|e| format!("{}: {e}", link.mcap_path.display()))?);
-    link.csv = Some(dds_link::CsvStream::create(dir.join(format!("{name}.csv")))?);
+    let link_path = dir.join(format!("{name}.mcap"));
+    let _ = std::fs::remove_file(&link_path);
+    std::os::unix::fs::symlink(format!("{name}/{file}"), &link_path).map_err(|e| format!("{}: {e}", link_path.display()))?;
+    link.bag = Some((bag, file));
+    link.csv = Some(dds_link::CsvStream::create(dir.join(format!("{name}.csv")), s.record_period)?);
     Ok(())
 }

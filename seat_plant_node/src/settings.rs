@@ -62,6 +62,7 @@ pub fn defaults(cfg: &Config, model_config_file: &str) -> Params {
         ("exit_after_run".into(), b(false)),
         ("publish_clock".into(), b(true)),
         ("clock_period".into(), d(0.0)),
+        ("record_period".into(), d(0.0)),
         ("realtime_scheduling".into(), b(true)),
         ("publish_sensors".into(), b(false)),
         ("max_fallback_share".into(), d(0.05)),
@@ -76,7 +77,8 @@ pub fn defaults(cfg: &Config, model_config_file: &str) -> Params {
 
 /// The plant's numeric run parameters and the limit each is checked against (one table: the
 /// settings, the parameter descriptors and the edge tests read it).
-pub const NUMERIC: [(&str, &seat_config::Limit); 16] = [
+pub const NUMERIC: [(&str, &seat_config::Limit); 17] = [
+    ("record_period", &limits::RECORD_PERIOD),
     ("max_fallback_share", &limits::FALLBACK_SHARE),
     ("clock_period", &limits::CLOCK_PERIOD),
     ("command_delay", &limits::COMMAND_DELAY),
@@ -150,6 +152,8 @@ pub struct RunSettings {
     pub publish_clock: bool,
     /// Sim time between two /clock messages, s (0: every control period).
     pub clock_period: f64,
+    /// Sim time between two CSV rows, s (0: every physics step).
+    pub record_period: f64,
     /// Real time: the loop thread asks for SCHED_FIFO 50 and locked memory.
     pub realtime_scheduling: bool,
     /// `publish_sensors`: the rig's instruments ([sensors] of the config) on their topics.
@@ -254,6 +258,7 @@ pub fn run_settings(base: &Config, p: &Params) -> Result<RunSettings, NodeError>
         exit_after_run: param_bool(p, "exit_after_run")?,
         publish_clock: param_bool(p, "publish_clock")?,
         clock_period: param_f64(p, "clock_period", &limits::CLOCK_PERIOD)?,
+        record_period: param_f64(p, "record_period", &limits::RECORD_PERIOD)?,
         realtime_scheduling: param_bool(p, "realtime_scheduling")?,
         model: cfg.model,
     })
@@ -302,6 +307,7 @@ mod tests {
             ("command_delay", _) => (ParameterValue::Double(0.002), none),
             ("max_fallback_share", _) => (ParameterValue::Double(0.5), none),
             ("clock_period", _) => (ParameterValue::Double(0.01), none),
+            ("record_period", _) => (ParameterValue::Double(0.001), none),
             ("vibration_frequency" | "vibration_amplitude", ParameterValue::Double(x)) => {
                 (ParameterValue::Double(x * 0.9), vec![("scenario", s("vibration"))])
             }

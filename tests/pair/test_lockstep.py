@@ -56,3 +56,28 @@ def test_lockstep_is_bit_for_bit_reproducible(launch, tmp_path):
     assert ctrl.wait_event("exit", 1)["counters"]["runs_started"] == 2
     assert len(csvs[0]) > 100_000 and csvs[0].count(b"\n") == 1502  # header + 1501 samples
     assert csvs[0] == csvs[1], "two lockstep semi-active runs wrote different CSVs"
+
+
+def test_recording_is_a_rosbag2_bag(launch, tmp_path):
+    # output_dir/<suspension>/ is a rosbag2 directory (metadata.yaml + the MCAP), read here by
+    # `rosbags`, an implementation of rosbag2's reader that shares no code with ours; the CSV
+    # is decimated by record_period while the bag keeps every message.
+    from rosbags.rosbag2 import Reader
+    plant, rep = run_plant(launch, *p(output_dir=tmp_path, record_period=0.001), controller=[])
+    bag = tmp_path / "semi-active"
+    with Reader(bag) as r:
+        got = {c.topic: (c.msgtype, c.msgcount) for c in r.connections}
+        n = sum(1 for _ in r.messages())
+        duration = r.duration
+    print(f"\nbag {bag}: {got}, {n} messages, {duration} ns")
+    assert got["/seat/state"] == ("seat_msgs/msg/SeatState", 1500), got
+    assert got["/seat/body_accelerations"] == ("seat_msgs/msg/BodyAccelerations", 1500), got
+    assert got["/clock"] == ("rosgraph_msgs/msg/Clock", 1500), got
+    assert got["/seat/yield_force_command"][1] >= 1500 and got["/seat/injury_assessment"][1] == 1, got
+    assert n == sum(c for _, c in got.values())
+    # Sim-time stamps: the bag spans the run (0 .. 0.15 s, inclusive of the last state at 0.1499 s).
+    assert 0.149e9 <= duration <= 0.1501e9 + 1, duration
+    # The old place still opens the same MCAP.
+    assert (tmp_path / "semi-active.mcap").resolve() == (bag / "semi-active_0.mcap").resolve()
+    # 0.15 s at 1 ms: 151 rows (+ header), not 1501.
+    assert (tmp_path / "semi-active.csv").read_text().count("\n") == 152

@@ -196,6 +196,13 @@ pub const CLOCK_PERIOD: Limit = Limit::new(
     Incl(1.0),
     "sim time between two /clock messages (0: every control period); a sim-time listener needs no more than its own rate",
 );
+pub const RECORD_PERIOD: Limit = Limit::new(
+    "record_period",
+    "s",
+    NONNEG,
+    Incl(1.0),
+    "sim time between two CSV rows (0: every physics step); the MCAP keeps every message",
+);
 /// Checked against [0, mr_damper.max_yield_force] as well.
 pub const YIELD_FORCE: Limit =
     Limit::new("yield_force", "N", NONNEG, Free, "a yield-force magnitude F0, at most mr_damper.max_yield_force");
@@ -248,7 +255,7 @@ pub const IMPACT_VELOCITY: Limit = Limit::new(
 pub const MAX_RECORDED_STEPS: f64 = 1e7;
 
 /// Every limit outside the model table: the scenario, the numerics, the nodes' run settings.
-pub const OTHER: [&Limit; 20] = [
+pub const OTHER: [&Limit; 21] = [
     &SINK_RATE,
     &PULSE_DURATION,
     &RUN_DURATION,
@@ -269,6 +276,7 @@ pub const OTHER: [&Limit; 20] = [
     &STAMP_TOLERANCE,
     &FALLBACK_SHARE,
     &CLOCK_PERIOD,
+    &RECORD_PERIOD,
 ];
 
 /// The model entry for a dotted key.
@@ -290,7 +298,7 @@ mod tests {
             assert_eq!(crate::limit(l.key), Some(l), "{}", l.key);
         }
         let all: Vec<&Limit> = MODEL.iter().chain(OTHER).chain(crate::SENSOR_LIMITS).collect();
-        assert_eq!(all.len(), MODEL.len() + 20 + 15);
+        assert_eq!(all.len(), MODEL.len() + 21 + 15);
         for l in all {
             for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
                 assert!(!l.contains(bad), "{} takes {bad}", l.key);
