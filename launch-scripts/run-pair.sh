@@ -16,7 +16,8 @@
 #   DIR/logs/                                   stdout (JSON lines) and stderr of every node
 #
 # Network. By default DDS discovery stays on this host: ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
-# and ROS_LOCALHOST_ONLY=1, so a demo never floods a lab network. --network leaves both unset
+# (Jazzy's variable; the deprecated ROS_LOCALHOST_ONLY is cleared), so a demo never floods a lab
+# network. --network leaves it unset
 # (the nodes then discover over every interface, as ROS 2 does by default; use it to reach a
 # controller or recorder on another machine). Note that localhost mode keeps discovery and data
 # on loopback but is not a firewall: the sockets still bind to all addresses.
@@ -95,7 +96,8 @@ if [ "$network" = 1 ]; then
   unset ROS_AUTOMATIC_DISCOVERY_RANGE ROS_LOCALHOST_ONLY
   net="all interfaces (--network)"
 else
-  export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST ROS_LOCALHOST_ONLY=1
+  unset ROS_LOCALHOST_ONLY
+  export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
   net="localhost only (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST; --network to change)"
 fi
 if [ "${RUN_PAIR_ISOLATED:-}" = 1 ]; then

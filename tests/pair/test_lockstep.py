@@ -1,7 +1,7 @@
 """(a) a lockstep run through DDS equals the offline engine; (b) it is bit-for-bit reproducible."""
 import pytest
 
-from pairlib import SUSPENSIONS, check_counter_identities, compare_measures, offline_shock, p, run_plant
+from pairlib import SUSPENSIONS, base_env, check_counter_identities, compare_measures, offline_shock, p, run_plant
 
 V0 = 6.71
 
@@ -81,3 +81,29 @@ def test_recording_is_a_rosbag2_bag(launch, tmp_path):
     assert (tmp_path / "semi-active.mcap").resolve() == (bag / "semi-active_0.mcap").resolve()
     # 0.15 s at 1 ms: 151 rows (+ header), not 1501.
     assert (tmp_path / "semi-active.csv").read_text().count("\n") == 152
+
+
+@pytest.mark.parametrize("level", [None, "warn"])
+def test_a_clean_run_logs_no_warning_or_error(launch, domain, level):
+    # The console as rcl prints it ([LEVEL] [time] [logger]: text); RustDDS and ros2-client at
+    # WARN unless --log-level says otherwise; with --log-level warn a clean run prints nothing.
+    # As on a machine with no ROS 2 sourced: no ROS_DISTRO, no RUST_LOG (vendored fixes: RustDDS
+    # warned about every datagram over 1500 bytes, ros2-client about an unset ROS_DISTRO).
+    args = ["--log-level", level] if level else []
+    env = {k: v for k, v in base_env(domain).items() if k not in ("ROS_DISTRO", "RUST_LOG")}
+    ctrl = launch("controller", *args, env=env)
+    ctrl.wait_event("start", 15)
+    plant = launch("plant", *args, *p(exit_after_run=True, publish_sensors=True), env=env)
+    assert plant.wait(60) == 0, plant.stderr_tail()
+    ctrl.stop()
+    for who, n in (("plant", plant), ("controller", ctrl)):
+        log = n.stderr()
+        bad = [line for line in log.splitlines() if line.startswith(("[WARN]", "[ERROR]")) or " WARN " in line or " ERROR " in line]
+        assert not bad, f"{who}: {bad[:5]}"
+        if level == "warn":
+            assert log.strip() == "", f"{who} printed with --log-level warn: {log[:500]}"
+        else:
+            first = log.splitlines()[0]
+            assert first.startswith("[INFO] [") and "]: " in first, first
+    if level is None:
+        assert "[seat_plant_node]: run: semi-active crash Lockstep" in plant.stderr(), plant.stderr_tail()
