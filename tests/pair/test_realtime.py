@@ -1,6 +1,5 @@
 """(c) a 1 kHz real-time run completes and reports consistent counters; (d) the fail-safe: the
 controller SIGKILLed mid-crash makes the plant fall back within command_timeout."""
-import datetime
 import signal
 import time
 
@@ -59,12 +58,12 @@ SLACK = 0.025
 
 
 def log_time(stderr, text, last=False):
-    """Wall-clock time (epoch s) of the first (or last) stderr log line containing text (tracing's UTC stamp)."""
+    """Wall-clock time (epoch s) of the first (or last) stderr log line containing text (rcl's
+    `[LEVEL] [seconds.nanoseconds] [logger]: text`)."""
     lines = stderr.splitlines()
     for line in (reversed(lines) if last else lines):
         if text in line:
-            stamp = line.split()[0].rstrip("Z")
-            return datetime.datetime.fromisoformat(stamp).replace(tzinfo=datetime.timezone.utc).timestamp()
+            return float(line.split("] [", 2)[1])
     raise AssertionError(f"no log line with {text!r}")
 
 
