@@ -80,6 +80,30 @@ async fn run() -> Result<ExitCode, Box<dyn Error>> {
     let mut node = context.new_node(id.node_name()?, options)?;
     let spinner = ros_node_kit::spawn_spinner(node.spinner()?);
     let (link, injury) = DdsLink::create(&mut node, &id)?;
+    // `~/start_run` (std_srvs/Trigger): answered at once, from its own task; a start it grants is
+    // taken by the loop below like the `start_run` parameter.
+    let start_by_service = Arc::new(AtomicBool::new(false));
+    let start_task = {
+        let server = seat_node::start_service::create(&mut node)?;
+        let (running, flag, notify) = (running.clone(), start_by_service.clone(), store.notify.clone());
+        tokio::spawn(async move {
+            loop {
+                match server.async_receive_request().await {
+                    Ok((id, _)) => {
+                        let busy = running.load(Ordering::SeqCst) || flag.load(Ordering::SeqCst);
+                        let answer = seat_node::start_service::answer(busy);
+                        if answer.success {
+                            flag.store(true, Ordering::SeqCst);
+                            notify.notify_one();
+                        }
+                        let _ = server.async_send_response(id, answer).await;
+                    }
+                    // An undecodable request: never spin on it.
+                    Err(_) => tokio::time::sleep(Duration::from_millis(1)).await,
+                }
+            }
+        })
+    };
     // Incompatible-QoS matches, named (logged at once, and listed in every later report).
     let incompatible = Arc::new(std::sync::Mutex::new(Vec::<String>::new()));
     let qos_task = {
@@ -116,7 +140,8 @@ async fn run() -> Result<ExitCode, Box<dyn Error>> {
             break;
         }
         let p = store.snapshot();
-        let start_requested = matches!(ros_node_kit::params::get(&p, "start_run"), Some(ParameterValue::Boolean(true)));
+        let start_requested = matches!(ros_node_kit::params::get(&p, "start_run"), Some(ParameterValue::Boolean(true)))
+            || start_by_service.swap(false, Ordering::SeqCst);
         let autostart = seat_node::param_bool(&p, "autostart").unwrap_or(true);
         if !(start_requested || (first_run && autostart)) {
             // A run starts on `start_run := true`: wait for a parameter change (or a signal).
@@ -156,6 +181,9 @@ async fn run() -> Result<ExitCode, Box<dyn Error>> {
     }
     stop_task.abort();
     qos_task.abort();
+    start_task.abort();
+    // The server goes with its task: before the node and the context.
+    let _ = start_task.await;
     if let Some(DdsLink { clock, state, body, commands, sensor_topics, .. }) = link {
         // The run's watch has dropped its clones: these are the last handles (every endpoint
         // goes before the node and the context, or RustDDS cannot remove it cleanly).

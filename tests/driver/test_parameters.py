@@ -111,3 +111,23 @@ def test_parameters_describe_themselves(procs, driver, domain):
     assert c["input"].read_only and "sensors" in c["input"].description, c["input"]
     assert [(r.from_value, r.to_value) for r in c["stamp_tolerance"].floating_point_range] == [(0.0, 1.0)]
     assert "lag" in c["model.mr_damper.tau"].description
+
+
+@pytest.mark.skipif(not ros_types_available() or seat_driver.backend_name() != "cyclonedds",
+                    reason="the service call is in the cyclonedds backend")
+def test_start_run_service(procs, driver, domain):
+    # `ros2 service call /seat_plant_node/start_run std_srvs/srv/Trigger`: a run starts, and a
+    # second call while it goes is refused with the reason (answered at once, not queued).
+    from seat_driver import ros_types
+    plant = procs(launch.plant, domain, "autostart:=false", "run_duration:=3.0")
+    procs(launch.controller, domain)
+    call = lambda: driver.call(PLANT, "start_run", ros_types.TriggerRequest, ros_types.TriggerResponse,
+                               ros_types.TriggerRequest(), timeout=5.0, retries=0)
+    r = call()
+    assert r is not None and r.success and r.message == "run starting", r
+    assert seat_driver.wait_until(lambda: "run: semi-active crash Lockstep" in plant.stderr_tail(200), 15)
+    r = call()
+    assert r is not None and not r.success and "in progress" in r.message, r
+    rep = plant.wait_event("report", 60)
+    assert rep["complete"] and rep["sim_time_s"] > 2.9, rep["sim_time_s"]
+    assert plant.stop() == 0

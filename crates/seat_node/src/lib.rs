@@ -6,6 +6,7 @@
 
 pub mod qos_watch;
 pub mod sensor_wire;
+pub mod start_service;
 
 use ros2_client::{Node, ParameterValue};
 use ros_node_kit::NodeIdentity;

@@ -113,6 +113,17 @@ class DescribeParametersResponse(IdlStruct, typename="rcl_interfaces::srv::dds_:
     descriptors: t.sequence[ParameterDescriptor]
 
 
+@dataclass
+class TriggerRequest(IdlStruct, typename="std_srvs::srv::dds_::Trigger_Request_"):
+    structure_needs_at_least_one_member: t.uint8 = 0
+
+
+@dataclass
+class TriggerResponse(IdlStruct, typename="std_srvs::srv::dds_::Trigger_Response_"):
+    success: bool
+    message: str
+
+
 # rmw_cyclonedds_cpp's service wire form: a 16-byte header in the payload before the request
 # (client GUID's last 8 bytes + 64-bit sequence number), see rmw_cyclonedds_cpp serdata.hpp.
 @dataclass
