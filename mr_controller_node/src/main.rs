@@ -103,11 +103,19 @@ async fn run() -> Result<(), Box<dyn Error>> {
         serde_json::json!({"event": "start", "node": id.fully_qualified_name(), "state_topic": state_name, "command_topic": cmd_name, "domain_id": dds.domain_id, "localhost_only": dds.localhost_only})
     );
 
+    let (diag_topic, _) = seat_node::create_topic(&node, &id, &seat_msgs::topics::typed::DIAGNOSTICS)?;
+    let diagnostics = node.create_publisher::<seat_msgs::diagnostic_msgs::DiagnosticArray>(&diag_topic, None)?;
+    let diag_name = format!("{}: law", id.fully_qualified_name().trim_start_matches('/'));
+    let mut diag_tick = tokio::time::interval(std::time::Duration::from_secs(1));
     let mut sim_now: Option<f64> = None;
     let mut rejected_logged = 0u64;
     let signal = loop {
         tokio::select! {
             s = stop.recv() => break s,
+            _ = diag_tick.tick() => {
+                let plants = states.get_publisher_count(&node);
+                let _ = diagnostics.publish(controller_diagnostics(&diag_name, &responder.counters, plants, sensor_input.then_some(&sensed.counters)));
+            }
             c = clock.async_take(), if use_sim_time => {
                 if let Ok((c, _)) = c { sim_now = Some(c.clock.as_secs_f64()); }
             }
@@ -162,7 +170,7 @@ async fn run() -> Result<(), Box<dyn Error>> {
         "{}",
         serde_json::json!({"event": "exit", "signal": format!("{signal:?}"), "counters": responder.counters, "sensors": sensor_input.then_some(sensed.counters), "incompatible_qos_matches": incompatible_qos})
     );
-    close_node((states, commands, clock), node, Some(spinner), context).await;
+    close_node((states, commands, clock, diagnostics, sensor_readers), node, Some(spinner), context).await;
     Ok(())
 }
 
@@ -243,4 +251,34 @@ fn estimated_state(tick: &SeatState, e: &seat_estimator::Estimate) -> SeatState 
         seat_velocity: e.seat_velocity,
         seat_acceleration: e.seat_acceleration,
     }
+}
+
+/// The controller's /diagnostics status: what it answered and rejected, and whether a plant (or a
+/// rig's tick writer) is there.
+fn controller_diagnostics(
+    name: &str,
+    c: &responder::Counters,
+    plants: usize,
+    sensors: Option<&sensors::SensorCounters>,
+) -> seat_msgs::diagnostic_msgs::DiagnosticArray {
+    use seat_msgs::diagnostic_msgs::DiagnosticStatus as S;
+    let mut values = vec![
+        ("state_publishers", plants.to_string()),
+        ("states_received", c.states_received.to_string()),
+        ("commands_sent", c.commands_sent.to_string()),
+        ("repeats", c.repeats.to_string()),
+        ("rejected_non_finite", c.rejected_non_finite.to_string()),
+        ("rejected_backwards", c.rejected_backwards.to_string()),
+        ("runs_started", c.runs_started.to_string()),
+        ("jitter_tolerated", c.jitter_tolerated.to_string()),
+    ];
+    if let Some(s) = sensors {
+        values.extend([
+            ("sensor_samples", s.samples.to_string()),
+            ("no_impact_velocity", s.no_impact_velocity.to_string()),
+            ("samples_out_of_order", s.samples_out_of_order.to_string()),
+        ]);
+    }
+    let (level, message) = if plants == 0 { (S::OK, "waiting: no seat/state publisher matched") } else { (S::OK, "answering") };
+    seat_node::diagnostics::array(vec![seat_node::diagnostics::status(name, level, message, &values)])
 }

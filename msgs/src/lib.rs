@@ -289,6 +289,59 @@ pub mod sensor_msgs {
     }
 }
 
+/// `diagnostic_msgs` (from ROS itself): health on `/diagnostics`, as ROS 2 drivers report it to
+/// rqt_robot_monitor and the diagnostic aggregator.
+pub mod diagnostic_msgs {
+    use super::std_msgs::Header;
+
+    ros_message! {
+      /// diagnostic_msgs/msg/KeyValue.
+      pub struct KeyValue in "diagnostic_msgs",
+        definition = "# What to label this value when viewing.\nstring key\n# A value to track over time.\nstring value\n",
+      {
+        pub key: String,
+        pub value: String,
+      }
+    }
+
+    ros_message! {
+      /// diagnostic_msgs/msg/DiagnosticStatus (`byte level`: one byte on the wire, as u8 here).
+      pub struct DiagnosticStatus in "diagnostic_msgs",
+        definition = "# This message holds the status of an individual component of the robot.\n\n\
+                      # Possible levels of operations.\nbyte OK=0\nbyte WARN=1\nbyte ERROR=2\nbyte STALE=3\n\n\
+                      # Level of operation enumerated above.\nbyte level\n\
+                      # A description of the test/component reporting.\nstring name\n\
+                      # A description of the status.\nstring message\n\
+                      # A hardware unique string.\nstring hardware_id\n\
+                      # An array of values associated with the status.\nKeyValue[] values\n",
+      {
+        pub level: u8,
+        pub name: String,
+        pub message: String,
+        pub hardware_id: String,
+        pub values: Vec<KeyValue>,
+      }
+      consts {
+        OK: u8 = 0;
+        WARN: u8 = 1;
+        ERROR: u8 = 2;
+        STALE: u8 = 3;
+      }
+    }
+
+    ros_message! {
+      /// diagnostic_msgs/msg/DiagnosticArray.
+      pub struct DiagnosticArray in "diagnostic_msgs",
+        definition = "# This message is used to send diagnostic information about the state of the robot.\n\
+                      std_msgs/Header header # for timestamp\n\
+                      DiagnosticStatus[] status # an array of components being reported on\n",
+      {
+        pub header: Header,
+        pub status: Vec<DiagnosticStatus>,
+      }
+    }
+}
+
 /// `seat_msgs`: this package. Field docs repeat the .msg comments in short; the .msg files say it
 /// in full.
 pub mod msg {

@@ -10,6 +10,7 @@
 //! | `seat/sensors/floor_imu`, `seat/sensors/seat_imu`, `seat/sensors/stroke` | best effort | volatile | keep last 1000 | REP 2003 sensor data, deeper: a DAQ channel at 10 kHz delivers 10 samples per 1 ms control period and the estimator wants all of them, and the 50 ms pre-trigger record (500 samples a channel) arrives in one burst at the trigger; 1000 holds 0.1 s of a 10 kHz channel. A best-effort reader matches a rig bridge's reliable or best-effort writer alike. |
 //! | `seat/sensors/impact_velocity` | reliable | transient local | keep last 1 | Once per drop (the light gate): latched, so a controller started after the gate fired still gets it. |
 //! | `seat/estimated_state` | best effort | volatile | keep last 5 | As `seat/state`, which it mirrors (the controller's estimate, for plotting against the truth). |
+//! | `/diagnostics` | reliable | volatile | keep last 10 | What diagnostic_updater publishes with: rqt_robot_monitor and the aggregator read it reliably; 1 Hz. |
 //! | `/clock` | best effort | volatile | keep last 1 | rclcpp's `ClockQoS`, what ROS 2 sim-time subscribers and `ros2 bag play --clock` use. |
 //!
 //! Deadline, lifespan and liveliness are left at their defaults (infinite, automatic): the
@@ -62,6 +63,10 @@ pub const IMPACT_VELOCITY: QosProfile = INJURY_ASSESSMENT;
 /// `seat/estimated_state`: as `seat/state`.
 pub const ESTIMATED_STATE: QosProfile = SENSOR_DATA;
 
+/// `/diagnostics`: reliable, volatile, keep last 10 (what diagnostic_updater and the aggregator use).
+pub const DIAGNOSTICS: QosProfile =
+    BASE.reliability_reliable(WhenFull::Wait(Duration::from_millis(10))).history(History::KeepLast { depth: 10 });
+
 /// `/clock`: rclcpp's ClockQoS (best effort, volatile, keep last 1).
 pub const CLOCK: QosProfile = BASE;
 
@@ -77,6 +82,7 @@ pub fn for_topic(name: &str) -> Option<QosProfile> {
         t::FLOOR_IMU | t::SEAT_IMU | t::STROKE => Some(SENSOR_CHANNEL),
         t::IMPACT_VELOCITY => Some(IMPACT_VELOCITY),
         t::ESTIMATED_STATE => Some(ESTIMATED_STATE),
+        t::DIAGNOSTICS => Some(DIAGNOSTICS),
         _ => None,
     }
 }

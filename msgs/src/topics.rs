@@ -23,6 +23,8 @@ pub const STROKE: &str = "seat/sensors/stroke";
 pub const IMPACT_VELOCITY: &str = "seat/sensors/impact_velocity";
 /// SeatState, controller -> anyone: its estimate of the law's inputs when it reads the sensors.
 pub const ESTIMATED_STATE: &str = "seat/estimated_state";
+/// diagnostic_msgs/DiagnosticArray, absolute: ROS 2 health always goes to `/diagnostics`.
+pub const DIAGNOSTICS: &str = "/diagnostics";
 /// rosgraph_msgs/Clock, absolute: ROS 2 sim time is always `/clock`.
 pub const CLOCK: &str = "/clock";
 
@@ -54,6 +56,7 @@ impl<M: crate::RosMsg> Topic<M> {
 /// The table of the pair's topics.
 pub mod typed {
     use super::Topic;
+    use crate::diagnostic_msgs::DiagnosticArray;
     use crate::geometry_msgs::TwistStamped;
     use crate::msg::{BodyAccelerations, InjuryAssessment, SeatState, YieldForceCommand};
     use crate::qos;
@@ -70,6 +73,7 @@ pub mod typed {
     pub const STROKE: Topic<JointState> = Topic::new(super::STROKE, qos::SENSOR_CHANNEL);
     pub const IMPACT_VELOCITY: Topic<TwistStamped> = Topic::new(super::IMPACT_VELOCITY, qos::IMPACT_VELOCITY);
     pub const ESTIMATED_STATE: Topic<SeatState> = Topic::new(super::ESTIMATED_STATE, qos::ESTIMATED_STATE);
+    pub const DIAGNOSTICS: Topic<DiagnosticArray> = Topic::new(super::DIAGNOSTICS, qos::DIAGNOSTICS);
 }
 
 /// The absolute ROS name of `name` for a node in namespace `ns` ("/" or "/lab1"). Create topics

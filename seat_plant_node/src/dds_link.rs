@@ -31,6 +31,14 @@ pub struct Names {
     pub impact_velocity: String,
 }
 
+/// A run as /diagnostics reports it.
+#[derive(Debug, Clone, Copy)]
+pub struct RunProgress {
+    pub counters: seat_loop::Counters,
+    pub in_fallback: bool,
+    pub sim_time: f64,
+}
+
 /// The rig's instruments' topics (published when a run has `publish_sensors`).
 pub struct SensorPublishers {
     pub floor: Publisher<Imu>,
@@ -72,6 +80,9 @@ pub struct DdsLink {
     pub sensor_topics: SensorPublishers,
     /// Set per run when the run publishes the instruments.
     pub sensor_run: Option<SensorRun>,
+    /// The run's counters, fail-safe state and sim time after its latest period (None between
+    /// runs), shared with the node thread's /diagnostics.
+    pub progress: std::sync::Arc<std::sync::Mutex<Option<RunProgress>>>,
     last_state: Option<SeatState>,
     /// Sim time of the last state written, s: received commands are recorded at it.
     now: f64,
@@ -197,6 +208,7 @@ impl DdsLink {
                 gate: node.create_publisher(&gate_t, None)?,
             },
             sensor_run: None,
+            progress: Default::default(),
             last_state: None,
             now: 0.0,
             attached: None,
@@ -459,6 +471,10 @@ impl CommandLink for DdsLink {
         if flush {
             self.flush_recordings(sim.history());
         }
+    }
+
+    fn progress(&mut self, counters: &seat_loop::Counters, in_fallback: bool) {
+        *self.progress.lock().unwrap() = Some(RunProgress { counters: *counters, in_fallback, sim_time: self.now });
     }
 
     fn undecodable(&self) -> u64 {

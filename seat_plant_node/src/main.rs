@@ -104,6 +104,27 @@ async fn run() -> Result<ExitCode, Box<dyn Error>> {
             }
         })
     };
+    // /diagnostics once a second, from its own task: idle / running (the loop's counters as of
+    // its latest period) / on the fail-safe, and the last run's failure if it failed.
+    let last_error = Arc::new(std::sync::Mutex::new(String::new()));
+    let diag_task = {
+        let (topic, _) = seat_node::create_topic(&node, &id, &seat_msgs::topics::typed::DIAGNOSTICS)?;
+        let publisher = node.create_publisher::<seat_msgs::diagnostic_msgs::DiagnosticArray>(&topic, None)?;
+        let (running, progress, last_error) = (running.clone(), link.progress.clone(), last_error.clone());
+        let name = format!("{}: loop", id.fully_qualified_name().trim_start_matches('/'));
+        tokio::spawn(async move {
+            let mut tick = tokio::time::interval(Duration::from_secs(1));
+            loop {
+                tick.tick().await;
+                let _ = publisher.publish(plant_diagnostics(
+                    &name,
+                    running.load(Ordering::SeqCst),
+                    *progress.lock().unwrap(),
+                    &last_error.lock().unwrap(),
+                ));
+            }
+        })
+    };
     // Incompatible-QoS matches, named (logged at once, and listed in every later report).
     let incompatible = Arc::new(std::sync::Mutex::new(Vec::<String>::new()));
     let qos_task = {
@@ -171,6 +192,10 @@ async fn run() -> Result<ExitCode, Box<dyn Error>> {
         let (back, result) = one_run(&node, l, &injury, &s, &stop, &incompatible).await;
         running.store(false, Ordering::SeqCst);
         link = back;
+        *last_error.lock().unwrap() = match &result {
+            Err(e) => e.to_string(),
+            Ok(()) => String::new(),
+        };
         if let Err(e) = result {
             rosout(&node, LogLevel::Error, &format!("run failed: {e}"));
             exit = ExitCode::from(1);
@@ -182,8 +207,10 @@ async fn run() -> Result<ExitCode, Box<dyn Error>> {
     stop_task.abort();
     qos_task.abort();
     start_task.abort();
-    // The server goes with its task: before the node and the context.
+    diag_task.abort();
+    // The server and the publisher go with their tasks: before the node and the context.
     let _ = start_task.await;
+    let _ = diag_task.await;
     if let Some(DdsLink { clock, state, body, commands, sensor_topics, .. }) = link {
         // The run's watch has dropped its clones: these are the last handles (every endpoint
         // goes before the node and the context, or RustDDS cannot remove it cleanly).
@@ -212,6 +239,7 @@ async fn one_run(
 ) -> (Option<DdsLink>, Result<(), Box<dyn Error>>) {
     link.publish_clock = s.publish_clock;
     link.clock_period = s.clock_period;
+    *link.progress.lock().unwrap() = None;
     link.sensor_run = s.sensors.clone().map(|setup| dds_link::SensorRun::new(setup, s.spec.time_step));
     link.output_errors.clear();
     if !s.output_dir.is_empty() {
@@ -370,11 +398,49 @@ async fn one_run(
     (Some(link), result)
 }
 
+/// The plant's /diagnostics status.
+fn plant_diagnostics(
+    name: &str,
+    running: bool,
+    p: Option<dds_link::RunProgress>,
+    last_error: &str,
+) -> seat_msgs::diagnostic_msgs::DiagnosticArray {
+    use seat_msgs::diagnostic_msgs::DiagnosticStatus as S;
+    let mut values = vec![("state", if running { "running" } else { "idle" }.to_string())];
+    let (level, message) = match (running, p) {
+        (true, Some(p)) => {
+            let c = p.counters;
+            values.extend([
+                ("sim_time_s", format!("{:.6}", p.sim_time)),
+                ("states_published", c.states_published.to_string()),
+                ("commands_received", c.commands_received.to_string()),
+                ("commands_rejected", c.commands_rejected.to_string()),
+                ("commands_late", c.commands_late.to_string()),
+                ("commands_missing", c.commands_missing.to_string()),
+                ("fallback_active", p.in_fallback.to_string()),
+                ("fallback_activations", c.fallback_activations.to_string()),
+                ("fallback_periods", c.fallback_periods.to_string()),
+            ]);
+            if p.in_fallback {
+                (S::WARN, "running on the fail-safe: no valid yield-force command".to_string())
+            } else {
+                (S::OK, "running".to_string())
+            }
+        }
+        (true, None) => (S::OK, "starting a run".to_string()),
+        (false, _) if !last_error.is_empty() => (S::WARN, format!("idle; the last run failed: {last_error}")),
+        (false, _) => (S::OK, "idle".to_string()),
+    };
+    values.push(("last_error", last_error.to_string()));
+    seat_node::diagnostics::array(vec![seat_node::diagnostics::status(name, level, &message, &values)])
+}
+
 /// Why a completed controlled run still failed: its controller never answered (every period on
 /// the fail-safe), or more than `max_fallback_share` of its periods ran on it.
 fn problems(rep: &RunReport, s: &RunSettings) -> Vec<String> {
     let c = &rep.counters;
-    if !s.suspension.is_controlled() || c.states_published == 0 {
+    // A run stopped by SIGINT/SIGTERM is not judged (the node then exits 0, as ROS nodes do).
+    if !s.suspension.is_controlled() || c.states_published == 0 || rep.interrupted {
         return Vec::new();
     }
     let accepted = c.commands_received.saturating_sub(c.commands_rejected + c.commands_duplicate);

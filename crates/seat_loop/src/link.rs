@@ -39,6 +39,9 @@ pub trait CommandLink {
     fn notice(&mut self, level: Level, text: &str);
     /// Called after each control period is integrated (a recorder streams the history here).
     fn after_period(&mut self, _sim: &seat_sim::Simulation) {}
+    /// The supervisor's counters after each period and whether the fail-safe is on (a node's
+    /// health report reads them while the run goes).
+    fn progress(&mut self, _counters: &crate::Counters, _in_fallback: bool) {}
     /// Received samples that did not decode (counted into the report).
     fn undecodable(&self) -> u64 {
         0

@@ -72,6 +72,7 @@ pub fn lockstep(
         };
         sim.advance_with_changes(&changes)?;
         link.after_period(&sim);
+        link.progress(&sup.counters, sup.in_fallback());
     }
     sup.counters.commands_undecodable = link.undecodable();
     Ok(Outcome { sim, supervisor: sup, interrupted, timing })

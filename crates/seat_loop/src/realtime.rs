@@ -125,6 +125,7 @@ pub fn realtime(
         };
         sim.advance_with_changes(&changes)?;
         link.after_period(&sim);
+        link.progress(&sup.counters, sup.in_fallback());
         if !sim.is_finished() {
             // Taken before the write: the state's round trip starts when it goes out.
             sent = Instant::now();

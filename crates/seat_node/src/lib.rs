@@ -4,6 +4,7 @@
 //! run parameters from [`seat_config::limits`], topic creation from the [`seat_msgs::topics`]
 //! table, header stamps, and the rig's instruments on standard topics ([`sensor_wire`]).
 
+pub mod diagnostics;
 pub mod qos_watch;
 pub mod sensor_wire;
 pub mod start_service;

@@ -114,6 +114,39 @@ class DescribeParametersResponse(IdlStruct, typename="rcl_interfaces::srv::dds_:
 
 
 @dataclass
+class DiagTime(IdlStruct, typename="builtin_interfaces::msg::dds_::Time_"):
+    sec: t.int32
+    nanosec: t.uint32
+
+
+@dataclass
+class DiagHeader(IdlStruct, typename="std_msgs::msg::dds_::Header_"):
+    stamp: DiagTime
+    frame_id: str
+
+
+@dataclass
+class KeyValue(IdlStruct, typename="diagnostic_msgs::msg::dds_::KeyValue_"):
+    key: str
+    value: str
+
+
+@dataclass
+class DiagnosticStatus(IdlStruct, typename="diagnostic_msgs::msg::dds_::DiagnosticStatus_"):
+    level: t.uint8
+    name: str
+    message: str
+    hardware_id: str
+    values: t.sequence[KeyValue]
+
+
+@dataclass
+class DiagnosticArray(IdlStruct, typename="diagnostic_msgs::msg::dds_::DiagnosticArray_"):
+    header: DiagHeader
+    status: t.sequence[DiagnosticStatus]
+
+
+@dataclass
 class TriggerRequest(IdlStruct, typename="std_srvs::srv::dds_::Trigger_Request_"):
     structure_needs_at_least_one_member: t.uint8 = 0
 
