@@ -155,6 +155,23 @@ fn run(cli: Cli) -> Result<(), Failure> {
             emit(format, || output::table::sensing(&rows), &rows);
             if let Some(dir) = out {
                 write_json(&rows, &dir.join("sensing.json"))?;
+                // The references the figure draws the curves against: the passive MR seat and the
+                // loop that reads the state, at each control period.
+                let measure = |m: &seat_sim::RunMeasures| [m.forces_kn.pelvis, m.peaks.seat.decel_g];
+                let ts = cfg.scenario.crash.duration;
+                let passive = seat_studies::offline_run(&cfg, seat_sim::RunSpec::crash(&cfg, seat_sim::Suspension::PassiveMr, v0, ts))
+                    .map_err(run_err("passive MR run"))?;
+                let mut ideal = Vec::new();
+                for &p in &a.control_periods {
+                    let mut c = cfg.clone();
+                    c.numerics.control_period = p;
+                    let r = seat_studies::offline_run(&c, seat_sim::RunSpec::crash(&c, seat_sim::Suspension::SemiActive, v0, ts))
+                        .map_err(run_err("semi-active run"))?;
+                    ideal.push((p, measure(&r.measures)));
+                }
+                let png = dir.join("sensing.png");
+                plots::sensing(&rows, &ideal, measure(&passive.measures), &png)
+                    .map_err(|e| Failure::Run(format!("{}: {e}", png.display())))?;
             }
         }
         Command::DropRecord(a) => {

@@ -340,3 +340,102 @@ fn short(s: Suspension) -> &'static str {
         Suspension::Hydraulic => "hydr.",
     }
 }
+
+/// The sensing study as a figure: how the semi-active seat's pelvis load and seat deceleration
+/// grow as the instruments' latency and noise get worse (both control rates), against the passive
+/// MR seat (dashed) and the loop that reads the state itself (dotted): where a curve crosses the
+/// dashed line, the semi-active seat stops beating the passive one.
+pub fn sensing(
+    rows: &[seat_studies::sensed::SensingRow],
+    ideal: &[(f64, [f64; 2])],
+    passive: [f64; 2],
+    path: &Path,
+) -> Result<(), PlotError> {
+    init_font();
+    let root = BitMapBackend::new(path, (1400, 1000)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let root = root.titled("Semi-active seat through a drop tower's instruments (6.71 m/s)", (FAMILY, 22)).map_err(err)?;
+    let panels = root.split_evenly((2, 2));
+    // (variant prefix, x from the variant's name, x label, log x)
+    let families: [(&str, fn(&str) -> Option<f64>, &str); 2] = [
+        (
+            "latency",
+            |v| if v == "default DAQ" { Some(0.2) } else { v.strip_prefix("latency ")?.strip_suffix(" ms")?.parse().ok() },
+            "sensing latency (ms)",
+        ),
+        (
+            "noise",
+            |v| if v == "default DAQ" { Some(1.0) } else { v.strip_prefix("noise x")?.parse().ok() },
+            "noise density (× a crash accelerometer's)",
+        ),
+    ];
+    let measures = [("pelvis_kN", "pelvis load (kN)", 0usize), ("seat_peak_g", "seat deceleration (g)", 1usize)];
+    for (i, area) in panels.iter().enumerate() {
+        let (fam, x_of, x_desc) = families[i % 2];
+        let (key, y_desc, mi) = measures[i / 2];
+        let series: Vec<(f64, Vec<(f64, f64)>)> = ideal
+            .iter()
+            .map(|&(p, _)| {
+                let mut pts: Vec<(f64, f64)> = rows
+                    .iter()
+                    .filter(|r| r.control_period_s == p)
+                    .filter_map(|r| Some((x_of(&r.variant)?, r.measures.iter().find(|m| m.0 == key)?.1)))
+                    .collect();
+                pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+                (p, pts)
+            })
+            .collect();
+        let xs = series.iter().flat_map(|(_, s)| s.iter().map(|p| p.0));
+        let (x_lo, x_hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+        if !x_lo.is_finite() {
+            continue;
+        }
+        let y_hi = series.iter().flat_map(|(_, s)| s.iter().map(|p| p.1)).fold(passive[mi], f64::max);
+        let y_lo = series
+            .iter()
+            .flat_map(|(_, s)| s.iter().map(|p| p.1))
+            .fold(ideal.iter().map(|i| i.1[mi]).fold(f64::INFINITY, f64::min), f64::min);
+        let mut chart = ChartBuilder::on(area)
+            .caption(format!("{} vs {fam}", y_desc.split(" (").next().unwrap_or(y_desc)), (FAMILY, 20))
+            .margin(12)
+            .x_label_area_size(42)
+            .y_label_area_size(58)
+            .build_cartesian_2d((x_lo..x_hi * 1.05).log_scale(), (y_lo * 0.95)..(y_hi * 1.05))
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc(x_desc)
+            .y_desc(y_desc)
+            .label_style((FAMILY, 15))
+            .axis_desc_style((FAMILY, 16))
+            .light_line_style(BLACK.mix(0.06))
+            .draw()
+            .map_err(err)?;
+        let colours = [RGBColor(0, 0, 0), RGBColor(30, 90, 210)];
+        for (k, (p, pts)) in series.iter().enumerate() {
+            let c = colours[k % 2];
+            let name = format!("through the instruments, {} kHz control", 1e-3 / p);
+            chart
+                .draw_series(LineSeries::new(pts.clone(), c.stroke_width(3)))
+                .map_err(err)?
+                .label(name)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 28, y)], c.stroke_width(3)));
+            let yi = ideal[k].1[mi];
+            let dotted = c.stroke_width(1);
+            chart
+                .draw_series(DashedLineSeries::new(vec![(x_lo, yi), (x_hi, yi)], 2, 4, dotted))
+                .map_err(err)?
+                .label(format!("reading the state, {} kHz", 1e-3 / p))
+                .legend(move |(x, y)| DashedPathElement::new(vec![(x, y), (x + 28, y)], 2, 4, dotted));
+        }
+        let red = RGBColor(200, 30, 30).stroke_width(2);
+        chart
+            .draw_series(DashedLineSeries::new(vec![(x_lo, passive[mi]), (x_hi, passive[mi])], 9, 6, red))
+            .map_err(err)?
+            .label("passive MR seat")
+            .legend(move |(x, y)| DashedPathElement::new(vec![(x, y), (x + 28, y)], 7, 4, red));
+        legend!(chart, SeriesLabelPosition::UpperLeft);
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}
