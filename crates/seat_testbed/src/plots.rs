@@ -341,6 +341,9 @@ fn short(s: Suspension) -> &'static str {
     }
 }
 
+/// A sweep variable read back from a variant's name ("latency 5 ms" -> 5).
+type XOf = fn(&str) -> Option<f64>;
+
 /// The sensing study as a figure: how the semi-active seat's pelvis load and seat deceleration
 /// grow as the instruments' latency and noise get worse (both control rates), against the passive
 /// MR seat (dashed) and the loop that reads the state itself (dotted): where a curve crosses the
@@ -356,8 +359,8 @@ pub fn sensing(
     root.fill(&WHITE).map_err(err)?;
     let root = root.titled("Semi-active seat through a drop tower's instruments (6.71 m/s)", (FAMILY, 22)).map_err(err)?;
     let panels = root.split_evenly((2, 2));
-    // (variant prefix, x from the variant's name, x label, log x)
-    let families: [(&str, fn(&str) -> Option<f64>, &str); 2] = [
+    // (family, x from the variant's name, x label)
+    let families: [(&str, XOf, &str); 2] = [
         (
             "latency",
             |v| if v == "default DAQ" { Some(0.2) } else { v.strip_prefix("latency ")?.strip_suffix(" ms")?.parse().ok() },
