@@ -132,14 +132,14 @@ pub struct Simulation {
     /// once per instant, not again by every reader).
     floor_now: FloorMotion,
     history: History,
-    /// Every instant integrated by the last `advance` (an instrument's view of the period).
-    last_period: Vec<StepSample>,
+    /// History length when the last `advance` began: its rows follow (instruments read them).
+    period_first_row: usize,
     /// [`Recording::Stream`]: the last `advance`'s rows and the running measures.
     stream_rows: Vec<HistoryRow>,
     stream: Option<crate::MeasureStream>,
 }
 
-/// The plant at one physics step, as instruments on it would see it (paper signs).
+/// The plant at one recorded physics step, as instruments on it would see it (paper signs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepSample {
     /// Physics step index (time = step * time_step).
@@ -187,7 +187,7 @@ impl Simulation {
             record_from,
             floor_now,
             history: History::with_capacity(if streamed { 0 } else { n }),
-            last_period: Vec::new(),
+            period_first_row: 0,
             stream_rows: Vec::new(),
             stream,
         })
@@ -248,9 +248,6 @@ impl Simulation {
     fn sample(&mut self, t: f64, floor: &FloorMotion) -> [f64; 5] {
         let f = self.plant.forces(floor, &self.y, self.f0);
         let a = self.plant.accelerations_from(&f);
-        let step = (t / self.spec.time_step).round() as u64;
-        let stroke = self.y[0] - floor.position;
-        self.last_period.push(StepSample { step, time: t, floor_acceleration: floor.acceleration, accelerations: a, stroke });
         if t >= self.record_from {
             self.record(t, floor, &f, &a);
         }
@@ -350,7 +347,7 @@ impl Simulation {
         let first = self.k * self.steps_per_period;
         let dt = self.spec.time_step;
         let mut floor = self.floor_now;
-        self.last_period.clear();
+        self.period_first_row = self.history.len();
         self.stream_rows.clear();
         let mut next_change = changes.iter().peekable();
         for j in 0..self.steps_per_period {
@@ -383,10 +380,33 @@ impl Simulation {
         &self.stream_rows
     }
 
-    /// The instants the last `advance` integrated, in order (the period's steps, and the final
-    /// instant after the last period).
-    pub fn last_period(&self) -> &[StepSample] {
-        &self.last_period
+    /// The instants the last `advance` recorded, in order (the period's steps, and the final
+    /// instant after the last period), read back from its rows in whichever recording the run
+    /// keeps (none before `record_from`).
+    pub fn last_period(&self) -> impl Iterator<Item = StepSample> + '_ {
+        let dt = self.spec.time_step;
+        let h = &self.history;
+        let kept = (self.period_first_row..h.len()).map(move |i| StepSample {
+            step: (h.time[i] / dt).round() as u64,
+            time: h.time[i],
+            floor_acceleration: h.floor_acceleration[i],
+            accelerations: std::array::from_fn(|k| h.acceleration[k][i]),
+            stroke: h.stroke[i],
+        });
+        let streamed = self.stream_rows.iter().map(move |r| StepSample {
+            step: (r.time_s / dt).round() as u64,
+            time: r.time_s,
+            floor_acceleration: r.floor_acceleration_m_s2,
+            accelerations: [
+                r.seat_acceleration_m_s2,
+                r.pelvis_acceleration_m_s2,
+                r.upper_torso_acceleration_m_s2,
+                r.viscera_acceleration_m_s2,
+                r.head_acceleration_m_s2,
+            ],
+            stroke: r.stroke_m,
+        });
+        kept.chain(streamed)
     }
 
     /// Ends the run and computes its measures (needs [`Recording::Full`]).
