@@ -22,7 +22,7 @@ use clap::Parser;
 use seat_msgs::msg::{SeatState, YieldForceCommand};
 use seat_msgs::topics::typed;
 use seat_node::sensor_wire::{self, SensorMessage};
-use seat_sensors::{ChannelId, SensorSample};
+use seat_sensors::SensorSample;
 use seat_studies::sensed::DropFrame;
 
 #[derive(Debug, Parser)]
@@ -143,15 +143,6 @@ async fn run() -> Result<(), Box<dyn Error>> {
         SensorMessage::Seat(m) => drop(seat.publish(m)),
         SensorMessage::Stroke(m) => drop(stroke.publish(m)),
     };
-    let frame_samples = |f: &DropFrame| {
-        let g = seat_config::G;
-        [
-            (ChannelId::FloorAccelerometer, f.floor_g * g),
-            (ChannelId::SeatAccelerometer, f.seat_g * g),
-            (ChannelId::Stroke, f.stroke_mm * 1e-3),
-        ]
-        .map(|(channel, value)| SensorSample { channel, time: f.time_s, available: f.time_s, value })
-    };
     // The light gate first (reliable, latched: delivered once the reader has the writer).
     let _ = gate.publish(sensor_wire::impact_velocity_message(v0));
     let mut answers: BTreeMap<u64, YieldForceCommand> = BTreeMap::new();
@@ -179,7 +170,7 @@ async fn run() -> Result<(), Box<dyn Error>> {
     // the same answer; one that came before the light gate had arrived is refused, so the gate's
     // reliable delivery is awaited here rather than guessed), then the replay is paced from there.
     for f in &frames[..=first_after] {
-        for s in frame_samples(f) {
+        for s in f.samples() {
             publish(s);
         }
     }
@@ -203,7 +194,7 @@ async fn run() -> Result<(), Box<dyn Error>> {
         if let Some(wait) = due.checked_duration_since(Instant::now()) {
             std::thread::sleep(wait);
         }
-        for s in frame_samples(f) {
+        for s in f.samples() {
             publish(s);
         }
         let seq = (i - first_after) as u64;

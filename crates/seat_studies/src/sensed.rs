@@ -129,7 +129,7 @@ pub fn sensed_loop(
         let changes: Vec<ForceChange> = line.take_period(first, sim.steps_per_period());
         sim.advance_with_changes(&changes)?;
         for s in sim.last_period() {
-            daq.step(s.step, &truth(s));
+            daq.step(s.step, &truth(&s));
         }
     }
     Ok(SensedRun { simulation: sim, errors: errors.finish(), counters: est.counters() })
@@ -256,6 +256,29 @@ pub struct DropFrame {
     pub stroke_mm: f64,
 }
 
+impl DropFrame {
+    /// The frame as the three DAQ samples it holds, in SI (specific force m/s², stroke m), each
+    /// available when acquired (a recording has no latency left in it).
+    pub fn samples(&self) -> [SensorSample; 3] {
+        let g = seat_config::G;
+        [
+            (ChannelId::FloorAccelerometer, self.floor_g * g),
+            (ChannelId::SeatAccelerometer, self.seat_g * g),
+            (ChannelId::Stroke, self.stroke_mm * 1e-3),
+        ]
+        .map(|(channel, value)| SensorSample { channel, time: self.time_s, available: self.time_s, value })
+    }
+
+    /// Puts one DAQ sample in its column ([`Self::samples`] the other way).
+    fn put(&mut self, s: &SensorSample) {
+        match s.channel {
+            ChannelId::FloorAccelerometer => self.floor_g = s.value / seat_config::G,
+            ChannelId::SeatAccelerometer => self.seat_g = s.value / seat_config::G,
+            ChannelId::Stroke => self.stroke_mm = s.value * 1e3,
+        }
+    }
+}
+
 /// A simulated drop test as raw DAQ channels.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DropRecord {
@@ -285,7 +308,7 @@ pub fn record_drop(cfg: &Config, spec: RunSpec, sensors: &Sensors) -> Result<Dro
             if controlled { law.command(&sim.sample_now())? } else { (sim.passive_yield_force(), sim.passive_yield_force()) };
         sim.advance(f0, desired)?;
         for s in sim.last_period() {
-            daq.step(s.step, &truth(s));
+            daq.step(s.step, &truth(&s));
         }
         samples.extend(daq.available(f64::INFINITY));
     }
@@ -296,12 +319,7 @@ pub fn record_drop(cfg: &Config, spec: RunSpec, sensors: &Sensors) -> Result<Dro
         if frames.last().is_none_or(|f| f.time_s != s.time) {
             frames.push(DropFrame { time_s: s.time, floor_g: f64::NAN, seat_g: f64::NAN, stroke_mm: f64::NAN });
         }
-        let f = frames.last_mut().expect("pushed");
-        match s.channel {
-            ChannelId::FloorAccelerometer => f.floor_g = s.value / seat_config::G,
-            ChannelId::SeatAccelerometer => f.seat_g = s.value / seat_config::G,
-            ChannelId::Stroke => f.stroke_mm = s.value * 1e3,
-        }
+        frames.last_mut().expect("pushed").put(&s);
     }
     Ok(DropRecord { frames, impact_velocity: daq.impact_velocity() })
 }
@@ -315,9 +333,9 @@ pub fn replay_drop(model: &ModelConfig, record: &DropRecord, sensors: &Sensors) 
     let mut law = RclfController::from_model(model)?;
     let mut out = Vec::new();
     for (seq, f) in record.frames.iter().enumerate() {
-        est.add(f.time_s, Reading::FloorAcceleration(f.floor_g * seat_config::G));
-        est.add(f.time_s, Reading::SeatAcceleration(f.seat_g * seat_config::G));
-        est.add(f.time_s, Reading::Stroke(f.stroke_mm * 1e-3));
+        for s in f.samples() {
+            est.add(s.time, reading(&s));
+        }
         if f.time_s >= 0.0 {
             let e = est.estimate(f.time_s).ok_or_else(|| RunError::Control("estimator: no impact velocity".into()))?;
             let (force, _) = law.command(&estimated_sample(seq as u64, &e))?;
