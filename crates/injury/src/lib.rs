@@ -39,7 +39,7 @@ mod transmissibility;
 
 pub use crossing::first_crossing;
 pub use hic::{hic, hic15, Hic, HicStream, HIC15_WINDOW};
-pub use peaks::{peak_abs, peak_force, upper_torso_split, Peak, SegmentForces};
+pub use peaks::{peak_abs, peak_force, upper_torso_split, Peak, PeakTracker, SegmentForces, TorsoSplit};
 pub use table::{format_injury_table, format_injury_tables, injury_table, InjuryRow};
 pub use thresholds::{InjuryLevel, Threshold, ThresholdError, Thresholds};
 pub use transmissibility::{rms, rms_over, transmissibility, try_transmissibility, TransmissibilityError};

@@ -31,18 +31,41 @@ pub struct SegmentForces {
 /// If `t` and `x` differ in length.
 pub fn peak_abs(t: &[f64], x: &[f64]) -> Peak {
     assert_eq!(t.len(), x.len(), "peak_abs: t and x differ in length");
-    let mut best: Option<Peak> = None;
+    let mut p = PeakTracker::default();
     for (&ti, &xi) in t.iter().zip(x) {
-        let v = xi.abs();
-        if v.is_nan() {
-            return Peak { value: f64::NAN, time: ti };
-        }
-        // Strict `>` keeps the first occurrence on ties.
-        if best.is_none_or(|b| v > b.value) {
-            best = Some(Peak { value: v, time: ti });
+        p.push(ti, xi);
+    }
+    p.peak()
+}
+
+/// [`peak_abs`] one sample at a time (a run measured as it goes), with the same result.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct PeakTracker {
+    best: Option<Peak>,
+}
+
+impl PeakTracker {
+    pub fn push(&mut self, t: f64, x: f64) {
+        let v = x.abs();
+        match self.best {
+            // The first NaN stays the result.
+            Some(b) if b.value.is_nan() => {}
+            _ if v.is_nan() => self.best = Some(Peak { value: f64::NAN, time: t }),
+            // Strict `>` keeps the first occurrence on ties.
+            Some(b) if !(v > b.value) => {}
+            _ => self.best = Some(Peak { value: v, time: t }),
         }
     }
-    best.unwrap_or(Peak { value: f64::NAN, time: f64::NAN })
+
+    /// The peak so far (`NaN, NaN` before any sample).
+    pub fn peak(&self) -> Peak {
+        self.best.unwrap_or(Peak { value: f64::NAN, time: f64::NAN })
+    }
+
+    /// max |x| so far: 0 before any sample (no load), NaN once a NaN came ([`peak_force`]'s).
+    pub fn max_abs(&self) -> f64 {
+        self.best.map_or(0.0, |b| b.value)
+    }
 }
 
 /// max |x| over the samples, NaN if any sample is NaN, 0 for an empty iterator (no load).
@@ -77,19 +100,42 @@ pub fn peak_force(mass: f64, decel: &[f64]) -> f64 {
 /// If `decel` and `head_minus_torso` differ in length.
 pub fn upper_torso_split(mass: f64, decel: &[f64], head_minus_torso: &[f64]) -> (f64, f64) {
     assert_eq!(decel.len(), head_minus_torso.len(), "upper_torso_split: decel and head_minus_torso differ in length");
-    let (mut comp, mut tens) = (0.0_f64, 0.0_f64);
+    let mut s = TorsoSplit::default();
     for (&a, &d) in decel.iter().zip(head_minus_torso) {
-        let v = a.abs();
-        if v.is_nan() || d.is_nan() {
-            return (f64::NAN, f64::NAN);
-        }
-        if d >= 0.0 {
-            comp = comp.max(v);
+        s.push(a, d);
+    }
+    s.forces(mass)
+}
+
+/// [`upper_torso_split`] one sample at a time, with the same result.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct TorsoSplit {
+    compression: f64,
+    tension: f64,
+    nan: bool,
+}
+
+impl TorsoSplit {
+    /// One sample: the upper torso's deceleration and z5 - z3.
+    pub fn push(&mut self, decel: f64, head_minus_torso: f64) {
+        let v = decel.abs();
+        if v.is_nan() || head_minus_torso.is_nan() {
+            self.nan = true;
+        } else if head_minus_torso >= 0.0 {
+            self.compression = self.compression.max(v);
         } else {
-            tens = tens.max(v);
+            self.tension = self.tension.max(v);
         }
     }
-    (mass * comp, mass * tens)
+
+    /// (compression, tension) forces in N for `mass`.
+    pub fn forces(&self, mass: f64) -> (f64, f64) {
+        if self.nan {
+            (f64::NAN, f64::NAN)
+        } else {
+            (mass * self.compression, mass * self.tension)
+        }
+    }
 }
 
 #[cfg(test)]

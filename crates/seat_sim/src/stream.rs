@@ -2,7 +2,7 @@
 //! [`RunMeasures::from_history`] gives, without keeping the history (a real-time run of any length
 //! holds one HIC window, not its whole time series).
 
-use injury::{HicStream, Peak};
+use injury::{HicStream, PeakTracker, TorsoSplit};
 use seat_config::{ModelConfig, G};
 use seat_physics::Plant;
 
@@ -14,11 +14,10 @@ use crate::measures::{DecelPeak, EndStopHit, ForcesKn, RunMeasures, SegmentPeaks
 pub struct MeasureStream {
     masses: [f64; 5],
     z_st: f64,
-    /// max |z̈i| and its first time, per body (NaN once a NaN came).
-    peaks: [Option<Peak>; 5],
+    /// max |z̈i| and its first time, per body.
+    peaks: [PeakTracker; 5],
     /// Upper torso max |z̈3| with the neck in compression / in tension.
-    torso: (f64, f64),
-    torso_nan: bool,
+    torso: TorsoSplit,
     hic: HicStream,
     max_stroke: f64,
     hit_at: Option<f64>,
@@ -31,9 +30,8 @@ impl MeasureStream {
         MeasureStream {
             masses: plant.masses(),
             z_st: cfg.end_stop.free_travel,
-            peaks: [None; 5],
-            torso: (0.0, 0.0),
-            torso_nan: false,
+            peaks: [PeakTracker::default(); 5],
+            torso: TorsoSplit::default(),
             hic: HicStream::hic15(),
             max_stroke: f64::NEG_INFINITY,
             hit_at: None,
@@ -52,23 +50,9 @@ impl MeasureStream {
             r.head_acceleration_m_s2,
         ];
         for (p, &ai) in self.peaks.iter_mut().zip(&a) {
-            let v = ai.abs();
-            // As peak_abs: the first NaN wins for good, else a strict `>` keeps the first tie.
-            match p {
-                Some(b) if b.value.is_nan() => {}
-                _ if v.is_nan() => *p = Some(Peak { value: f64::NAN, time: r.time_s }),
-                Some(b) if !(v > b.value) => {}
-                _ => *p = Some(Peak { value: v, time: r.time_s }),
-            }
+            p.push(r.time_s, ai);
         }
-        let (v, d) = (a[2].abs(), r.neck_compression_m);
-        if v.is_nan() || d.is_nan() {
-            self.torso_nan = true;
-        } else if d >= 0.0 {
-            self.torso.0 = self.torso.0.max(v);
-        } else {
-            self.torso.1 = self.torso.1.max(v);
-        }
+        self.torso.push(a[2], r.neck_compression_m);
         self.hic.push(r.time_s, a[4] / G);
         self.max_stroke = self.max_stroke.max(r.stroke_m);
         if self.hit_at.is_none() && r.stroke_m.abs() > self.z_st {
@@ -82,12 +66,12 @@ impl MeasureStream {
     pub fn measures(&self) -> RunMeasures {
         let m = self.masses;
         let peak = |i: usize| {
-            let p = self.peaks[i].unwrap_or(Peak { value: f64::NAN, time: f64::NAN });
+            let p = self.peaks[i].peak();
             DecelPeak { decel_g: p.value / G, time_s: p.time }
         };
-        // peak_force: mass × max |a| (NaN if any was NaN, 0 for no samples).
-        let force = |i: usize| m[i] * self.peaks[i].map_or(0.0, |p| p.value);
-        let (utc, utt) = if self.torso_nan { (f64::NAN, f64::NAN) } else { (m[2] * self.torso.0, m[2] * self.torso.1) };
+        // As peak_force: mass × max |a|.
+        let force = |i: usize| m[i] * self.peaks[i].max_abs();
+        let (utc, utt) = self.torso.forces(m[2]);
         let h = self.hic.result();
         RunMeasures {
             peaks: SegmentPeaks { seat: peak(0), pelvis: peak(1), upper_torso: peak(2), viscera: peak(3), head: peak(4) },
