@@ -2,12 +2,17 @@
 ros_discovery_info (rmw_dds_common, Iron-and-later 16-byte Gid, as ros2-client's `jazzy`
 feature) and the rcl_interfaces parameter services (request/response types as rosidl maps
 them: `rcl_interfaces::srv::dds_::GetParameters_Request_`)."""
+import pathlib
+import sys
 from dataclasses import dataclass, field
 
 from cyclonedds.idl import IdlStruct
 import cyclonedds.idl.types as t
 
 from . import params
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "msgs"))
+from seat_types import Header  # noqa: E402  (tests/msgs/seat_types.py: std_msgs/Header with its Time)
 from .params import (NOT_SET, BOOL, INTEGER, DOUBLE, STRING, BYTE_ARRAY, BOOL_ARRAY,  # noqa: F401
                      INTEGER_ARRAY, DOUBLE_ARRAY, STRING_ARRAY)
 
@@ -114,18 +119,6 @@ class DescribeParametersResponse(IdlStruct, typename="rcl_interfaces::srv::dds_:
 
 
 @dataclass
-class DiagTime(IdlStruct, typename="builtin_interfaces::msg::dds_::Time_"):
-    sec: t.int32
-    nanosec: t.uint32
-
-
-@dataclass
-class DiagHeader(IdlStruct, typename="std_msgs::msg::dds_::Header_"):
-    stamp: DiagTime
-    frame_id: str
-
-
-@dataclass
 class KeyValue(IdlStruct, typename="diagnostic_msgs::msg::dds_::KeyValue_"):
     key: str
     value: str
@@ -142,7 +135,7 @@ class DiagnosticStatus(IdlStruct, typename="diagnostic_msgs::msg::dds_::Diagnost
 
 @dataclass
 class DiagnosticArray(IdlStruct, typename="diagnostic_msgs::msg::dds_::DiagnosticArray_"):
-    header: DiagHeader
+    header: Header
     status: t.sequence[DiagnosticStatus]
 
 
