@@ -1,6 +1,13 @@
 //! The seat's two-state Kalman filter: state (z1, ż1), input z̈1 (the seat accelerometer), measured
 //! z1 (floor estimate + stroke).
 
+/// Position and velocity `h` s on from (z, v), the acceleration going linearly from `a_from` to
+/// `a_to` (exact for such an acceleration): the floor's integration and the seat filter's
+/// prediction.
+pub(crate) fn kinematics(z: f64, v: f64, a_from: f64, a_to: f64, h: f64) -> (f64, f64) {
+    (z + h * v + h * h * (2.0 * a_from + a_to) / 6.0, v + 0.5 * (a_from + a_to) * h)
+}
+
 /// (z1, ż1) with covariance P.
 #[derive(Debug, Clone)]
 pub struct SeatFilter {
@@ -32,8 +39,8 @@ impl SeatFilter {
         if h <= 0.0 {
             return;
         }
-        let [z, v] = self.x;
-        self.x = [z + h * v + h * h * (2.0 * a_from + a_to) / 6.0, v + 0.5 * (a_from + a_to) * h];
+        let (z, v) = kinematics(self.x[0], self.x[1], a_from, a_to, h);
+        self.x = [z, v];
         let p = self.p;
         // F P F' with F = [1 h; 0 1].
         let p00 = p[0][0] + h * (p[0][1] + p[1][0]) + h * h * p[1][1];

@@ -97,10 +97,7 @@ impl Floor {
     fn advance(&mut self, t: f64, a: f64) {
         let h = t - self.time;
         if h > 0.0 {
-            // Exact for an acceleration linear over the interval.
-            let v = self.velocity + 0.5 * (self.acceleration + a) * h;
-            self.position += h * self.velocity + h * h * (2.0 * self.acceleration + a) / 6.0;
-            self.velocity = v;
+            (self.position, self.velocity) = kalman::kinematics(self.position, self.velocity, self.acceleration, a, h);
             self.time = t;
         }
         self.acceleration = a;
