@@ -280,6 +280,12 @@ async fn one_run(
         // Tests and lab scripts read this line (the mode as `Lockstep` / `Realtime`).
         &format!("run: {} {} {:?}, period {} s", s.suspension.name(), s.scenario, s.pacing.mode, s.spec.control_period),
     );
+    // The machine-readable start of a run (as `start` and the report): tests and lab scripts
+    // wait on this, never on the wording of a log line.
+    println!(
+        "{}",
+        serde_json::json!({"event": "run", "suspension": s.suspension.name(), "scenario": s.scenario, "mode": s.pacing.mode.name(), "control_period": s.spec.control_period, "time_step": s.spec.time_step})
+    );
 
     // The loop on its own OS thread; its notices come back here for rosout.
     let t0 = std::time::Instant::now();
