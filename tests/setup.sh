@@ -37,5 +37,9 @@ if [ -n "$reqs" ]; then
   fi
 fi
 
+# The vendored crates' pristine crates.io sources (target/vendored-pristine/), for suite
+# 25-vendored, which checks third_party/ offline.
+bash third_party/check-vendored.sh --fetch-only
+
 echo "setup: cargo build --workspace --all-targets"
 cargo build --workspace --all-targets --release -q
