@@ -1,17 +1,12 @@
 """Helpers of the colcon tests (see conftest.py): paths, and colcon run as a ROS 2 user runs it."""
 import os
-import pathlib
 import shutil
 import subprocess
-import sys
 
 import pytest
 
-REPO = pathlib.Path(__file__).resolve().parents[2]
-PAIR = REPO / "tests" / "pair"
-sys.path.insert(0, str(PAIR))  # pairlib, test_launch's command_line, the launch API stub
+from testlib.paths import REPO, VENV_BIN
 
-VENV_BIN = REPO / ".venv" / "bin"
 PKG = "seat_testbed"
 PKG_DIR = REPO / "crates" / PKG
 EXECUTABLES = ("seat_plant_node", "mr_controller_node")

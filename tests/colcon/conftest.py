@@ -16,7 +16,6 @@ import time
 import pytest
 
 from colconlib import PKG, REPO, SKIPPED, VENV_BIN, colcon, colcon_env
-from pairlib import non_loopback_links
 
 
 @pytest.fixture(scope="session", autouse=True)
@@ -85,11 +84,3 @@ _domains = itertools.count(60)
 def domain():
     """A DDS domain of this test's own (60, 61, ...)."""
     return next(_domains)
-
-
-@pytest.fixture(scope="session")
-def dds_allowed():
-    others = non_loopback_links()
-    if others:
-        pytest.exit("refusing to run DDS: not in a loopback-only network namespace "
-                    "(use tests/run-all.sh or /work/shared/tools/isolated)\n" + "\n".join(others), returncode=3)

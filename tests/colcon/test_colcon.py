@@ -17,6 +17,9 @@ import tomllib
 import pytest
 
 from colconlib import EXECUTABLES, PKG, PKG_DIR, REPO, colcon, which_system_python
+from testlib import base_env, compare_measures, offline_shock
+from testlib.launch_file import command_line
+from testlib.launch_file import evaluate as evaluate_launch_file
 
 NODE_CRATES = ("seat_plant_node", "mr_controller_node")
 LAUNCH_FILE = "seat_testbed.launch.py"
@@ -116,7 +119,6 @@ def test_not_found_without_the_install(prefix):
 
 def evaluate(path, **args):
     """The launch file at `path` evaluated against tests/pair/launch_stub: (env vars, Node stubs)."""
-    from test_launch import evaluate as evaluate_launch_file
     _, env, nodes = evaluate_launch_file(launch_file=path, **args)
     return env, nodes
 
@@ -130,10 +132,7 @@ def test_package_launch_file_is_the_repository_one():
     assert {n.executable for n in nodes} == {str(REPO / "target" / "release" / e) for e in EXECUTABLES}
 
 
-def test_installed_launch_file_runs_the_installed_pair(dds_allowed, domain, prefix, tmp_path):
-    from pairlib import base_env, compare_measures, offline_shock
-    from test_launch import command_line
-
+def test_installed_launch_file_runs_the_installed_pair(domain, prefix, tmp_path):
     env_vars, nodes = evaluate(prefix / "share" / PKG / "launch" / LAUNCH_FILE,
                                suspension=SUSPENSION, output_dir=tmp_path / "rec")
     assert {n.name: n.executable for n in nodes} == {e: str(prefix / "lib" / PKG / e) for e in EXECUTABLES}

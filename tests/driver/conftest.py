@@ -1,17 +1,15 @@
-"""Fixtures for the seat_driver suites (tests/driver): the network rule, one ROS domain per
+"""Fixtures for the seat_driver suites (tests/driver): the binaries checked, one ROS domain per
 test, node processes that are always stopped, and one reference run (plant + Rust controller,
-recorded) shared by the echo, rig and controller-swap suites."""
+recorded) shared by the echo, rig and controller-swap suites. The network rule (with docs/LAB.md's
+SEAT_DRIVER_ALLOW_NETWORK=1 opt-out for a lab's ROS 2 machine) is every session's:
+tests/conftest.py."""
 import itertools
-import os
-import pathlib
-import subprocess
-import sys
 
 import pytest
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-import seat_driver  # noqa: E402
-from seat_driver import launch  # noqa: E402
+import seat_driver
+from seat_driver import launch
+from testlib.paths import PAIR_BINARIES, PAIR_BUILD, require_binaries
 
 _domains = itertools.count(101)
 
@@ -22,18 +20,8 @@ def pytest_report_header(config):
 
 
 @pytest.fixture(scope="session", autouse=True)
-def isolated_netns():
-    """Refuse to start any DDS process outside a private network namespace (loopback only)."""
-    links = subprocess.run(["ip", "-o", "link", "show"], capture_output=True, text=True, check=True)
-    others = [line for line in links.stdout.splitlines() if ": lo:" not in line]
-    # A lab's ROS 2 machine (LAB.md) opts out explicitly; CI never sets this.
-    if others and os.environ.get("SEAT_DRIVER_ALLOW_NETWORK") != "1":
-        pytest.exit("refusing to run DDS: not in a loopback-only network namespace "
-                    "(use tests/run-all.sh or /work/shared/tools/isolated)\n" + "\n".join(others), 2)
-    for exe in ("seat_plant_node", "mr_controller_node", "seat-testbed"):
-        if not (launch.BIN / exe).exists():
-            pytest.exit(f"{launch.BIN / exe} missing: cargo build --release "
-                        "-p seat_plant_node -p mr_controller_node -p seat_testbed", 2)
+def binaries_built():
+    require_binaries(PAIR_BINARIES, PAIR_BUILD)
 
 
 @pytest.fixture
@@ -53,7 +41,8 @@ def domain(new_domain):
 
 @pytest.fixture
 def procs(tmp_path):
-    """start(factory, *args, **kw) -> NodeProcess; every process is SIGTERMed at teardown."""
+    """start(factory, *args, **kw) -> testlib.Node; every process still running at teardown is
+    SIGTERMed (SIGKILLed if it does not end; its exit code is the test's business)."""
     started = []
 
     def start(factory, *args, **kw):
@@ -64,7 +53,7 @@ def procs(tmp_path):
     start.all = started
     yield start
     for p in reversed(started):
-        p.stop()
+        p.stop(expect=None)
 
 
 @pytest.fixture
@@ -98,8 +87,8 @@ def reference_run(tmp_path_factory):
         rc = plant.wait(60)
         report = plant.wait_event("report", 1)
     finally:
-        plant.stop()
-        crc = ctl.stop()
+        plant.stop(expect=None)
+        crc = ctl.stop(expect=None)
     assert rc == 0 and crc == 0, (rc, crc, plant.stderr_tail())
     exit_line = ctl.wait_event("exit", 1)
     c = report["counters"]

@@ -125,7 +125,8 @@ def test_start_run_service(procs, driver, domain):
                                ros_types.TriggerRequest(), timeout=5.0, retries=0)
     r = call()
     assert r is not None and r.success and r.message == "run starting", r
-    assert seat_driver.wait_until(lambda: "run: semi-active crash Lockstep" in plant.stderr_tail(200), 15)
+    run = plant.wait_event("run", 15)
+    assert (run["suspension"], run["scenario"], run["mode"]) == ("semi-active", "crash", "lockstep"), run
     r = call()
     assert r is not None and not r.success and "in progress" in r.message, r
     rep = plant.wait_event("report", 60)

@@ -2,28 +2,31 @@
 """Cyclone DDS (Python) side of the live interop test; the mirror of msgs/src/bin/seat_msgs_interop.
 
 For every type T: subscribe to `rt/interop/rust_to_peer/T` and check that each received sample,
-re-encoded by Cyclone, equals the encoding of one case of seat_types.cases() (a bit-exact check
+re-encoded by Cyclone, equals the encoding of one case of testlib.seat_types.cases() (a bit-exact check
 of every field); publish the cases, one per type per 50 ms round, on `rt/interop/peer_to_rust/T`.
 QoS per type as msgs/src/qos.rs chooses for the topic carrying it.
 
 Exit 0 when every case arrived bit-exact, nothing else arrived, and --linger seconds passed since.
-Usage: cyclone_peer.py [--timeout S] [--linger S]   (ROS_DOMAIN_ID honoured)
+Usage: PYTHONPATH=tests cyclone_peer.py [--timeout S] [--linger S]   (ROS_DOMAIN_ID honoured;
+test_interop_cyclone.py runs it so)
 """
 import argparse
 import os
-import pathlib
 import sys
 import time
 
-sys.path.insert(0, str(pathlib.Path(__file__).parent))
-import seat_types  # noqa: E402
+from cyclonedds.core import Policy, Qos
+from cyclonedds.domain import DomainParticipant
+from cyclonedds.pub import DataWriter
+from cyclonedds.sub import DataReader
+from cyclonedds.topic import Topic
+from cyclonedds.util import duration
 
-from cyclonedds.core import Policy, Qos  # noqa: E402
-from cyclonedds.domain import DomainParticipant  # noqa: E402
-from cyclonedds.pub import DataWriter  # noqa: E402
-from cyclonedds.sub import DataReader  # noqa: E402
-from cyclonedds.topic import Topic  # noqa: E402
-from cyclonedds.util import duration  # noqa: E402
+USAGE = ".venv/bin/python tests/msgs/cyclone_peer.py [--timeout S] [--linger S]"
+try:
+    from testlib import seat_types
+except ModuleNotFoundError as e:  # run by hand without tests/ on the import path
+    sys.exit(f"{e}: run it with tests/ on the import path: PYTHONPATH=tests {USAGE}")
 
 XCDR1 = Policy.DataRepresentation(use_cdrv0_representation=True)
 

@@ -1,16 +1,21 @@
 #!/usr/bin/env python3
 """Writes the golden bytes: tests/msgs/fixtures/<Type>.<case>.bin, each the payload Eclipse
-Cyclone DDS's Python IdlStruct encoder produces for a case of seat_types.cases(). The Rust test
+Cyclone DDS's Python IdlStruct encoder produces for a case of testlib.seat_types.cases(). The Rust test
 msgs/tests/golden.rs compares its own encoding with these committed files; test_golden.py
 regenerates them and compares with the committed ones (so a change of either side is noticed).
 
-Usage: .venv/bin/python tests/msgs/gen_fixtures.py [OUTDIR]
+Usage: PYTHONPATH=tests .venv/bin/python tests/msgs/gen_fixtures.py [OUTDIR]
+(the cases are testlib.seat_types; PYTHONPATH=tests is what tests/pytest.ini's pythonpath gives
+the tests)
 """
 import pathlib
 import sys
 
-sys.path.insert(0, str(pathlib.Path(__file__).parent))
-import seat_types  # noqa: E402
+USAGE = ".venv/bin/python tests/msgs/gen_fixtures.py [OUTDIR]"
+try:
+    from testlib import seat_types
+except ModuleNotFoundError as e:  # run by hand without tests/ on the import path
+    sys.exit(f"{e}: run it with tests/ on the import path: PYTHONPATH=tests {USAGE}")
 
 
 def generate():

@@ -4,11 +4,9 @@ cases bit for bit."""
 import math
 import pathlib
 import struct
-import sys
 
-sys.path.insert(0, str(pathlib.Path(__file__).parent))
-import gen_fixtures  # noqa: E402
-import seat_types  # noqa: E402
+import gen_fixtures  # beside this file (pytest puts a test module's own directory on the import path)
+from testlib import seat_types
 
 FIXTURES = pathlib.Path(__file__).parent / "fixtures"
 
@@ -26,7 +24,7 @@ def bits_equal(a, b):
 def test_regenerated_fixtures_equal_committed():
     fresh = gen_fixtures.generate()
     committed = {p.name for p in FIXTURES.glob("*.bin")}
-    assert committed == set(fresh), "fixture set changed: run tests/msgs/gen_fixtures.py"
+    assert committed == set(fresh), "fixture set changed: run PYTHONPATH=tests .venv/bin/python tests/msgs/gen_fixtures.py"
     for name, data in fresh.items():
         assert (FIXTURES / name).read_bytes() == data, name
 

@@ -4,13 +4,13 @@ tests/msgs/fastdds/build.sh (the suite script runs it) into target/fastdds_peer/
 import pathlib
 import subprocess
 
-from conftest import REPO
+from testlib import REPO
 
 HERE = pathlib.Path(__file__).parent
 PEER = REPO / "target" / "fastdds_peer" / "fastdds_peer"
 
 
-def test_rust_and_fastdds_exchange_every_type_bit_exact(isolated_netns, rust_bin, dds_env):
+def test_rust_and_fastdds_exchange_every_type_bit_exact(rust_bin, dds_env):
     assert PEER.exists(), f"{PEER} missing: bash tests/msgs/fastdds/build.sh failed or was not run"
     rust = subprocess.Popen([rust_bin("seat_msgs_interop"), "--peer", "fastdds", "--timeout", "40"],
                             env=dds_env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)

@@ -5,14 +5,12 @@ decoded field equal, bit for bit, to what was written."""
 import pathlib
 import struct
 import subprocess
-import sys
 
 import pytest
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 
-sys.path.insert(0, str(pathlib.Path(__file__).parent))
-import seat_types  # noqa: E402
+from testlib import seat_types
 
 FIXTURES = pathlib.Path(__file__).parent / "fixtures"
 REAL_TOPICS = {"SeatState": "/seat/state", "BodyAccelerations": "/seat/body_accelerations",

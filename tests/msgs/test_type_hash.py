@@ -5,7 +5,7 @@ import json
 import pathlib
 import subprocess
 
-from conftest import REPO
+from testlib import REPO
 
 HERE = pathlib.Path(__file__).parent
 JAZZY = {  # /opt/ros/jazzy/share/<pkg>/msg/<Type>.json, type_hashes[0]

@@ -11,7 +11,7 @@ import time
 
 import pytest
 
-from pairlib import TESTBED, base_env, check_counter_identities, offline_shock, p
+from testlib import TESTBED, base_env, check_counter_identities, offline_shock, p
 
 FORCES = ["pelvis", "upper_torso_compression", "viscera"]
 
@@ -115,7 +115,7 @@ def test_random_loss(launch, loss, mode, percent):
     plant.wait_event("start", 15)
     time.sleep(1.0)
     loss(percent)
-    plant.wait_stderr("run: semi-active crash", 15)
+    assert plant.wait_event("run", 15)["mode"] == mode
     assert plant.wait(120) == 0, plant.stderr_tail()
     rep = plant.wait_event("report", 1)
     ctrl.stop()

@@ -10,7 +10,7 @@ import struct
 import subprocess
 import time
 
-from pairlib import p, run_plant
+from testlib import p, run_plant
 
 ENTITY_SEDP_PUBLICATIONS_WRITER = bytes.fromhex("000003c2")
 ENTITY_SPDP_WRITER = bytes.fromhex("000100c2")

@@ -1,20 +1,16 @@
 """launch-scripts/: the ROS 2 launch file compiles and, evaluated against a stand-in of the
 launch API (tests/pair/launch_stub), starts the right nodes with arguments the real nodes accept;
 the params YAMLs are accepted by the nodes; run-pair.sh prints the table and writes the files."""
-import importlib.util
 import json
 import os
-import pathlib
 import subprocess
-import sys
 
 import pytest
 
-from pairlib import REPO, SUSPENSIONS, base_env, compare_measures, offline_shock, p, run_plant
+from testlib import REPO, SUSPENSIONS, base_env, compare_measures, offline_shock, run_plant
+from testlib.launch_file import LAUNCH_FILE, command_line, evaluate
 
 LAUNCH_DIR = REPO / "launch-scripts"
-LAUNCH_FILE = LAUNCH_DIR / "seat_testbed.launch.py"
-STUB = pathlib.Path(__file__).parent / "launch_stub"
 
 
 def test_launch_file_compiles(tmp_path):
@@ -22,69 +18,6 @@ def test_launch_file_compiles(tmp_path):
     r = subprocess.run(["python3", "-m", "py_compile", str(LAUNCH_FILE)], capture_output=True, text=True,
                        env={**os.environ, "PYTHONPYCACHEPREFIX": str(tmp_path)})
     assert r.returncode == 0, r.stderr
-
-
-def load_launch_file(path=LAUNCH_FILE):
-    """A launch file (this repository's, or an installed copy) loaded against the stub."""
-    sys.path.insert(0, str(STUB))
-    try:
-        for m in [m for m in sys.modules if m == "launch" or m.startswith(("launch.", "launch_ros"))]:
-            del sys.modules[m]
-        spec = importlib.util.spec_from_file_location("seat_testbed_launch", path)
-        mod = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(mod)
-        return mod
-    finally:
-        sys.path.remove(str(STUB))
-
-
-def evaluate(launch_file=LAUNCH_FILE, **args):
-    """generate_launch_description() with these launch arguments: (declared arguments, env vars
-    set, Node stubs)."""
-    mod = load_launch_file(launch_file)
-    from launch import LaunchContext  # the stub, loaded by load_launch_file
-    from launch.actions import DeclareLaunchArgument, OpaqueFunction, SetEnvironmentVariable
-    from launch_ros.actions import Node
-    ld = mod.generate_launch_description()
-    declared = {a.name: a.default_value for a in ld.entities if isinstance(a, DeclareLaunchArgument)}
-    unknown = set(args) - set(declared)
-    assert not unknown, f"not launch arguments: {unknown}"
-    ctx = LaunchContext({**declared, **{k: str(v) for k, v in args.items()}})
-    actions = []
-    for e in ld.entities:
-        if isinstance(e, OpaqueFunction):
-            actions += e.function(ctx)
-    env = {a.name: a.value for a in actions if isinstance(a, SetEnvironmentVariable)}
-    nodes = [a for a in actions if isinstance(a, Node)]
-    return declared, env, nodes
-
-
-def yaml_scalar(v):
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, (int, float)):
-        return repr(v)
-    return json.dumps(str(v))
-
-
-def command_line(node, tmp_path):
-    """What launch_ros runs for a Node: executable, --ros-args, -r __node:=, -r __ns:=, one
-    --params-file per entry (a dict becomes a temporary `/**: ros__parameters:` file)."""
-    cmd = [node.executable, *node.arguments, "--ros-args", *node.ros_arguments]
-    if node.name:
-        cmd += ["-r", f"__node:={node.name}"]
-    if node.namespace:
-        cmd += ["-r", f"__ns:={node.namespace}"]
-    for i, prm in enumerate(node.parameters):
-        if isinstance(prm, dict):
-            f = tmp_path / f"{node.name}_params_{i}.yaml"
-            f.write_text("/**:\n  ros__parameters:\n" + "".join(f"    {k}: {yaml_scalar(v)}\n" for k, v in prm.items()))
-            cmd += ["--params-file", str(f)]
-        else:
-            cmd += ["--params-file", str(prm)]
-    for a, b in node.remappings:
-        cmd += ["-r", f"{a}:={b}"]
-    return cmd
 
 
 def test_launch_arguments_declared():

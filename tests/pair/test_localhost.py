@@ -2,51 +2,20 @@
 one packet leaves through a veth pair standing in for a lab network; a control run without the
 variable does send there (so this test can fail). The veth pair is created inside this private
 namespace (both ends) and removed afterwards."""
-import pathlib
-import subprocess
 import time
 
 import pytest
 
-from pairlib import base_env, p, run_plant
+from testlib import base_env, p, run_plant
+from testlib.veth import tx_packets, veth_pair
 
 A, B = "pairveth0", "pairveth1"
 
 
-def ip(*args):
-    subprocess.run(["ip", *args], check=True, capture_output=True, text=True)
-
-
-def tx_packets(dev):
-    # /proc/net/dev is per network namespace (sysfs is not unless remounted).
-    for line in pathlib.Path("/proc/net/dev").read_text().splitlines():
-        name, _, rest = line.partition(":")
-        if name.strip() == dev:
-            return int(rest.split()[9])
-    raise AssertionError(f"{dev} not in /proc/net/dev")
-
-
 @pytest.fixture
 def veth():
-    subprocess.run(["ip", "link", "del", A], capture_output=True)
-    ip("link", "add", A, "type", "veth", "peer", "name", B)
-    try:
-        for d in (A, B):
-            # No IPv6: router solicitations / MLD reports would be counted as noise.
-            try:
-                pathlib.Path(f"/proc/sys/net/ipv6/conf/{d}/disable_ipv6").write_text("1")
-            except OSError:
-                pass
-        ip("addr", "add", "10.201.0.1/24", "dev", A)
-        ip("addr", "add", "10.201.0.2/24", "dev", B)
-        ip("link", "set", A, "up")
-        ip("link", "set", B, "up")
-        time.sleep(0.5)
+    with veth_pair(A, B, "10.201.0.1/24", "10.201.0.2/24"):
         yield
-    finally:
-        subprocess.run(["ip", "link", "del", A], capture_output=True)
-        links = subprocess.run(["ip", "-o", "link", "show"], capture_output=True, text=True).stdout
-        assert A not in links and B not in links, "veth pair not removed"
 
 
 def tx_total():

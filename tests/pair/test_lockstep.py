@@ -1,7 +1,7 @@
 """(a) a lockstep run through DDS equals the offline engine; (b) it is bit-for-bit reproducible."""
 import pytest
 
-from pairlib import SUSPENSIONS, base_env, check_counter_identities, compare_measures, offline_shock, p, run_plant
+from testlib import SUSPENSIONS, base_env, check_counter_identities, compare_measures, offline_shock, p, run_plant
 
 V0 = 6.71
 
@@ -105,5 +105,12 @@ def test_a_clean_run_logs_no_warning_or_error(launch, domain, level):
         else:
             first = log.splitlines()[0]
             assert first.startswith("[INFO] [") and "]: " in first, first
+    # The run is announced both ways: the JSON event (what tests and scripts wait on) and one
+    # rosout INFO line naming the suspension and the scenario (for whoever reads the console).
+    run = plant.wait_event("run", 0)
+    assert run == {"event": "run", "suspension": "semi-active", "scenario": "crash", "mode": "lockstep",
+                   "control_period": 1e-4, "time_step": 1e-4}, run
     if level is None:
-        assert "[seat_plant_node]: run: semi-active crash Lockstep" in plant.stderr(), plant.stderr_tail()
+        said = [line for line in plant.stderr().splitlines()
+                if line.startswith("[INFO]") and f"[seat_plant_node]: run: {run['suspension']} {run['scenario']}" in line]
+        assert len(said) == 1, plant.stderr_tail()

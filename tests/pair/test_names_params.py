@@ -4,7 +4,7 @@ import textwrap
 
 import pytest
 
-from pairlib import compare_measures, offline_shock, p, run_plant
+from testlib import compare_measures, offline_shock, p, run_plant
 
 # Keep the broken-loop runs short: wait 1 s for a controller, then 50 ms per state.
 FAST_FAIL = p(lockstep_timeout=0.05, startup_timeout=1.0)

@@ -5,7 +5,7 @@ import time
 
 import pytest
 
-from pairlib import check_counter_identities, offline_shock, p, run_plant
+from testlib import check_counter_identities, offline_shock, p, run_plant
 
 FORCES = ["pelvis", "upper_torso_compression", "viscera"]
 
@@ -73,9 +73,11 @@ def start_realtime_pair(launch, timeout, period, duration=2.0):
     plant = launch("plant", *p(mode="realtime", run_duration=duration, realtime_period=period,
                                command_timeout=timeout, exit_after_run=True, max_fallback_share=1.0))
     plant.wait_event("start", 15)
-    # The run starts (after discovery and discovery_settle) when the plant logs "run: ...";
-    # its clock starts once the controller has answered state 0 (the start-up handshake).
-    plant.wait_stderr("run: semi-active crash Realtime", 15)
+    # The run starts (after discovery and discovery_settle) with the plant's "run" event; its
+    # clock starts once the controller has answered state 0 (the start-up handshake), which
+    # only a rosout notice tells (no event).
+    run = plant.wait_event("run", 15)
+    assert run["mode"] == "realtime" and run["control_period"] == period, run
     plant.wait_stderr("real-time clock started: state 0 answered", 15)
     return ctrl, plant
 

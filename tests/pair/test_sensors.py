@@ -3,12 +3,9 @@ simulated DAQ on the standard sensor topics (publish_sensors), the controller es
 inputs from them (input:=sensors) and answers each seat/state as a tick. In lockstep the pair
 equals the offline loop through the same DAQ and estimator (`seat-testbed shock --input
 sensors`); the rig bridge replays a recorded drop to the same controller binary."""
-import json
 import subprocess
 
-import pytest
-
-from pairlib import TESTBED, compare_measures, offline_shock, p, run_plant
+from testlib import BRIDGE, TESTBED, Node, base_env, compare_measures, offline_shock, p, run_plant
 
 V0 = 6.71
 
@@ -48,7 +45,6 @@ def test_the_rig_bridge_replays_a_recorded_drop_open_loop(launch, tmp_path, doma
     subprocess.run([str(TESTBED), "--out", str(tmp_path), "drop-record"], check=True, capture_output=True)
     ctrl = launch("controller", "-p", "input:=sensors")
     ctrl.wait_event("start", 15)
-    from pairlib import BRIDGE, Node, base_env
     out = tmp_path / "replay.csv"
     # A fifth of the recorded rate: four messages per 0.1 ms frame is more than this 2-core
     # machine's DDS stack carries at full speed (the summary says how long it took).

@@ -5,7 +5,7 @@ import time
 
 import pytest
 
-from pairlib import p
+from testlib import p
 
 
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
@@ -40,7 +40,7 @@ def test_sigterm_during_long_lockstep_run_reports_interrupted(launch):
     # 100 s of sim time in lockstep = 10^6 round trips: far longer than the test waits.
     plant = launch("plant", *p(run_duration=100.0, exit_after_run=False))
     plant.wait_event("start", 15)
-    plant.wait_stderr("run: semi-active crash Lockstep", 15)
+    assert plant.wait_event("run", 15)["mode"] == "lockstep"
     time.sleep(0.5)
     t = time.monotonic()
     plant.stop(timeout=10)

@@ -8,7 +8,7 @@ import time
 
 import pytest
 
-from pairlib import check_counter_identities, offline_shock, p
+from testlib import check_counter_identities, offline_shock, p
 
 FORCES = ["pelvis", "upper_torso_compression", "viscera"]
 
@@ -45,7 +45,7 @@ def finish(ctrl, plant):
 def test_lockstep_recovers_after_a_stall(launch, who, seconds):
     # 0.6 s of sim time = 6000 lockstep periods (~1-2 s of wall clock before any stall).
     ctrl, plant = start_pair(launch, *p(run_duration=0.6, lockstep_timeout=0.05))
-    plant.wait_stderr("run: semi-active crash Lockstep", 15)
+    assert plant.wait_event("run", 15)["mode"] == "lockstep"
     time.sleep(0.2)
     stall(ctrl if who == "controller" else plant, seconds)
     rep, ctrl_exit = finish(ctrl, plant)

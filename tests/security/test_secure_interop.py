@@ -17,10 +17,10 @@ import threading
 
 import pytest
 
-from pairlib import REPO, base_env, compare_measures, offline_shock, p
+from testlib import REPO, base_env, compare_measures, offline_shock, p
 from test_secure_pair import CONTROLLER_ENCLAVE, MONITOR, PLANT_ENCLAVE, crash, keystore, secure_env, secured_crash  # noqa: F401
 
-pytestmark = pytest.mark.usefixtures("loopback_only")
+pytestmark = pytest.mark.usefixtures("node_binaries")
 
 PEER = REPO / "target" / "secure_peer" / "secure_peer"
 V0 = 6.71
@@ -78,8 +78,6 @@ def test_cyclone_without_credentials_sees_none_of_the_secured_pair(launch, domai
     """The same rogue case (a) with another implementation: a plain Cyclone DDS participant (the
     Python driver, no security plugins) on the secured pair's domain discovers none of its
     endpoints or nodes and hears no state; on the unsecured pair it discovers and hears them."""
-    import sys
-    sys.path.insert(0, str(REPO / "tests" / "driver"))
     from seat_driver import open_driver
 
     drv = open_driver(domain, "cyclonedds")

@@ -23,11 +23,9 @@ import threading
 
 import pytest
 
-from pairlib import BIN, REPO, Node, base_env, leaves, p, run_plant
+from testlib import REPO, ROGUE, Node, base_env, leaves, p, run_plant
 
-pytestmark = pytest.mark.usefixtures("loopback_only")
-
-ROGUE = BIN / "examples" / "rogue_commander"
+pytestmark = pytest.mark.usefixtures("node_binaries")
 SCRIPT = REPO / "launch-scripts" / "make-keystore.sh"
 PLANT_ENCLAVE = ["--enclave", "/seat_testbed/seat_plant_node"]
 CONTROLLER_ENCLAVE = ["--enclave", "/seat_testbed/mr_controller_node"]

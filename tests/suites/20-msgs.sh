@@ -8,22 +8,12 @@
 # The harness runs it inside a private network namespace (loopback + multicast route only);
 # it refuses to start DDS anywhere else.
 set -u
-top=$(cd "$(dirname "$0")/../.." && pwd)
-cd "$top"
-export ROS_DISTRO=${ROS_DISTRO:-jazzy}
-
-if ip -o link show | grep -v ': lo:' | grep -q .; then
-  echo "20-msgs: refusing: not in a loopback-only network namespace (run under tools/isolated)" >&2
-  echo "20-msgs: 0 passed, 1 failed"
-  exit 1
-fi
+. "$(dirname "$0")/lib.sh"
+require_loopback_only
 
 # The Rust peers (no-op when setup.sh already built them).
-if ! cargo build -p seat_msgs --release --offline --bins -q; then
-  echo "20-msgs: 0 passed, 1 failed (cargo build -p seat_msgs)"
-  exit 1
-fi
+require_build "cargo build -p seat_msgs --bins" -p seat_msgs --bins
 # The Fast DDS peer; a build failure is reported by its pytest test (the binary is missing).
 bash tests/msgs/fastdds/build.sh || echo "20-msgs: Fast DDS peer build FAILED (see above)"
 
-.venv/bin/python -m pytest -p no:cacheprovider -v tests/msgs
+run_pytest -v tests/msgs

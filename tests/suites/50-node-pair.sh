@@ -10,19 +10,9 @@
 # The harness runs it inside a private network namespace (loopback + multicast route only);
 # the conftest refuses to start DDS anywhere else.
 set -u
-top=$(cd "$(dirname "$0")/../.." && pwd)
-cd "$top"
-export ROS_DISTRO=${ROS_DISTRO:-jazzy}
+. "$(dirname "$0")/lib.sh"
 unset ROS_AUTOMATIC_DISCOVERY_RANGE ROS_LOCALHOST_ONLY ROS_STATIC_PEERS ROS_DOMAIN_ID
-
-if ip -o link show | grep -v ': lo:' | grep -q .; then
-  echo "50-node-pair: refusing: not in a loopback-only network namespace (run under tools/isolated)" >&2
-  echo "50-node-pair: 0 passed, 1 failed"
-  exit 1
-fi
+require_loopback_only
 # The binaries under test (no-op when setup.sh already built them).
-if ! cargo build --release --offline -q -p seat_plant_node -p mr_controller_node -p seat_testbed; then
-  echo "50-node-pair: 0 passed, 1 failed (cargo build)"
-  exit 1
-fi
-.venv/bin/python -m pytest -p no:cacheprovider -v -rfEsxX --durations=15 tests/pair
+require_build "the nodes" -p seat_plant_node -p mr_controller_node -p seat_testbed
+run_pytest -v -rfEsxX --durations=15 tests/pair

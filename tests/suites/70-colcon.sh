@@ -15,21 +15,11 @@
 #   f) the installed launch file (against tests/pair/launch_stub) starts the installed pair with
 #      the installed params: the semi-active crash in lockstep equals the offline engine to 1e-9.
 # The harness runs it inside a private network namespace (loopback + multicast route only); (f)
-# speaks DDS and refuses to run anywhere else.
+# speaks DDS, so the suite refuses to run anywhere else.
 set -u
-top=$(cd "$(dirname "$0")/../.." && pwd)
-cd "$top"
-export ROS_DISTRO=${ROS_DISTRO:-jazzy}
+. "$(dirname "$0")/lib.sh"
 unset ROS_AUTOMATIC_DISCOVERY_RANGE ROS_LOCALHOST_ONLY ROS_STATIC_PEERS ROS_DOMAIN_ID
-
-if ip -o link show | grep -v ': lo:' | grep -q .; then
-  echo "70-colcon: refusing: not in a loopback-only network namespace (run under tools/isolated)" >&2
-  echo "70-colcon: 0 passed, 1 failed"
-  exit 1
-fi
+require_loopback_only
 # seat-testbed (the offline engine (f) compares with; no-op when setup.sh already built it).
-if ! cargo build --release --offline -q -p seat_testbed; then
-  echo "70-colcon: 0 passed, 1 failed (cargo build)"
-  exit 1
-fi
-.venv/bin/python -m pytest -p no:cacheprovider -v -rfEsxX --durations=5 tests/colcon
+require_build "seat-testbed" -p seat_testbed
+run_pytest -v -rfEsxX --durations=5 tests/colcon

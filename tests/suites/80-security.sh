@@ -10,8 +10,9 @@
 #     Permissive rules; the launch file's enclave_prefix and run-pair.sh --keystore;
 #   - test_secure_interop.py: the secured RustDDS plant against eProsima Fast DDS 2.9 with the
 #     same keystore (tests/security/fastdds, built here with g++).
+# The harness runs it inside a private network namespace; it refuses to start DDS anywhere else.
 set -u
-top=$(cd "$(dirname "$0")/../.." && pwd)
-cd "$top"
+. "$(dirname "$0")/lib.sh"
+require_loopback_only
 bash tests/security/fastdds/build.sh || echo "80-security: the Fast DDS secure peer did not build: its test fails" >&2
-.venv/bin/python -m pytest -p no:cacheprovider -q -rfEsxX tests/security
+run_pytest -q -rfEsxX tests/security

@@ -7,8 +7,6 @@ RPC-over-DDS mapping (no header in the payload; the reply carries the request's 
 inline QoS), so a Cyclone client writes the bare request on rq/<node>/get_parametersRequest and,
 being the only client in flight, takes the reply from rr/<node>/get_parametersReply.
 """
-import pathlib
-import sys
 import threading
 import time
 
@@ -20,10 +18,9 @@ from cyclonedds.sub import DataReader
 from cyclonedds.topic import Topic
 from cyclonedds.util import duration
 
-from . import base, ros_types
+from testlib import seat_types  # every seat_msgs IdlStruct (tests/testlib/seat_types.py)
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "msgs"))
-import seat_types  # noqa: E402  (tests/msgs/seat_types.py: every seat_msgs IdlStruct)
+from . import base, ros_types
 
 XCDR1 = Policy.DataRepresentation(use_cdrv0_representation=True)
 

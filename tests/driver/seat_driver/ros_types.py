@@ -2,17 +2,14 @@
 ros_discovery_info (rmw_dds_common, Iron-and-later 16-byte Gid, as ros2-client's `jazzy`
 feature) and the rcl_interfaces parameter services (request/response types as rosidl maps
 them: `rcl_interfaces::srv::dds_::GetParameters_Request_`)."""
-import pathlib
-import sys
 from dataclasses import dataclass, field
 
 from cyclonedds.idl import IdlStruct
 import cyclonedds.idl.types as t
 
-from . import params
+from testlib.seat_types import Header  # std_msgs/Header with its Time (tests/testlib/seat_types.py)
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "msgs"))
-from seat_types import Header  # noqa: E402  (tests/msgs/seat_types.py: std_msgs/Header with its Time)
+from . import params
 from .params import (NOT_SET, BOOL, INTEGER, DOUBLE, STRING, BYTE_ARRAY, BOOL_ARRAY,  # noqa: F401
                      INTEGER_ARRAY, DOUBLE_ARRAY, STRING_ARRAY)
 
