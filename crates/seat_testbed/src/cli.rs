@@ -217,6 +217,15 @@ pub enum InputArg {
     Sensors,
 }
 
+impl From<InputArg> for crate::report::ControllerInput {
+    fn from(a: InputArg) -> Self {
+        match a {
+            InputArg::State => crate::report::ControllerInput::State,
+            InputArg::Sensors => crate::report::ControllerInput::Sensors,
+        }
+    }
+}
+
 #[derive(Debug, Args)]
 // Lets `--ts -0.01` reach the range check (and its message) instead of reading as a flag.
 #[command(allow_negative_numbers = true)]

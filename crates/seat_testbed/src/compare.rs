@@ -7,8 +7,8 @@ use seat_config::{Config, Occupant, PulsePreset};
 use seat_studies::compare::{self, BoundResult, CaseResult, Grid, Objective};
 use serde::Serialize;
 
-use crate::cli::{CompareArgs, Format, ObjectiveArg};
-use crate::Failure;
+use crate::cli::{CompareArgs, ObjectiveArg};
+use crate::{Failure, Out};
 
 /// Everything `compare --format json` prints (and compare.json holds).
 #[derive(Serialize)]
@@ -23,29 +23,10 @@ struct CompareReport {
     wall_time_s: f64,
 }
 
-pub(crate) fn run(cfg: &Config, a: &CompareArgs, format: Format, out: Option<&Path>) -> Result<(), Failure> {
-    let usage = |e: seat_sim::RunError| Failure::Usage(e.to_string());
+pub(crate) fn run(cfg: &Config, a: &CompareArgs, out: Out) -> Result<(), Failure> {
     let grid =
         Grid { laws: a.laws.clone(), occupants: a.occupants.clone(), pulses: a.pulses.clone(), sink_rate_fractions: a.fractions.clone() };
-    // Names are checked before anything runs (a typo is a usage error, not a failed study).
-    for l in &grid.laws {
-        compare::law(l, &cfg.model).map_err(usage)?;
-    }
-    let occupants: Vec<Occupant> = grid
-        .occupants
-        .iter()
-        .map(|o| {
-            Occupant::from_name(o).ok_or_else(|| {
-                Failure::Usage(format!(
-                    "--occupants: `{o}`: allowed hybrid3-5f, hybrid3-50m, hybrid3-95m or a whole-body mass in kg, 20 to 200"
-                ))
-            })
-        })
-        .collect::<Result<_, _>>()?;
-    for p in &grid.pulses {
-        PulsePreset::from_name(p)
-            .ok_or_else(|| Failure::Usage(format!("--pulses: `{p}`: allowed {}", PulsePreset::ALL.map(|p| p.name()).join(", "))))?;
-    }
+    let occupants = check_names(cfg, &grid)?;
     let t0 = std::time::Instant::now();
     let total = grid.laws.len() * grid.occupants.len() * grid.pulses.len() * grid.sink_rate_fractions.len();
     let bar = crate::progress::bar(total as u64, "compare");
@@ -71,26 +52,51 @@ pub(crate) fn run(cfg: &Config, a: &CompareArgs, format: Format, out: Option<&Pa
         bounds,
         wall_time_s: t0.elapsed().as_secs_f64(),
     };
-    crate::emit(format, || table(&report), &report);
-    if let Some(dir) = out {
-        crate::write_json(&report, &dir.join("compare.json"))?;
-        write_csv(&report.cases, &dir.join("compare.csv")).map_err(crate::run_err("writing compare.csv"))?;
-        let own = own_rate(&report);
-        let cells: Vec<_> = own
-            .iter()
-            .map(|c| (c.case.pulse.clone(), c.case.law.clone(), c.case.occupant.clone(), c.lumbar_margin, c.measures.lumbar_load_kn))
-            .collect();
-        crate::plots::compare_heatmap(
-            &cells,
-            &report.grid.pulses,
-            &report.grid.laws,
-            &report.grid.occupants,
-            &dir.join("compare_heatmap.png"),
-        )
+    out.emit(|| table(&report), &report);
+    match out.dir {
+        Some(dir) => write_files(cfg, &report, dir),
+        None => Ok(()),
+    }
+}
+
+/// The grid's law, occupant and pulse names, checked before anything runs (a typo is a usage
+/// error, not a failed study); the occupants, for the told-mass study.
+fn check_names(cfg: &Config, grid: &Grid) -> Result<Vec<Occupant>, Failure> {
+    let usage = |e: seat_sim::RunError| Failure::Usage(e.to_string());
+    for l in &grid.laws {
+        compare::law(l, &cfg.model).map_err(usage)?;
+    }
+    let occupants: Vec<Occupant> = grid
+        .occupants
+        .iter()
+        .map(|o| {
+            Occupant::from_name(o).ok_or_else(|| {
+                Failure::Usage(format!(
+                    "--occupants: `{o}`: allowed hybrid3-5f, hybrid3-50m, hybrid3-95m or a whole-body mass in kg, 20 to 200"
+                ))
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    for p in &grid.pulses {
+        PulsePreset::from_name(p)
+            .ok_or_else(|| Failure::Usage(format!("--pulses: `{p}`: allowed {}", PulsePreset::ALL.map(|p| p.name()).join(", "))))?;
+    }
+    Ok(occupants)
+}
+
+/// `--out DIR`: compare.json, compare.csv, the heat map and (with `--bound`) the force figure.
+fn write_files(cfg: &Config, report: &CompareReport, dir: &Path) -> Result<(), Failure> {
+    crate::write_json(report, &dir.join("compare.json"))?;
+    write_csv(&report.cases, &dir.join("compare.csv")).map_err(crate::run_err("writing compare.csv"))?;
+    let own = own_rate(report);
+    let cells: Vec<_> = own
+        .iter()
+        .map(|c| (c.case.pulse.clone(), c.case.law.clone(), c.case.occupant.clone(), c.lumbar_margin, c.measures.lumbar_load_kn))
+        .collect();
+    crate::plots::compare_heatmap(&cells, &report.grid.pulses, &report.grid.laws, &report.grid.occupants, &dir.join("compare_heatmap.png"))
         .map_err(|e| Failure::Run(format!("compare_heatmap.png: {e}")))?;
-        if let Some(b) = report.bounds.first() {
-            plot_forces(cfg, b, &dir.join("compare_forces.png"))?;
-        }
+    if let Some(b) = report.bounds.first() {
+        plot_forces(cfg, b, &dir.join("compare_forces.png"))?;
     }
     Ok(())
 }

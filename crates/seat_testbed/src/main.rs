@@ -28,33 +28,60 @@ use seat_config::{check_pulse, limits, Config};
 
 use cli::{check_range, Cli, Command, Format};
 
-/// A failure and the exit code it maps to.
+/// A failure and the exit code it maps to ([`Failure::exit_code`]).
+#[derive(Debug, thiserror::Error)]
 enum Failure {
     /// Bad input: exit 2, like clap's own usage errors.
+    #[error("{0}")]
     Usage(String),
     /// A run, a plot or a file write failed: exit 1.
+    #[error("{0}")]
     Run(String),
+}
+
+impl Failure {
+    fn exit_code(&self) -> ExitCode {
+        match self {
+            Failure::Usage(_) => ExitCode::from(2),
+            Failure::Run(_) => ExitCode::from(1),
+        }
+    }
 }
 
 fn run_err<E: std::fmt::Display>(what: &str) -> impl FnOnce(E) -> Failure + '_ {
     move |e| Failure::Run(format!("{what}: {e}"))
 }
 
-fn main() -> ExitCode {
-    let cli = Cli::parse();
-    match run(cli) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(Failure::Usage(msg)) => {
-            eprintln!("seat-testbed: error: {msg}");
-            ExitCode::from(2)
-        }
-        Err(Failure::Run(msg)) => {
-            eprintln!("seat-testbed: error: {msg}");
-            ExitCode::from(1)
+/// Where a subcommand's results go: stdout in `format`, and files into `dir` (`--out`, created
+/// before the subcommand runs) when given.
+#[derive(Debug, Clone, Copy)]
+struct Out<'a> {
+    format: Format,
+    dir: Option<&'a Path>,
+}
+
+impl Out<'_> {
+    /// Prints the table (built only when asked for) or the JSON of `value`.
+    fn emit<T: serde::Serialize>(&self, table: impl FnOnce() -> String, value: &T) {
+        match self.format {
+            Format::Table => print!("{}", table()),
+            Format::Json => print!("{}", output::json::to_string(value)),
         }
     }
 }
 
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("seat-testbed: error: {e}");
+            e.exit_code()
+        }
+    }
+}
+
+/// Loads the configuration, handles `config` / `--dump-config`, creates `--out`, and hands the
+/// subcommand to its function.
 fn run(cli: Cli) -> Result<(), Failure> {
     let cfg = match &cli.common.config {
         Some(path) => Config::from_toml_file(path).map_err(|e| Failure::Usage(format!("--config: {e}")))?,
@@ -68,177 +95,212 @@ fn run(cli: Cli) -> Result<(), Failure> {
         let _ = Cli::command().print_help();
         return Err(Failure::Usage("no subcommand given (shock, sweep, vibration, figures, report, sensing, drop-record, config)".into()));
     };
-    let th = Thresholds::default();
-    let format = cli.common.format;
-    let out = cli.common.out.as_deref();
-    if let Some(dir) = out {
+    let out = Out { format: cli.common.format, dir: cli.common.out.as_deref() };
+    if let Some(dir) = out.dir {
         std::fs::create_dir_all(dir).map_err(|e| Failure::Run(format!("--out {}: {e}", dir.display())))?;
     }
     match command {
-        Command::Shock(a) => {
-            let mut cfg = cfg.clone();
-            if let Some(o) = &a.occupant {
-                let occ = seat_config::Occupant::from_name(o).ok_or_else(|| {
-                    Failure::Usage(format!(
-                        "--occupant `{o}`: allowed hybrid3-5f, hybrid3-50m, hybrid3-95m or a whole-body mass in kg, 20 to 200"
-                    ))
-                })?;
-                cfg.model = occ.apply(&cfg.model);
-            }
-            if let Some(p) = &a.pulse {
-                let preset = seat_config::PulsePreset::from_name(p).ok_or_else(|| {
-                    Failure::Usage(format!("--pulse `{p}`: allowed {}", seat_config::PulsePreset::ALL.map(|p| p.name()).join(", ")))
-                })?;
-                preset.apply(&mut cfg.scenario.crash);
-            }
-            let v0 = a.v0.unwrap_or(cfg.scenario.crash.sink_rate);
-            let ts = a.ts.unwrap_or(cfg.scenario.crash.duration);
-            check_crash(&cfg, v0, ts)?;
-            let r =
-                report::shock(&cfg, v0, ts, &a.suspension.list(), &th, a.input == cli::InputArg::Sensors).map_err(run_err("shock run"))?;
-            emit(format, || output::table::shock(&r), &r);
-            if let Some(dir) = out {
-                write_shock(&r, dir)?;
-            }
-        }
-        Command::Sweep(a) => {
-            check_range(a.from, a.to, Some(a.step), "m/s").map_err(Failure::Usage)?;
-            let ts = a.ts.unwrap_or(cfg.scenario.crash.duration);
-            check_crash(&cfg, a.from, ts)?;
-            let r = report::sweep(&cfg, a.from, a.to, a.step, ts, &a.suspension.list(), &th).map_err(run_err("sweep run"))?;
-            emit(format, || output::table::sweep(&r, a.table_step), &r);
-            if let Some(dir) = out {
-                write_sweep(&r, dir)?;
-            }
-        }
-        Command::Vibration(a) => {
-            check_range(a.from, a.to, None, "Hz").map_err(Failure::Usage)?;
-            let r = report::vibration(&cfg, a.from, a.to, a.points, &a.suspension.list()).map_err(run_err("vibration run"))?;
-            emit(format, || output::table::vibration(&r), &r);
-            if let Some(dir) = out {
-                write_vibration(&r, dir)?;
-            }
-        }
-        Command::Figures(a) => {
-            let Some(dir) = out else {
-                return Err(Failure::Usage("figures needs --out DIR (where the PNG, CSV and JSON files go)".into()));
-            };
-            let v0 = a.v0.unwrap_or(cfg.scenario.crash.sink_rate);
-            let ts = a.ts.unwrap_or(cfg.scenario.crash.duration);
-            check_crash(&cfg, v0, ts)?;
-            let all = seat_sim::Suspension::ALL;
-            let shock = report::shock(&cfg, v0, ts, &all, &th, false).map_err(run_err("shock run"))?;
-            let mut files = write_shock(&shock, dir)?;
-            let sweep = report::sweep(&cfg, 6.1, 12.2, a.step, ts, &all, &th).map_err(run_err("sweep run"))?;
-            files.extend(write_sweep(&sweep, dir)?);
-            let vib = report::vibration(&cfg, 0.5, 20.0, a.points, &all).map_err(run_err("vibration run"))?;
-            files.extend(write_vibration(&vib, dir)?);
-            match format {
-                Format::Json => {
-                    let list: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
-                    print!("{}", output::json::to_string(&serde_json::json!({ "study": "figures", "files": list })));
-                }
-                Format::Table => {
-                    println!("Wrote {} files into {}:", files.len(), dir.display());
-                    for f in &files {
-                        println!("  {}", f.display());
-                    }
-                }
-            }
-        }
-        Command::Report(a) if a.recording.is_some() => {
-            let path = a.recording.as_deref().expect("checked");
-            let file = std::fs::File::open(path).map_err(|e| Failure::Usage(format!("--recording {}: {e}", path.display())))?;
-            let h =
-                seat_sim::history_from_channels_csv(file).map_err(|e| Failure::Usage(format!("--recording {}: {e}", path.display())))?;
-            let c = seat_sim::certification(&h).map_err(|e| Failure::Usage(format!("--recording {}: {e}", path.display())))?;
-            emit(format, || certification_table(&c), &c);
-            if let Some(dir) = out {
-                write_json(&c, &dir.join("certification.json"))?;
-            }
-        }
-        Command::Report(a) => {
-            let dir = a.dir.as_deref().expect("clap requires DIR without --recording");
-            let pr = plant_reports::read(&cfg, dir, &th, out.is_some()).map_err(Failure::Usage)?;
-            emit(format, || output::table::shock(&pr.shock) + &plant_reports::runs_table(&pr.runs), &pr.shock);
-            if let Some(dir) = out {
-                let json = dir.join("shock.json");
-                write_json(&pr.shock, &json)?;
-                if !pr.shock.runs.is_empty() {
-                    plots::fig4(&pr.shock, &dir.join("fig4_shock_response.png")).map_err(run_err("plotting Fig. 4"))?;
-                }
-            }
-        }
-        Command::Sensing(a) => {
-            let v0 = a.v0.unwrap_or(cfg.scenario.crash.sink_rate);
-            check_crash(&cfg, v0, cfg.scenario.crash.duration)?;
-            for &p in &a.control_periods {
-                seat_config::limits::CONTROL_PERIOD.check("--control-periods", p).map_err(|e| Failure::Usage(e.to_string()))?;
-            }
-            let mut variants = seat_studies::sensed::sensing_variants();
-            if a.default_only {
-                variants.truncate(1);
-            }
-            let rows = seat_studies::sensed::sensing_study(&cfg, v0, &a.control_periods, &variants).map_err(run_err("sensing run"))?;
-            emit(format, || output::table::sensing(&rows), &rows);
-            if let Some(dir) = out {
-                write_json(&rows, &dir.join("sensing.json"))?;
-                // The references the figure draws the curves against: the passive MR seat and the
-                // loop that reads the state, at each control period.
-                let measure = |m: &seat_sim::RunMeasures| [m.forces_kn.pelvis, m.peaks.seat.decel_g];
-                let ts = cfg.scenario.crash.duration;
-                let passive = seat_studies::offline_run(&cfg, seat_sim::RunSpec::crash(&cfg, seat_sim::Suspension::PassiveMr, v0, ts))
-                    .map_err(run_err("passive MR run"))?;
-                let mut ideal = Vec::new();
-                for &p in &a.control_periods {
-                    let mut c = cfg.clone();
-                    c.numerics.control_period = p;
-                    let r = seat_studies::offline_run(&c, seat_sim::RunSpec::crash(&c, seat_sim::Suspension::SemiActive, v0, ts))
-                        .map_err(run_err("semi-active run"))?;
-                    ideal.push((p, measure(&r.measures)));
-                }
-                let png = dir.join("sensing.png");
-                plots::sensing(&rows, &ideal, measure(&passive.measures), &png)
-                    .map_err(|e| Failure::Run(format!("{}: {e}", png.display())))?;
-            }
-        }
-        Command::DropRecord(a) => {
-            let Some(dir) = out else {
-                return Err(Failure::Usage("drop-record needs --out DIR (where drop.csv and drop.json go)".into()));
-            };
-            let v0 = a.v0.unwrap_or(cfg.scenario.crash.sink_rate);
-            check_crash(&cfg, v0, cfg.scenario.crash.duration)?;
-            let suspension = a.suspension.list();
-            let [suspension] = suspension[..] else {
-                return Err(Failure::Usage("drop-record records one seat: --suspension hydraulic | passive-mr | semi-active".into()));
-            };
-            let spec = seat_sim::RunSpec::crash(&cfg, suspension, v0, cfg.scenario.crash.duration);
-            let rec = seat_studies::sensed::record_drop(&cfg, spec, &cfg.sensors).map_err(run_err("drop record"))?;
-            let csv_path = dir.join("drop.csv");
-            let mut w = csv::Writer::from_path(&csv_path).map_err(|e| Failure::Run(format!("{}: {e}", csv_path.display())))?;
-            for f in &rec.frames {
-                w.serialize(f).map_err(|e| Failure::Run(format!("{}: {e}", csv_path.display())))?;
-            }
-            w.flush().map_err(|e| Failure::Run(format!("{}: {e}", csv_path.display())))?;
-            let meta = serde_json::json!({
-                "impact_velocity_m_s": rec.impact_velocity,
-                "sink_rate_m_s": v0,
-                "suspension": suspension.name(),
-                "source": "simulated by `seat-testbed drop-record` through the [sensors] DAQ models, not a measured drop",
-                "columns": {"time_s": "s, 0 at impact", "floor_g": "floor accelerometer, specific force z up, g", "seat_g": "seat-pan accelerometer, specific force z up, g", "stroke_mm": "stroke z1 - z0, compression positive, mm"},
-            });
-            write_json(&meta, &dir.join("drop.json"))?;
-            eprintln!(
-                "drop-record: {} frames -> {}, light gate {:.3} m/s -> {}",
-                rec.frames.len(),
-                csv_path.display(),
-                rec.impact_velocity,
-                dir.join("drop.json").display()
-            );
-        }
-        Command::Compare(a) => compare::run(&cfg, &a, format, out)?,
+        Command::Shock(a) => shock(&cfg, &a, out),
+        Command::Sweep(a) => sweep(&cfg, &a, out),
+        Command::Vibration(a) => vibration(&cfg, &a, out),
+        Command::Figures(a) => figures(&cfg, &a, out),
+        Command::Report(a) => match &a.recording {
+            Some(path) => report_recording(path, out),
+            None => report_runs(&cfg, a.dir.as_deref().expect("clap requires DIR without --recording"), out),
+        },
+        Command::Sensing(a) => sensing(&cfg, &a, out),
+        Command::DropRecord(a) => drop_record(&cfg, &a, out),
+        Command::Compare(a) => compare::run(&cfg, &a, out),
         Command::Config => unreachable!("handled above"),
     }
+}
+
+/// `shock`: one crash per suspension (Fig. 4), for the occupant and pulse preset if given.
+fn shock(cfg: &Config, a: &cli::ShockArgs, out: Out) -> Result<(), Failure> {
+    let mut cfg = cfg.clone();
+    if let Some(o) = &a.occupant {
+        let occ = seat_config::Occupant::from_name(o).ok_or_else(|| {
+            Failure::Usage(format!("--occupant `{o}`: allowed hybrid3-5f, hybrid3-50m, hybrid3-95m or a whole-body mass in kg, 20 to 200"))
+        })?;
+        cfg.model = occ.apply(&cfg.model);
+    }
+    if let Some(p) = &a.pulse {
+        let preset = seat_config::PulsePreset::from_name(p).ok_or_else(|| {
+            Failure::Usage(format!("--pulse `{p}`: allowed {}", seat_config::PulsePreset::ALL.map(|p| p.name()).join(", ")))
+        })?;
+        preset.apply(&mut cfg.scenario.crash);
+    }
+    let v0 = a.v0.unwrap_or(cfg.scenario.crash.sink_rate);
+    let ts = a.ts.unwrap_or(cfg.scenario.crash.duration);
+    check_crash(&cfg, v0, ts)?;
+    let spec = report::ShockSpec { sink_rate: v0, shock_duration: ts, suspensions: a.suspension.list(), input: a.input.into() };
+    let r = report::shock(&cfg, &spec, &Thresholds::default()).map_err(run_err("shock run"))?;
+    out.emit(|| output::table::shock(&r), &r);
+    if let Some(dir) = out.dir {
+        write_shock(&r, dir)?;
+    }
+    Ok(())
+}
+
+/// `sweep`: peak forces and HIC15 over sink rates, and the threshold crossings (Fig. 5).
+fn sweep(cfg: &Config, a: &cli::SweepArgs, out: Out) -> Result<(), Failure> {
+    check_range(a.from, a.to, Some(a.step), "m/s").map_err(Failure::Usage)?;
+    let ts = a.ts.unwrap_or(cfg.scenario.crash.duration);
+    check_crash(cfg, a.from, ts)?;
+    let spec = report::SweepSpec { from: a.from, to: a.to, step: a.step, shock_duration: ts, suspensions: a.suspension.list() };
+    let r = report::sweep(cfg, &spec, &Thresholds::default()).map_err(run_err("sweep run"))?;
+    out.emit(|| output::table::sweep(&r, a.table_step), &r);
+    if let Some(dir) = out.dir {
+        write_sweep(&r, dir)?;
+    }
+    Ok(())
+}
+
+/// `vibration`: transmissibility per segment over log-spaced frequencies (Fig. 3).
+fn vibration(cfg: &Config, a: &cli::VibrationArgs, out: Out) -> Result<(), Failure> {
+    check_range(a.from, a.to, None, "Hz").map_err(Failure::Usage)?;
+    let spec = report::VibrationSpec { from: a.from, to: a.to, points: a.points, suspensions: a.suspension.list() };
+    let r = report::vibration(cfg, &spec).map_err(run_err("vibration run"))?;
+    out.emit(|| output::table::vibration(&r), &r);
+    if let Some(dir) = out.dir {
+        write_vibration(&r, dir)?;
+    }
+    Ok(())
+}
+
+/// `figures`: the three studies over the paper's ranges, every file into `--out`, the list of
+/// files on stdout.
+fn figures(cfg: &Config, a: &cli::FiguresArgs, out: Out) -> Result<(), Failure> {
+    let Some(dir) = out.dir else {
+        return Err(Failure::Usage("figures needs --out DIR (where the PNG, CSV and JSON files go)".into()));
+    };
+    let v0 = a.v0.unwrap_or(cfg.scenario.crash.sink_rate);
+    let ts = a.ts.unwrap_or(cfg.scenario.crash.duration);
+    check_crash(cfg, v0, ts)?;
+    let (th, all) = (Thresholds::default(), seat_sim::Suspension::ALL.to_vec());
+    let shock_spec =
+        report::ShockSpec { sink_rate: v0, shock_duration: ts, suspensions: all.clone(), input: report::ControllerInput::State };
+    let shock = report::shock(cfg, &shock_spec, &th).map_err(run_err("shock run"))?;
+    let mut files = write_shock(&shock, dir)?;
+    let sweep_spec = report::SweepSpec { from: 6.1, to: 12.2, step: a.step, shock_duration: ts, suspensions: all.clone() };
+    let sweep = report::sweep(cfg, &sweep_spec, &th).map_err(run_err("sweep run"))?;
+    files.extend(write_sweep(&sweep, dir)?);
+    let vibration_spec = report::VibrationSpec { from: 0.5, to: 20.0, points: a.points, suspensions: all };
+    let vib = report::vibration(cfg, &vibration_spec).map_err(run_err("vibration run"))?;
+    files.extend(write_vibration(&vib, dir)?);
+    match out.format {
+        Format::Json => {
+            let list: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
+            print!("{}", output::json::to_string(&serde_json::json!({ "study": "figures", "files": list })));
+        }
+        Format::Table => {
+            println!("Wrote {} files into {}:", files.len(), dir.display());
+            for f in &files {
+                println!("  {}", f.display());
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `report --recording CSV`: the J211-filtered certification measures of one recording.
+fn report_recording(path: &Path, out: Out) -> Result<(), Failure> {
+    let usage = |e: &dyn std::fmt::Display| Failure::Usage(format!("--recording {}: {e}", path.display()));
+    let file = std::fs::File::open(path).map_err(|e| usage(&e))?;
+    let h = seat_sim::history_from_channels_csv(file).map_err(|e| usage(&e))?;
+    let c = seat_sim::certification(&h).map_err(|e| usage(&e))?;
+    out.emit(|| certification_table(&c), &c);
+    if let Some(dir) = out.dir {
+        write_json(&c, &dir.join("certification.json"))?;
+    }
+    Ok(())
+}
+
+/// `report DIR`: the shock tables of the node pair's runs from the plant's reports in `dir`;
+/// with `--out`, their JSON and Fig. 4 from the recorded histories.
+fn report_runs(cfg: &Config, dir: &Path, out: Out) -> Result<(), Failure> {
+    let histories = if out.dir.is_some() { plant_reports::Histories::Read } else { plant_reports::Histories::Skip };
+    let pr = plant_reports::read(cfg, dir, &Thresholds::default(), histories).map_err(Failure::Usage)?;
+    out.emit(|| output::table::shock(&pr.shock) + &plant_reports::runs_table(&pr.runs), &pr.shock);
+    if let Some(dir) = out.dir {
+        write_json(&pr.shock, &dir.join("shock.json"))?;
+        if !pr.shock.runs.is_empty() {
+            plots::fig4(&pr.shock, &dir.join("fig4_shock_response.png")).map_err(run_err("plotting Fig. 4"))?;
+        }
+    }
+    Ok(())
+}
+
+/// `sensing`: the semi-active seat through the drop tower's instruments and the estimator, at
+/// each control period and for each instrument variant; with `--out`, its JSON and figure.
+fn sensing(cfg: &Config, a: &cli::SensingArgs, out: Out) -> Result<(), Failure> {
+    let v0 = a.v0.unwrap_or(cfg.scenario.crash.sink_rate);
+    check_crash(cfg, v0, cfg.scenario.crash.duration)?;
+    for &p in &a.control_periods {
+        seat_config::limits::CONTROL_PERIOD.check("--control-periods", p).map_err(|e| Failure::Usage(e.to_string()))?;
+    }
+    let mut variants = seat_studies::sensed::sensing_variants();
+    if a.default_only {
+        variants.truncate(1);
+    }
+    let rows = seat_studies::sensed::sensing_study(cfg, v0, &a.control_periods, &variants).map_err(run_err("sensing run"))?;
+    out.emit(|| output::table::sensing(&rows), &rows);
+    if let Some(dir) = out.dir {
+        write_json(&rows, &dir.join("sensing.json"))?;
+        sensing_figure(cfg, v0, &a.control_periods, &rows, &dir.join("sensing.png"))?;
+    }
+    Ok(())
+}
+
+/// The sensing figure, drawn against its references: the passive MR seat and the loop that
+/// reads the state, at each control period.
+fn sensing_figure(cfg: &Config, v0: f64, periods: &[f64], rows: &[seat_studies::sensed::SensingRow], png: &Path) -> Result<(), Failure> {
+    let measure = |m: &seat_sim::RunMeasures| [m.forces_kn.pelvis, m.peaks.seat.decel_g];
+    let ts = cfg.scenario.crash.duration;
+    let passive = seat_studies::offline_run(cfg, seat_sim::RunSpec::crash(cfg, seat_sim::Suspension::PassiveMr, v0, ts))
+        .map_err(run_err("passive MR run"))?;
+    let mut ideal = Vec::new();
+    for &p in periods {
+        let mut c = cfg.clone();
+        c.numerics.control_period = p;
+        let r = seat_studies::offline_run(&c, seat_sim::RunSpec::crash(&c, seat_sim::Suspension::SemiActive, v0, ts))
+            .map_err(run_err("semi-active run"))?;
+        ideal.push((p, measure(&r.measures)));
+    }
+    plots::sensing(rows, &ideal, measure(&passive.measures), png).map_err(|e| Failure::Run(format!("{}: {e}", png.display())))
+}
+
+/// `drop-record`: a simulated drop of one seat as the DAQ's raw channels (drop.csv) and its
+/// light-gate velocity (drop.json) in `--out`.
+fn drop_record(cfg: &Config, a: &cli::DropRecordArgs, out: Out) -> Result<(), Failure> {
+    let Some(dir) = out.dir else {
+        return Err(Failure::Usage("drop-record needs --out DIR (where drop.csv and drop.json go)".into()));
+    };
+    let v0 = a.v0.unwrap_or(cfg.scenario.crash.sink_rate);
+    check_crash(cfg, v0, cfg.scenario.crash.duration)?;
+    let suspension = a.suspension.list();
+    let [suspension] = suspension[..] else {
+        return Err(Failure::Usage("drop-record records one seat: --suspension hydraulic | passive-mr | semi-active".into()));
+    };
+    let spec = seat_sim::RunSpec::crash(cfg, suspension, v0, cfg.scenario.crash.duration);
+    let rec = seat_studies::sensed::record_drop(cfg, spec, &cfg.sensors).map_err(run_err("drop record"))?;
+    let csv_path = dir.join("drop.csv");
+    write_csv_rows(&rec.frames, &csv_path)?;
+    let meta = serde_json::json!({
+        "impact_velocity_m_s": rec.impact_velocity,
+        "sink_rate_m_s": v0,
+        "suspension": suspension.name(),
+        "source": "simulated by `seat-testbed drop-record` through the [sensors] DAQ models, not a measured drop",
+        "columns": {"time_s": "s, 0 at impact", "floor_g": "floor accelerometer, specific force z up, g", "seat_g": "seat-pan accelerometer, specific force z up, g", "stroke_mm": "stroke z1 - z0, compression positive, mm"},
+    });
+    write_json(&meta, &dir.join("drop.json"))?;
+    eprintln!(
+        "drop-record: {} frames -> {}, light gate {:.3} m/s -> {}",
+        rec.frames.len(),
+        csv_path.display(),
+        rec.impact_velocity,
+        dir.join("drop.json").display()
+    );
     Ok(())
 }
 
@@ -268,15 +330,18 @@ fn certification_table(c: &seat_sim::Certification) -> String {
     )
 }
 
-fn emit<T: serde::Serialize>(format: Format, table: impl FnOnce() -> String, value: &T) {
-    match format {
-        Format::Table => print!("{}", table()),
-        Format::Json => print!("{}", output::json::to_string(value)),
-    }
-}
-
 fn write_json<T: serde::Serialize>(value: &T, path: &Path) -> Result<(), Failure> {
     std::fs::write(path, output::json::to_string(value)).map_err(|e| Failure::Run(format!("{}: {e}", path.display())))
+}
+
+/// One CSV file of serde rows (the header is the row type's field names).
+fn write_csv_rows<T: serde::Serialize>(rows: &[T], path: &Path) -> Result<(), Failure> {
+    let fail = |e: csv::Error| Failure::Run(format!("{}: {e}", path.display()));
+    let mut w = csv::Writer::from_path(path).map_err(fail)?;
+    for row in rows {
+        w.serialize(row).map_err(fail)?;
+    }
+    w.flush().map_err(|e| Failure::Run(format!("{}: {e}", path.display())))
 }
 
 fn write_shock(r: &report::ShockReport, dir: &Path) -> Result<Vec<PathBuf>, Failure> {

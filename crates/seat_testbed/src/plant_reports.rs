@@ -49,10 +49,18 @@ pub fn read_history(path: &Path) -> Result<History, String> {
     History::read_csv(std::io::BufReader::new(file)).map_err(|e| format!("{}: {e}", path.display()))
 }
 
+/// Whether [`read`] also loads each run's recorded time history (`<suspension>.csv`): Fig. 4
+/// needs them, the tables do not.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Histories {
+    Skip,
+    Read,
+}
+
 /// Reads every `DIR/<suspension>_report.json` (paper order: hydraulic, passive-mr, semi-active).
-/// Err(usage) when there is none or they disagree on the crash; the CSVs are read when
-/// `with_history` (for Fig. 4).
-pub fn read(cfg: &Config, dir: &Path, th: &Thresholds, with_history: bool) -> Result<PlantReports, String> {
+/// Err(usage) when there is none or they disagree on the crash; the CSVs are read (where
+/// present) when `histories` is [`Histories::Read`].
+pub fn read(cfg: &Config, dir: &Path, th: &Thresholds, histories: Histories) -> Result<PlantReports, String> {
     if !dir.is_dir() {
         return Err(format!("report: `{}` is not a directory", dir.display()));
     }
@@ -89,7 +97,7 @@ pub fn read(cfg: &Config, dir: &Path, th: &Thresholds, with_history: bool) -> Re
         let m = rep.measures;
         entries.push((s, ShockEntry { measures: m, injury: m.injury(th) }));
         let csv = dir.join(format!("{}.csv", s.name()));
-        if with_history && csv.exists() {
+        if histories == Histories::Read && csv.exists() {
             let h = read_history(&csv)?;
             let mut spec = RunSpec::crash(cfg, s, v0, ts);
             spec.control_period = rep.control_period;

@@ -55,8 +55,32 @@ pub struct ShockReport {
     pub runs: Vec<RunResult>,
 }
 
-pub fn shock(cfg: &Config, v0: f64, ts: f64, which: &[Suspension], th: &Thresholds, sensed: bool) -> Result<ShockReport, RunError> {
-    let runs = if sensed { studies::shock_through_sensors(cfg, v0, ts, which)? } else { studies::shock(cfg, v0, ts, which)? };
+/// What the semi-active seat's controller reads, as mr_controller_node's `input` parameter.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ControllerInput {
+    /// The plant's state itself.
+    State,
+    /// The estimate from the rig's instruments (`[sensors]` of the config).
+    Sensors,
+}
+
+/// One crash per suspension (Fig. 4).
+#[derive(Debug, Clone)]
+pub struct ShockSpec {
+    /// v0, m/s.
+    pub sink_rate: f64,
+    /// t_s, s.
+    pub shock_duration: f64,
+    pub suspensions: Vec<Suspension>,
+    pub input: ControllerInput,
+}
+
+pub fn shock(cfg: &Config, spec: &ShockSpec, th: &Thresholds) -> Result<ShockReport, RunError> {
+    let (v0, ts, which) = (spec.sink_rate, spec.shock_duration, &spec.suspensions[..]);
+    let runs = match spec.input {
+        ControllerInput::State => studies::shock(cfg, v0, ts, which)?,
+        ControllerInput::Sensors => studies::shock_through_sensors(cfg, v0, ts, which)?,
+    };
     let entries = runs
         .iter()
         .map(|r| {
@@ -135,10 +159,22 @@ pub struct SweepReport {
     pub suspensions: BySuspension<SweepEntry>,
 }
 
-pub fn sweep(cfg: &Config, from: f64, to: f64, step: f64, ts: f64, which: &[Suspension], th: &Thresholds) -> Result<SweepReport, RunError> {
+/// The sink-rate sweep (Fig. 5): every rate from `from` to `to` by `step`, m/s.
+#[derive(Debug, Clone)]
+pub struct SweepSpec {
+    pub from: f64,
+    pub to: f64,
+    pub step: f64,
+    /// t_s, s.
+    pub shock_duration: f64,
+    pub suspensions: Vec<Suspension>,
+}
+
+pub fn sweep(cfg: &Config, spec: &SweepSpec, th: &Thresholds) -> Result<SweepReport, RunError> {
+    let SweepSpec { from, to, step, shock_duration: ts, ref suspensions } = *spec;
     let rates = studies::sink_rates(from, to, step);
-    let bar = progress::bar((rates.len() * which.len()) as u64, "sink-rate sweep");
-    let series = studies::sweep(cfg, &rates, ts, which, th, &|| bar.inc(1))?;
+    let bar = progress::bar((rates.len() * suspensions.len()) as u64, "sink-rate sweep");
+    let series = studies::sweep(cfg, &rates, ts, suspensions, th, &|| bar.inc(1))?;
     bar.finish_and_clear();
     let entries = series
         .into_iter()
@@ -174,10 +210,19 @@ pub struct VibrationReport {
     pub suspensions: BySuspension<VibrationEntry>,
 }
 
-pub fn vibration(cfg: &Config, from: f64, to: f64, points: usize, which: &[Suspension]) -> Result<VibrationReport, RunError> {
-    let freqs = studies::log_frequencies(from, to, points);
-    let bar = progress::bar((freqs.len() * which.len()) as u64, "vibration");
-    let series = studies::vibration(cfg, &freqs, which, &|| bar.inc(1))?;
+/// The vibration study (Fig. 3): `points` log-spaced frequencies from `from` to `to`, Hz.
+#[derive(Debug, Clone)]
+pub struct VibrationSpec {
+    pub from: f64,
+    pub to: f64,
+    pub points: usize,
+    pub suspensions: Vec<Suspension>,
+}
+
+pub fn vibration(cfg: &Config, spec: &VibrationSpec) -> Result<VibrationReport, RunError> {
+    let freqs = studies::log_frequencies(spec.from, spec.to, spec.points);
+    let bar = progress::bar((freqs.len() * spec.suspensions.len()) as u64, "vibration");
+    let series = studies::vibration(cfg, &freqs, &spec.suspensions, &|| bar.inc(1))?;
     bar.finish_and_clear();
     let entries = series.into_iter().map(|s| (s.suspension, VibrationEntry { rows: s.rows })).collect();
     Ok(VibrationReport {
