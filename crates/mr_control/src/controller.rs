@@ -33,35 +33,72 @@ pub enum ControlLaw {
     SoftLanding(SoftLandingParams),
 }
 
+/// Which law, without its parameters: the `law` a user names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LawKind {
+    Rclf,
+    Constant,
+    Off,
+    Skyhook,
+    Groundhook,
+    SoftLanding,
+}
+
+impl seat_config::Choice for LawKind {
+    const ALL: &'static [Self] =
+        &[LawKind::Rclf, LawKind::Constant, LawKind::Off, LawKind::Skyhook, LawKind::Groundhook, LawKind::SoftLanding];
+    fn name(self) -> &'static str {
+        match self {
+            LawKind::Rclf => "rclf",
+            LawKind::Constant => "constant",
+            LawKind::Off => "off",
+            LawKind::Skyhook => "skyhook",
+            LawKind::Groundhook => "groundhook",
+            LawKind::SoftLanding => "soft_landing",
+        }
+    }
+}
+seat_config::choice_from_str!(LawKind);
+
 impl ControlLaw {
-    /// Every law's name, as [`ControlLaw::name`] gives it and [`ControlLaw::from_name`] takes it.
+    /// Every law's name, as [`ControlLaw::name`] gives it and [`ControlLaw::from_name`] takes it
+    /// (the names of [`LawKind`], in its order: tested).
     pub const NAMES: [&'static str; 6] = ["rclf", "constant", "off", "skyhook", "groundhook", "soft_landing"];
 
-    /// The law's name (its serde `type`): one of [`ControlLaw::NAMES`].
-    pub fn name(&self) -> &'static str {
+    /// The law's kind.
+    pub fn kind(&self) -> LawKind {
         match self {
-            ControlLaw::Rclf(_) => "rclf",
-            ControlLaw::Constant(_) => "constant",
-            ControlLaw::Off => "off",
-            ControlLaw::Skyhook(_) => "skyhook",
-            ControlLaw::Groundhook(_) => "groundhook",
-            ControlLaw::SoftLanding(_) => "soft_landing",
+            ControlLaw::Rclf(_) => LawKind::Rclf,
+            ControlLaw::Constant(_) => LawKind::Constant,
+            ControlLaw::Off => LawKind::Off,
+            ControlLaw::Skyhook(_) => LawKind::Skyhook,
+            ControlLaw::Groundhook(_) => LawKind::Groundhook,
+            ControlLaw::SoftLanding(_) => LawKind::SoftLanding,
         }
     }
 
-    /// The law called `name` (exactly as in [`ControlLaw::NAMES`]) with its defaults from `cfg`:
-    /// each parameter struct's `from_model`, and for `constant` the passive MR seat's
-    /// `mr_damper.passive_yield_force`. None for an unknown name.
+    /// The law's name (its serde `type`): one of [`ControlLaw::NAMES`].
+    pub fn name(&self) -> &'static str {
+        seat_config::Choice::name(self.kind())
+    }
+
+    /// The law called `name` (exactly as in [`ControlLaw::NAMES`]) with its defaults from `cfg`.
+    /// None for an unknown name.
     pub fn from_name(name: &str, cfg: &seat_config::ModelConfig) -> Option<ControlLaw> {
-        Some(match name {
-            "rclf" => ControlLaw::Rclf(RclfParams::from_model(cfg)),
-            "constant" => ControlLaw::Constant(cfg.mr_damper.passive_yield_force),
-            "off" => ControlLaw::Off,
-            "skyhook" => ControlLaw::Skyhook(SkyhookParams::from_model(cfg)),
-            "groundhook" => ControlLaw::Groundhook(GroundhookParams::from_model(cfg)),
-            "soft_landing" => ControlLaw::SoftLanding(SoftLandingParams::from_model(cfg)),
-            _ => return None,
-        })
+        name.parse().ok().map(|kind| ControlLaw::of_kind(kind, cfg))
+    }
+
+    /// The law of `kind` with its defaults from `cfg`: each parameter struct's `from_model`, and
+    /// for `constant` the passive MR seat's `mr_damper.passive_yield_force`.
+    pub fn of_kind(kind: LawKind, cfg: &seat_config::ModelConfig) -> ControlLaw {
+        match kind {
+            LawKind::Rclf => ControlLaw::Rclf(RclfParams::from_model(cfg)),
+            LawKind::Constant => ControlLaw::Constant(cfg.mr_damper.passive_yield_force),
+            LawKind::Off => ControlLaw::Off,
+            LawKind::Skyhook => ControlLaw::Skyhook(SkyhookParams::from_model(cfg)),
+            LawKind::Groundhook => ControlLaw::Groundhook(GroundhookParams::from_model(cfg)),
+            LawKind::SoftLanding => ControlLaw::SoftLanding(SoftLandingParams::from_model(cfg)),
+        }
     }
 }
 

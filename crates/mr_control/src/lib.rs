@@ -28,7 +28,7 @@ pub mod lie;
 pub mod skyhook;
 pub mod soft_landing;
 
-pub use controller::{ControlLaw, Controller, ControllerParams, YieldForceOutput};
+pub use controller::{ControlLaw, Controller, ControllerParams, LawKind, YieldForceOutput};
 pub use error::ControlError;
 pub use groundhook::{groundhook_force, groundhook_on, GroundhookParams};
 pub use lag::FirstOrderLag;

@@ -345,6 +345,7 @@ fn serde_from_toml_and_round_trip() {
 fn laws_by_name() {
     let cfg = ModelConfig::default();
     assert_eq!(ControlLaw::NAMES, ["rclf", "constant", "off", "skyhook", "groundhook", "soft_landing"]);
+    assert_eq!(ControlLaw::NAMES.to_vec(), <mr_control::LawKind as seat_config::Choice>::names());
     for name in ControlLaw::NAMES {
         let law = ControlLaw::from_name(name, &cfg).unwrap();
         assert_eq!(law.name(), name);

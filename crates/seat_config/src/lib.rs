@@ -14,6 +14,7 @@
 //! Coordinates follow the paper: every displacement is positive downward (the direction of the
 //! initial sink velocity); SI units throughout.
 
+mod choice;
 mod config;
 mod flat;
 pub mod limits;
@@ -24,6 +25,7 @@ mod scenario;
 mod sensors;
 mod validate;
 
+pub use choice::{Choice, UnknownChoice};
 pub use config::Config;
 pub use limits::{Bound, Limit};
 pub use model::*;

@@ -18,6 +18,10 @@ use crate::ModelConfig;
 /// Whole-body mass of the Hybrid III 50th-percentile male, kg: the paper's occupant.
 pub const HYBRID_III_50M_MASS: f64 = 78.2;
 
+/// The whole-body masses an occupant may be given, kg: the span the scaling is meant for (a
+/// small child to well past the 95th male).
+pub const MASS_RANGE: std::ops::RangeInclusive<f64> = 20.0..=200.0;
+
 /// An occupant size.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Occupant {
@@ -29,6 +33,28 @@ pub enum Occupant {
     Hybrid3Male95th,
     /// Any whole-body mass, kg, scaled from the 50th male the same way (a mass sweep).
     Mass(f64),
+}
+
+impl std::str::FromStr for Occupant {
+    type Err = crate::UnknownChoice;
+
+    /// A preset's name, or a mass in kg ("85" or "85kg") within [`MASS_RANGE`].
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        if let Some(p) = Self::PRESETS.into_iter().find(|p| p.name() == s) {
+            return Ok(p);
+        }
+        let mass = s.strip_suffix("kg").unwrap_or(s).parse::<f64>().ok().filter(|m| m.is_finite() && MASS_RANGE.contains(m));
+        mass.map(Occupant::Mass).ok_or_else(|| crate::UnknownChoice::new(s, Self::allowed()))
+    }
+}
+
+impl Occupant {
+    /// The allowed values in words: the presets, then the mass range.
+    pub fn allowed() -> Vec<String> {
+        let mut names: Vec<String> = Self::PRESETS.iter().map(|p| p.name()).collect();
+        names.push(format!("a whole-body mass in kg, {} to {}", MASS_RANGE.start(), MASS_RANGE.end()));
+        names
+    }
 }
 
 /// The ratios an occupant is scaled by.
@@ -54,11 +80,7 @@ impl Occupant {
 
     /// A preset's name, or a mass in kg ("85" or "85kg").
     pub fn from_name(s: &str) -> Option<Self> {
-        if let Some(p) = Self::PRESETS.into_iter().find(|p| p.name() == s) {
-            return Some(p);
-        }
-        let m: f64 = s.strip_suffix("kg").unwrap_or(s).parse().ok()?;
-        (m.is_finite() && (20.0..=200.0).contains(&m)).then_some(Occupant::Mass(m))
+        s.parse().ok()
     }
 
     /// Whole-body mass, kg.

@@ -4,6 +4,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::Choice;
+
 /// Both load cases; a run uses one of them.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
@@ -23,20 +25,24 @@ pub enum Gravity {
     Static,
 }
 
-impl Gravity {
-    pub fn name(self) -> &'static str {
+impl Choice for Gravity {
+    const ALL: &'static [Self] = &[Gravity::None, Gravity::Static];
+    fn name(self) -> &'static str {
         match self {
             Gravity::None => "none",
             Gravity::Static => "static",
         }
     }
+}
+crate::choice_from_str!(Gravity);
+
+impl Gravity {
+    pub fn name(self) -> &'static str {
+        Choice::name(self)
+    }
 
     pub fn from_name(s: &str) -> Option<Self> {
-        match s {
-            "none" => Some(Gravity::None),
-            "static" => Some(Gravity::Static),
-            _ => None,
-        }
+        Self::parse(s).ok()
     }
 }
 
@@ -53,16 +59,24 @@ pub enum PulseShape {
     Triangle,
 }
 
-impl PulseShape {
-    pub fn name(self) -> &'static str {
+impl Choice for PulseShape {
+    const ALL: &'static [Self] = &[PulseShape::HalfSine, PulseShape::Triangle];
+    fn name(self) -> &'static str {
         match self {
             PulseShape::HalfSine => "half_sine",
             PulseShape::Triangle => "triangle",
         }
     }
+}
+crate::choice_from_str!(PulseShape);
+
+impl PulseShape {
+    pub fn name(self) -> &'static str {
+        Choice::name(self)
+    }
 
     pub fn from_name(s: &str) -> Option<Self> {
-        [PulseShape::HalfSine, PulseShape::Triangle].into_iter().find(|p| p.name() == s)
+        Self::parse(s).ok()
     }
 
     /// Peak floor deceleration of a pulse of sink rate v0 and duration t, m/s².
@@ -95,19 +109,27 @@ pub enum PulsePreset {
     MilS58095a,
 }
 
-impl PulsePreset {
-    pub const ALL: [PulsePreset; 3] = [PulsePreset::Paper, PulsePreset::Cfr27_562, PulsePreset::MilS58095a];
-
-    pub fn name(self) -> &'static str {
+impl Choice for PulsePreset {
+    const ALL: &'static [Self] = &PulsePreset::ALL;
+    fn name(self) -> &'static str {
         match self {
             PulsePreset::Paper => "paper",
             PulsePreset::Cfr27_562 => "14cfr27.562",
             PulsePreset::MilS58095a => "mil-s-58095a",
         }
     }
+}
+crate::choice_from_str!(PulsePreset);
+
+impl PulsePreset {
+    pub const ALL: [PulsePreset; 3] = [PulsePreset::Paper, PulsePreset::Cfr27_562, PulsePreset::MilS58095a];
+
+    pub fn name(self) -> &'static str {
+        Choice::name(self)
+    }
 
     pub fn from_name(s: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|p| p.name() == s)
+        Self::parse(s).ok()
     }
 
     /// (shape, v0 m/s, duration s).

@@ -37,20 +37,24 @@ pub enum Mode {
     Realtime,
 }
 
-impl Mode {
-    pub fn name(self) -> &'static str {
+impl seat_config::Choice for Mode {
+    const ALL: &'static [Self] = &[Mode::Lockstep, Mode::Realtime];
+    fn name(self) -> &'static str {
         match self {
             Mode::Lockstep => "lockstep",
             Mode::Realtime => "realtime",
         }
     }
+}
+seat_config::choice_from_str!(Mode);
+
+impl Mode {
+    pub fn name(self) -> &'static str {
+        seat_config::Choice::name(self)
+    }
 
     pub fn from_name(s: &str) -> Option<Self> {
-        match s {
-            "lockstep" => Some(Mode::Lockstep),
-            "realtime" => Some(Mode::Realtime),
-            _ => None,
-        }
+        s.parse().ok()
     }
 }
 

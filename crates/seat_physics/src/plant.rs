@@ -22,20 +22,29 @@ pub enum Suspension {
     SemiActive,
 }
 
-impl Suspension {
-    pub const ALL: [Suspension; 3] = [Suspension::Hydraulic, Suspension::PassiveMr, Suspension::SemiActive];
-
+impl seat_config::Choice for Suspension {
+    const ALL: &'static [Self] = &Suspension::ALL;
     /// The name used on the command line, in JSON and on the wire.
-    pub fn name(self) -> &'static str {
+    fn name(self) -> &'static str {
         match self {
             Suspension::Hydraulic => "hydraulic",
             Suspension::PassiveMr => "passive-mr",
             Suspension::SemiActive => "semi-active",
         }
     }
+}
+seat_config::choice_from_str!(Suspension);
+
+impl Suspension {
+    pub const ALL: [Suspension; 3] = [Suspension::Hydraulic, Suspension::PassiveMr, Suspension::SemiActive];
+
+    /// The name used on the command line, in JSON and on the wire.
+    pub fn name(self) -> &'static str {
+        seat_config::Choice::name(self)
+    }
 
     pub fn from_name(s: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|x| x.name() == s)
+        s.parse().ok()
     }
 
     /// Whether F0 comes from a controller (only then does the plant wait for commands).
