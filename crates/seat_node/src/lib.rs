@@ -4,7 +4,9 @@
 //! run parameters from [`seat_config::limits`], topic creation from the [`seat_msgs::topics`]
 //! table, header stamps, and the rig's instruments on standard topics ([`sensor_wire`]).
 
+pub mod admission;
 pub mod diagnostics;
+pub mod param_table;
 pub mod peer_names;
 pub mod qos_watch;
 pub mod sensor_wire;
