@@ -1,171 +1,23 @@
-//! The plant's ROS parameters: their names, defaults (from the configuration: the paper's
-//! values, or `model_config_file`) and the typed settings of one run built from them. Every
-//! quantity has one parameter, checked against its one range in `seat_config::limits`; errors
+//! One run's typed settings, read from the plant's parameters ([`crate::params`]). Every
+//! quantity has one parameter, checked against its one range in `seat_config::limits`, whatever
+//! the scenario (a bad value is refused when it is set, not when a later run needs it); errors
 //! name the parameter and its allowed range.
 
-use ros2_client::ParameterValue;
-use seat_config::{check_pulse, check_window, limits, Config, Gravity, ModelConfig, Occupant, PulseShape};
+use seat_config::{check_pulse, check_window, Config, ModelConfig, Occupant};
 use seat_loop::{LoopSettings, Mode};
-use seat_node::{param_bool, param_f64, param_string, param_yield_force, NodeError};
+use seat_node::param_table::Values;
+use seat_node::NodeError;
 use seat_physics::{Excitation, FloorTable, Suspension};
 use seat_sim::RunSpec;
 
-pub type Params = Vec<(String, ParameterValue)>;
-
-/// Parameters that define the model: refused while a run is in progress (a run must stay
-/// one model from start to end).
-pub fn is_model_parameter(name: &str) -> bool {
-    name.starts_with(seat_node::MODEL_PREFIX) || name == "physics_step"
-}
-
-/// Why a parameter cannot be set now (None: it can). `running`: a run is in progress.
-pub fn refusal(name: &str, running: bool) -> Option<String> {
-    match name {
-        "model_config_file" => Some("`model_config_file` is read at start-up only; set `model.*` parameters or restart the node".into()),
-        "autostart" => Some("`autostart` is read at start-up only; set `start_run` to start a run".into()),
-        _ if running && is_model_parameter(name) => {
-            Some(format!("`{name}` is a model parameter and a run is in progress: refused (set it between runs)"))
-        }
-        _ => None,
-    }
-}
-
-/// Every parameter with its default.
-pub fn defaults(cfg: &Config, model_config_file: &str) -> Params {
-    let s = |v: &str| ParameterValue::String(v.into());
-    let d = ParameterValue::Double;
-    let b = ParameterValue::Boolean;
-    let (crash, vib, num) = (&cfg.scenario.crash, &cfg.scenario.vibration, &cfg.numerics);
-    let mut p: Params = vec![
-        ("mode".into(), s("lockstep")),
-        ("suspension".into(), s("semi-active")),
-        ("scenario".into(), s("crash")),
-        ("sink_rate".into(), d(crash.sink_rate)),
-        ("shock_duration".into(), d(crash.duration)),
-        ("pulse_shape".into(), s(crash.pulse_shape.name())),
-        ("occupant".into(), s("hybrid3-50m")),
-        ("vibration_frequency".into(), d(5.0)),
-        ("vibration_amplitude".into(), d(vib.amplitude)),
-        ("gravity".into(), s("auto")),
-        ("floor_csv".into(), s("")),
-        ("run_duration".into(), d(crash.run_duration)),
-        ("control_period".into(), d(num.control_period)),
-        ("realtime_period".into(), d(0.001)),
-        ("physics_step".into(), d(num.time_step)),
-        ("command_timeout".into(), d(0.02)),
-        ("lockstep_timeout".into(), d(0.5)),
-        ("discovery_settle".into(), d(0.5)),
-        ("startup_timeout".into(), d(10.0)),
-        ("fallback_yield_force".into(), d(0.0)),
-        ("command_delay".into(), d(0.0)),
-        ("output_dir".into(), s("")),
-        ("autostart".into(), b(true)),
-        ("start_run".into(), b(false)),
-        ("exit_after_run".into(), b(false)),
-        ("publish_clock".into(), b(true)),
-        ("clock_period".into(), d(0.0)),
-        ("record_period".into(), d(0.0)),
-        ("realtime_scheduling".into(), b(true)),
-        ("publish_sensors".into(), b(false)),
-        ("max_fallback_share".into(), d(0.05)),
-        ("controller_writer".into(), s("")),
-        ("controller_rebind_after".into(), d(1.0)),
-        ("model_config_file".into(), s(model_config_file)),
-    ];
-    let plant_keys: Vec<String> =
-        cfg.model.flatten().into_iter().map(|(k, _)| k).filter(|k| !CONTROLLER_ONLY.contains(&k.as_str())).collect();
-    let keys: Vec<&str> = plant_keys.iter().map(String::as_str).collect();
-    p.extend(seat_node::model_parameters(&cfg.model, Some(&keys)));
-    p
-}
-
-/// The plant's numeric run parameters and the limit each is checked against (one table: the
-/// settings, the parameter descriptors and the edge tests read it).
-pub const NUMERIC: [(&str, &seat_config::Limit); 18] = [
-    ("controller_rebind_after", &REBIND_AFTER),
-    ("record_period", &limits::RECORD_PERIOD),
-    ("max_fallback_share", &limits::FALLBACK_SHARE),
-    ("clock_period", &limits::CLOCK_PERIOD),
-    ("command_delay", &limits::COMMAND_DELAY),
-    ("sink_rate", &limits::SINK_RATE),
-    ("shock_duration", &limits::PULSE_DURATION),
-    ("run_duration", &limits::RUN_DURATION),
-    ("physics_step", &limits::TIME_STEP),
-    ("control_period", &limits::CONTROL_PERIOD),
-    ("vibration_frequency", &limits::VIBRATION_FREQUENCY),
-    ("vibration_amplitude", &limits::VIBRATION_AMPLITUDE),
-    ("command_timeout", &limits::COMMAND_TIMEOUT),
-    ("lockstep_timeout", &limits::LOCKSTEP_TIMEOUT),
-    ("discovery_settle", &limits::DISCOVERY_SETTLE),
-    ("startup_timeout", &limits::STARTUP_TIMEOUT),
-    ("realtime_period", &limits::REALTIME_PERIOD),
-    ("fallback_yield_force", &limits::YIELD_FORCE),
-];
-
-/// What each non-numeric parameter is (the descriptors' text).
-/// `controller_rebind_after`: how long the obeyed command writer must have been silent before an
-/// unpinned plant obeys another (seat_loop::writer_binding).
-pub const REBIND_AFTER: seat_config::Limit = seat_config::Limit {
-    key: "controller_rebind_after",
-    unit: "s",
-    min: seat_config::Bound::Exclusive(0.0),
-    max: seat_config::Bound::Inclusive(3600.0),
-    description: "silence of the obeyed command writer after which another is obeyed (a restarted controller); a writer is never obeyed while the bound one answers",
-};
-
-const TEXT: [(&str, &str); 16] = [
-    (
-        "controller_writer",
-        "GUID prefix (24 hex digits) of the only participant whose commands are obeyed; empty: the first command writer heard from in a run",
-    ),
-    ("pulse_shape", "crash pulse shape: half_sine (Eq. 8) | triangle (the certification pulses' shape), Δv = sink_rate over shock_duration"),
-    (
-        "occupant",
-        "hybrid3-5f | hybrid3-50m (the paper's) | hybrid3-95m | a whole-body mass in kg (20-200): the model.* occupant scaled from the 50th male (Mertz)",
-    ),
-    ("mode", "lockstep (wait for each answer; reproducible) | realtime (wall-clock loop at realtime_period)"),
-    ("suspension", "hydraulic | passive-mr | semi-active (the paper's three seats)"),
-    ("scenario", "crash (pulse of pulse_shape) | vibration (z0 = A sin 2 pi f t) | floor_csv (a measured pulse)"),
-    ("gravity", "auto (crash none, vibration static) | none | static"),
-    ("floor_csv", "CSV of a measured floor pulse (time_s, acceleration_m_s2) for scenario floor_csv"),
-    ("output_dir", "where each run writes its CSV, MCAP and report JSON (empty: nothing written)"),
-    ("autostart", "start the first run at start-up"),
-    ("start_run", "set true to start the next run (back to false when it starts)"),
-    ("exit_after_run", "exit after the run (code 1 if it failed)"),
-    ("publish_clock", "publish /clock (sim time) during a run"),
-    ("publish_sensors", "publish the [sensors] DAQ on seat/sensors/* (sensor_msgs/Imu, JointState, TwistStamped)"),
-    ("realtime_scheduling", "real time: run the loop thread SCHED_FIFO 50 with memory locked, where the OS allows"),
-    ("model_config_file", "TOML file of the model (Table 1 overrides) and [sensors]"),
-];
-
-/// Every declared parameter's descriptor (`ros2 param describe`).
-pub fn descriptors(cfg: &Config) -> Vec<ros2_client::parameters::ParameterDescriptor> {
-    defaults(cfg, "")
-        .iter()
-        .map(|(name, _)| {
-            let read_only = refusal(name, false).is_some();
-            if let Some(d) = seat_node::model_descriptor(name) {
-                return d;
-            }
-            if let Some((_, l)) = NUMERIC.iter().find(|(n, _)| n == name) {
-                return seat_node::descriptor(name, l.description, Some(l), read_only);
-            }
-            let text = TEXT.iter().find(|(n, _)| n == name).map_or("", |(_, t)| t);
-            seat_node::descriptor(name, text, None, read_only)
-        })
-        .collect()
-}
-
-/// Model quantities only the controller reads (the lag τ of Eq. 32, δ of Eq. 30): parameters
-/// of mr_controller_node, not of the plant, where setting them would change nothing.
-pub const CONTROLLER_ONLY: [&str; 2] = ["mr_damper.tau", "controller.delta_gain"];
+use crate::params::{self as P, GravitySetting, Params, Scenario};
 
 /// One run's settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunSettings {
     pub model: ModelConfig,
     pub suspension: Suspension,
-    pub scenario: String,
+    pub scenario: Scenario,
     pub spec: RunSpec,
     pub pacing: LoopSettings,
     /// After the controller matched, wait this long for discovery traffic to die down, s.
@@ -201,115 +53,118 @@ fn err(name: &str, why: String) -> NodeError {
     NodeError::Param { name: name.into(), why }
 }
 
-/// Builds (and so validates) a run from the parameters. Every parameter's range is checked
-/// whatever the scenario, so a bad value is refused when it is set, not when a later run needs it.
+/// Builds (and so validates) a run from the parameters.
 pub fn run_settings(base: &Config, p: &Params) -> Result<RunSettings, NodeError> {
-    let occupant_name = param_string(p, "occupant")?;
-    let occupant = Occupant::from_name(&occupant_name).ok_or_else(|| {
-        err("occupant", format!("`{occupant_name}`: allowed hybrid3-5f, hybrid3-50m, hybrid3-95m or a whole-body mass in kg, 20 to 200"))
-    })?;
-    let model = occupant.apply(&seat_node::config_from_parameters(&base.model, p)?);
-    let shape_name = param_string(p, "pulse_shape")?;
-    let pulse_shape =
-        PulseShape::from_name(&shape_name).ok_or_else(|| err("pulse_shape", format!("`{shape_name}`: allowed half_sine, triangle")))?;
-    let mode_name = param_string(p, "mode")?;
-    let mode = Mode::from_name(&mode_name).ok_or_else(|| err("mode", format!("`{mode_name}`: allowed lockstep, realtime")))?;
-    let sus_name = param_string(p, "suspension")?;
-    let suspension = Suspension::from_name(&sus_name)
-        .ok_or_else(|| err("suspension", format!("`{sus_name}`: allowed hydraulic, passive-mr, semi-active")))?;
-    let step = param_f64(p, "physics_step", &limits::TIME_STEP)?;
-    let lockstep_period = param_f64(p, "control_period", &limits::CONTROL_PERIOD)?;
-    let realtime_period = param_f64(p, "realtime_period", &limits::REALTIME_PERIOD)?;
-    let (period_name, period) = match mode {
-        Mode::Lockstep => ("control_period", lockstep_period),
-        Mode::Realtime => ("realtime_period", realtime_period),
-    };
-    let duration = param_f64(p, "run_duration", &limits::RUN_DURATION)?;
-    check_window(("run_duration", duration), ("physics_step", step), (period_name, period))?;
-    let sink_rate = param_f64(p, "sink_rate", &limits::SINK_RATE)?;
-    let ts = param_f64(p, "shock_duration", &limits::PULSE_DURATION)?;
-    let frequency = param_f64(p, "vibration_frequency", &limits::VIBRATION_FREQUENCY)?;
-    let amplitude = param_f64(p, "vibration_amplitude", &limits::VIBRATION_AMPLITUDE)?;
-    let gravity_name = param_string(p, "gravity")?;
-    let gravity =
-        match gravity_name.as_str() {
-            "auto" => None,
-            g => Some(Gravity::from_name(g).ok_or_else(|| {
-                err("gravity", format!("`{g}`: allowed auto (the scenario's: crash none, vibration static), none, static"))
-            })?),
-        };
-    let scenario = param_string(p, "scenario")?;
-    let floor_csv = param_string(p, "floor_csv")?;
-
+    let v = Values(p);
+    let occupant: Occupant = v.choice(&P::OCCUPANT)?;
     let mut cfg = base.clone();
-    cfg.model = model;
-    (cfg.numerics.time_step, cfg.numerics.control_period) = (step, period);
-    cfg.scenario.crash.run_duration = duration;
-    cfg.scenario.crash.pulse_shape = pulse_shape;
-    let mut spec = RunSpec::crash(&cfg, suspension, sink_rate, ts);
-    match scenario.as_str() {
-        "crash" => check_pulse(("shock_duration", ts), ("run_duration", duration))?,
-        "vibration" => {
-            spec.excitation = Excitation::Sinusoid { amplitude, frequency };
-            spec.gravity = cfg.scenario.vibration.gravity;
-        }
-        "floor_csv" => {
-            if floor_csv.is_empty() {
-                return Err(err("floor_csv", "scenario floor_csv needs a CSV path".into()));
-            }
-            let table = FloorTable::from_csv(std::path::Path::new(&floor_csv), sink_rate).map_err(|e| err("floor_csv", e.to_string()))?;
-            if let Some(why) = table.velocity_change_mismatch() {
-                tracing::warn!("floor_csv {floor_csv}: {why} (sink_rate is the pulse's initial velocity)");
-            }
-            spec.excitation = Excitation::Table(table);
-        }
-        other => return Err(err("scenario", format!("`{other}`: allowed crash, vibration, floor_csv"))),
-    }
-    if let Some(g) = gravity {
-        spec.gravity = g;
-    }
+    cfg.model = occupant.apply(&seat_node::config_from_parameters(&base.model, p)?);
+    cfg.scenario.crash.pulse_shape = v.choice(&P::PULSE_SHAPE)?;
+    let mode: Mode = v.choice(&P::MODE)?;
+    let suspension: Suspension = v.choice(&P::SUSPENSION)?;
+    window(&v, mode, &mut cfg)?;
+    let scenario: Scenario = v.choice(&P::SCENARIO)?;
+    let spec = run_spec(&v, &cfg, suspension, scenario)?;
     let pacing = LoopSettings {
         mode,
-        lockstep_timeout: param_f64(p, "lockstep_timeout", &limits::LOCKSTEP_TIMEOUT)?,
-        command_timeout: param_f64(p, "command_timeout", &limits::COMMAND_TIMEOUT)?,
-        fallback_yield_force: param_yield_force(p, "fallback_yield_force", &cfg.model)?,
-        command_delay: param_f64(p, "command_delay", &limits::COMMAND_DELAY)?,
-    };
-    let sensors = if param_bool(p, "publish_sensors")? {
-        // Refused now, naming the channel, if a rate is off the physics step's grid.
-        seat_sensors::Daq::new(&cfg.sensors, step, sink_rate).map_err(|e| err("publish_sensors", e.to_string()))?;
-        let rest_stroke = seat_physics::Plant::new(&cfg.model, suspension, spec.gravity).rest_stroke();
-        Some(SensorSetup { sensors: cfg.sensors.clone(), rest_stroke })
-    } else {
-        None
+        lockstep_timeout: v.number(&P::LOCKSTEP_TIMEOUT)?,
+        command_timeout: v.number(&P::COMMAND_TIMEOUT)?,
+        fallback_yield_force: v.yield_force(&P::FALLBACK_YIELD_FORCE, &cfg.model)?,
+        command_delay: v.number(&P::COMMAND_DELAY)?,
     };
     Ok(RunSettings {
-        sensors,
-        max_fallback_share: param_f64(p, "max_fallback_share", &limits::FALLBACK_SHARE)?,
-        controller_writer: match param_string(p, "controller_writer")?.as_str() {
+        sensors: sensor_setup(&v, &cfg, &spec)?,
+        max_fallback_share: v.number(&P::MAX_FALLBACK_SHARE)?,
+        controller_writer: match v.text(&P::CONTROLLER_WRITER)?.as_str() {
             "" => None,
-            g => Some(seat_loop::writer_binding::parse_guid_prefix(g).map_err(|e| err("controller_writer", e))?),
+            g => Some(seat_node::admission::parse_guid_prefix(g).map_err(|e| err(P::CONTROLLER_WRITER.name, e))?),
         },
-        rebind_after: param_f64(p, "controller_rebind_after", &REBIND_AFTER)?,
+        rebind_after: v.number(&P::CONTROLLER_REBIND_AFTER)?,
         suspension,
         scenario,
         spec,
         pacing,
-        discovery_settle: param_f64(p, "discovery_settle", &limits::DISCOVERY_SETTLE)?,
-        startup_timeout: param_f64(p, "startup_timeout", &limits::STARTUP_TIMEOUT)?,
-        output_dir: param_string(p, "output_dir")?,
-        exit_after_run: param_bool(p, "exit_after_run")?,
-        publish_clock: param_bool(p, "publish_clock")?,
-        clock_period: param_f64(p, "clock_period", &limits::CLOCK_PERIOD)?,
-        record_period: param_f64(p, "record_period", &limits::RECORD_PERIOD)?,
-        realtime_scheduling: param_bool(p, "realtime_scheduling")?,
+        discovery_settle: v.number(&P::DISCOVERY_SETTLE)?,
+        startup_timeout: v.number(&P::STARTUP_TIMEOUT)?,
+        output_dir: v.text(&P::OUTPUT_DIR)?,
+        exit_after_run: v.flag(&P::EXIT_AFTER_RUN)?,
+        publish_clock: v.flag(&P::PUBLISH_CLOCK)?,
+        clock_period: v.number(&P::CLOCK_PERIOD)?,
+        record_period: v.number(&P::RECORD_PERIOD)?,
+        realtime_scheduling: v.flag(&P::REALTIME_SCHEDULING)?,
         model: cfg.model,
     })
+}
+
+/// The run window into `cfg`: step, the mode's control period, duration, checked together.
+fn window(v: &Values, mode: Mode, cfg: &mut Config) -> Result<(), NodeError> {
+    let step = v.number(&P::PHYSICS_STEP)?;
+    let lockstep_period = v.number(&P::CONTROL_PERIOD)?;
+    let realtime_period = v.number(&P::REALTIME_PERIOD)?;
+    let (period_name, period) = match mode {
+        Mode::Lockstep => (P::CONTROL_PERIOD.name, lockstep_period),
+        Mode::Realtime => (P::REALTIME_PERIOD.name, realtime_period),
+    };
+    let duration = v.number(&P::RUN_DURATION)?;
+    check_window((P::RUN_DURATION.name, duration), (P::PHYSICS_STEP.name, step), (period_name, period))?;
+    (cfg.numerics.time_step, cfg.numerics.control_period) = (step, period);
+    cfg.scenario.crash.run_duration = duration;
+    Ok(())
+}
+
+/// The run's excitation and gravity (every scenario's parameters checked, whichever runs).
+fn run_spec(v: &Values, cfg: &Config, suspension: Suspension, scenario: Scenario) -> Result<RunSpec, NodeError> {
+    let sink_rate = v.number(&P::SINK_RATE)?;
+    let ts = v.number(&P::SHOCK_DURATION)?;
+    let frequency = v.number(&P::VIBRATION_FREQUENCY)?;
+    let amplitude = v.number(&P::VIBRATION_AMPLITUDE)?;
+    let gravity: GravitySetting = v.choice(&P::GRAVITY)?;
+    let floor_csv = v.text(&P::FLOOR_CSV)?;
+    let mut spec = RunSpec::crash(cfg, suspension, sink_rate, ts);
+    match scenario {
+        Scenario::Crash => check_pulse((P::SHOCK_DURATION.name, ts), (P::RUN_DURATION.name, cfg.scenario.crash.run_duration))?,
+        Scenario::Vibration => {
+            spec.excitation = Excitation::Sinusoid { amplitude, frequency };
+            spec.gravity = cfg.scenario.vibration.gravity;
+        }
+        Scenario::FloorCsv => spec.excitation = Excitation::Table(floor_table(&floor_csv, sink_rate)?),
+    }
+    if let GravitySetting::Fixed(g) = gravity {
+        spec.gravity = g;
+    }
+    Ok(spec)
+}
+
+/// The measured pulse of `floor_csv` (a warning when its Δv and the sink rate disagree).
+fn floor_table(path: &str, sink_rate: f64) -> Result<FloorTable, NodeError> {
+    let name = P::FLOOR_CSV.name;
+    if path.is_empty() {
+        return Err(err(name, "scenario floor_csv needs a CSV path".into()));
+    }
+    let table = FloorTable::from_csv(std::path::Path::new(path), sink_rate).map_err(|e| err(name, e.to_string()))?;
+    if let Some(why) = table.velocity_change_mismatch() {
+        tracing::warn!("floor_csv {path}: {why} (sink_rate is the pulse's initial velocity)");
+    }
+    Ok(table)
+}
+
+/// `publish_sensors`: the DAQ's setup, refused now, naming the channel, if a rate is off the
+/// physics step's grid.
+fn sensor_setup(v: &Values, cfg: &Config, spec: &RunSpec) -> Result<Option<SensorSetup>, NodeError> {
+    if !v.flag(&P::PUBLISH_SENSORS)? {
+        return Ok(None);
+    }
+    let sink_rate = v.number(&P::SINK_RATE)?;
+    seat_sensors::Daq::new(&cfg.sensors, spec.time_step, sink_rate).map_err(|e| err(P::PUBLISH_SENSORS.name, e.to_string()))?;
+    let rest_stroke = seat_physics::Plant::new(&cfg.model, spec.suspension, spec.gravity).rest_stroke();
+    Ok(Some(SensorSetup { sensors: cfg.sensors.clone(), rest_stroke }))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::params::{defaults, descriptors, is_model_parameter, refusal, CONTROLLER_ONLY};
+    use ros2_client::ParameterValue;
     use seat_studies::{closed_loop_delayed, RclfController};
 
     fn set(p: &mut Params, name: &str, v: ParameterValue) {
@@ -522,7 +377,7 @@ mod tests {
         // The edges of each range, the next f64 beyond them, and NaN/inf: either a run or an
         // error naming the parameter, never a panic or a silently clamped value.
         let cfg = Config::default();
-        let table = NUMERIC;
+        let table = crate::params::numeric();
         let mut tried = 0;
         for (name, limit) in table {
             let (lo, hi) = limit.bounds();
