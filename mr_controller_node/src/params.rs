@@ -1,9 +1,11 @@
-//! The controller's ROS parameters: names, defaults (the model configuration) and the law they
-//! make. Only the model keys the law reads are declared, so every declared parameter matters.
+//! The controller's ROS parameters, each declared once ([`PARAMETERS`]: name, type, default,
+//! description, range or allowed names, start-up only), and the law they make. Only the model keys
+//! the law reads are declared, so every declared parameter matters.
 
-use mr_control::{ControlLaw, ControllerParams, SkyhookParams, SoftLandingParams};
+use mr_control::{ControlLaw, ControllerParams, LawKind, SkyhookParams, SoftLandingParams};
 use ros2_client::ParameterValue;
-use seat_config::{Bound, Config, Limit, ModelConfig};
+use seat_config::{limits, Bound, Choice, Config, Limit, ModelConfig};
+use seat_node::param_table::{self, names_of, Defaults, Kind, Param, Values};
 
 pub type Params = Vec<(String, ParameterValue)>;
 
@@ -27,6 +29,97 @@ pub const SOFT_LANDING_MARGIN: Limit = Limit {
     description: "fraction of model.end_stop.free_travel the soft-landing law stops the stroke within",
 };
 
+/// Where the law's inputs come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Input {
+    /// `seat/state`.
+    State,
+    /// The estimator over `seat/sensors/*`, `seat/state` being only the tick.
+    Sensors,
+}
+
+impl Choice for Input {
+    const ALL: &'static [Self] = &[Input::State, Input::Sensors];
+    fn name(self) -> &'static str {
+        match self {
+            Input::State => "state",
+            Input::Sensors => "sensors",
+        }
+    }
+}
+seat_config::choice_from_str!(Input);
+
+const RESTART: Option<&str> = Some("restart the node to change it");
+
+pub const LAW: Param = Param {
+    name: "law",
+    kind: Kind::Choice(names_of::<LawKind>),
+    default: |_| ParameterValue::String("rclf".into()),
+    description: "the yield-force law: rclf (the paper's Sontag RCLF, Eqs. 22-30) | constant | off | skyhook (Karnopp) | \
+                  groundhook (on-off) | soft_landing (constant deceleration to the end of the usable stroke)",
+    start_up_only: None,
+};
+pub const CONSTANT_FORCE: Param = Param {
+    name: "constant_force",
+    kind: Kind::YieldForce(&limits::YIELD_FORCE),
+    default: |d| ParameterValue::Double(d.cfg.model.mr_damper.passive_yield_force),
+    description: "F0 of the constant law, at most model.mr_damper.max_yield_force",
+    start_up_only: None,
+};
+pub const SKYHOOK: Param = Param {
+    name: "skyhook_damping",
+    kind: Kind::Number(&SKYHOOK_DAMPING),
+    default: |d| ParameterValue::Double(SkyhookParams::from_model(&d.cfg.model).c_sky),
+    description: "",
+    start_up_only: None,
+};
+pub const SOFT_LANDING: Param = Param {
+    name: "soft_landing_margin",
+    kind: Kind::Number(&SOFT_LANDING_MARGIN),
+    default: |_| ParameterValue::Double(SoftLandingParams::DEFAULT_MARGIN),
+    description: "",
+    start_up_only: None,
+};
+pub const MODEL_CONFIG_FILE: Param = Param {
+    name: "model_config_file",
+    kind: Kind::Text,
+    default: |d| ParameterValue::String(d.model_config_file.into()),
+    description: "TOML file of the model (Table 1 overrides) and [sensors.estimator]",
+    start_up_only: RESTART,
+};
+pub const USE_SIM_TIME: Param = Param {
+    name: "use_sim_time",
+    kind: Kind::Flag,
+    default: |_| ParameterValue::Boolean(false),
+    description: "stamp commands with /clock's sim time",
+    start_up_only: RESTART,
+};
+pub const STAMP_TOLERANCE: Param = Param {
+    name: "stamp_tolerance",
+    kind: Kind::Number(&limits::STAMP_TOLERANCE),
+    default: |_| ParameterValue::Double(0.001),
+    description: "",
+    start_up_only: None,
+};
+pub const INPUT: Param = Param {
+    name: "input",
+    kind: Kind::Choice(names_of::<Input>),
+    default: |_| ParameterValue::String("state".into()),
+    description: "state (read seat/state) | sensors (estimate from seat/sensors/*, seat/state as the tick)",
+    start_up_only: RESTART,
+};
+pub const IMPACT_VELOCITY: Param = Param {
+    name: "impact_velocity",
+    kind: Kind::Number(&limits::IMPACT_VELOCITY),
+    default: |_| ParameterValue::Double(0.0),
+    description: "",
+    start_up_only: None,
+};
+
+/// Every parameter of the controller but the model's, in declaration order.
+pub const PARAMETERS: [&Param; 9] =
+    [&LAW, &CONSTANT_FORCE, &SKYHOOK, &SOFT_LANDING, &MODEL_CONFIG_FILE, &USE_SIM_TIME, &STAMP_TOLERANCE, &INPUT, &IMPACT_VELOCITY];
+
 /// The model keys the laws read (Eq. 30, the clip/lag, the soft landing's free travel); only
 /// these are parameters here.
 pub const LAW_KEYS: [&str; 13] = [
@@ -46,56 +139,22 @@ pub const LAW_KEYS: [&str; 13] = [
 ];
 
 pub fn defaults(cfg: &Config, file: &str) -> Params {
-    let mut d: Params = vec![
-        ("law".into(), ParameterValue::String("rclf".into())),
-        ("constant_force".into(), ParameterValue::Double(cfg.model.mr_damper.passive_yield_force)),
-        ("skyhook_damping".into(), ParameterValue::Double(SkyhookParams::from_model(&cfg.model).c_sky)),
-        ("soft_landing_margin".into(), ParameterValue::Double(SoftLandingParams::DEFAULT_MARGIN)),
-        ("model_config_file".into(), ParameterValue::String(file.into())),
-        ("use_sim_time".into(), ParameterValue::Boolean(false)),
-        ("stamp_tolerance".into(), ParameterValue::Double(0.001)),
-        ("input".into(), ParameterValue::String("state".into())),
-        ("impact_velocity".into(), ParameterValue::Double(0.0)),
-    ];
-    d.extend(seat_node::model_parameters(&cfg.model, Some(&LAW_KEYS)));
-    d
+    param_table::defaults(&PARAMETERS, &Defaults { cfg, model_config_file: file }, Some(&LAW_KEYS))
 }
 
 /// Every declared parameter's descriptor (`ros2 param describe`), from the limits table.
 pub fn descriptors(cfg: &Config) -> Vec<ros2_client::parameters::ParameterDescriptor> {
-    use seat_config::limits;
-    defaults(cfg, "")
-        .iter()
-        .map(|(name, _)| {
-            let read_only = refusal(name).is_some();
-            if let Some(d) = seat_node::model_descriptor(name) {
-                return d;
-            }
-            let (text, limit) = match name.as_str() {
-                "law" => (
-                    "the yield-force law: rclf (the paper's Sontag RCLF, Eqs. 22-30) | constant | off | skyhook (Karnopp) | \
-                     groundhook (on-off) | soft_landing (constant deceleration to the end of the usable stroke)",
-                    None,
-                ),
-                "constant_force" => ("F0 of the constant law, at most model.mr_damper.max_yield_force", Some(&limits::YIELD_FORCE)),
-                "skyhook_damping" => (SKYHOOK_DAMPING.description, Some(&SKYHOOK_DAMPING)),
-                "soft_landing_margin" => (SOFT_LANDING_MARGIN.description, Some(&SOFT_LANDING_MARGIN)),
-                "model_config_file" => ("TOML file of the model (Table 1 overrides) and [sensors.estimator]", None),
-                "use_sim_time" => ("stamp commands with /clock's sim time", None),
-                "stamp_tolerance" => (limits::STAMP_TOLERANCE.description, Some(&limits::STAMP_TOLERANCE)),
-                "input" => ("state (read seat/state) | sensors (estimate from seat/sensors/*, seat/state as the tick)", None),
-                "impact_velocity" => (limits::IMPACT_VELOCITY.description, Some(&limits::IMPACT_VELOCITY)),
-                other => panic!("parameter `{other}` has no description"),
-            };
-            seat_node::descriptor(name, text, limit, read_only)
-        })
-        .collect()
+    param_table::descriptors(&PARAMETERS, cfg, Some(&LAW_KEYS))
+}
+
+/// The README's tables of the controller's parameters (`mr_controller_node --print-parameters`).
+pub fn markdown(cfg: &Config) -> String {
+    param_table::markdown("mr_controller_node", &PARAMETERS, cfg, Some(&LAW_KEYS))
 }
 
 /// Why a parameter cannot be set at run time (None: it can; it applies from the next run).
 pub fn refusal(name: &str) -> Option<String> {
-    (name == "model_config_file" || name == "use_sim_time" || name == "input")
-        .then(|| format!("`{name}` is read at start-up only; restart the node to change it"))
+    param_table::refusal(&PARAMETERS, name)
 }
 
 /// What the node's parameters make: the law, and how far back a stamp may jitter, s.
@@ -109,42 +168,28 @@ pub struct Settings {
     pub impact_velocity: Option<f64>,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Input {
-    State,
-    Sensors,
-}
-
 /// The node's settings from its parameters; errors name the parameter and its range.
 pub fn settings(base: &ModelConfig, p: &Params) -> Result<Settings, String> {
-    let stamp_tolerance = seat_node::param_f64(p, "stamp_tolerance", &seat_config::limits::STAMP_TOLERANCE).map_err(|e| e.to_string())?;
-    let input = match seat_node::param_string(p, "input").map_err(|e| e.to_string())?.as_str() {
-        "state" => Input::State,
-        "sensors" => Input::Sensors,
-        other => return Err(format!("parameter `input` = `{other}`: allowed state (seat/state), sensors (seat/sensors/*)")),
-    };
-    let v = seat_node::param_f64(p, "impact_velocity", &seat_config::limits::IMPACT_VELOCITY).map_err(|e| e.to_string())?;
-    Ok(Settings { law: controller_params(base, p)?, stamp_tolerance, input, impact_velocity: (v > 0.0).then_some(v) })
+    let v = Values(p);
+    let stamp_tolerance = v.number(&STAMP_TOLERANCE).map_err(|e| e.to_string())?;
+    let input = v.choice(&INPUT).map_err(|e| e.to_string())?;
+    let speed = v.number(&IMPACT_VELOCITY).map_err(|e| e.to_string())?;
+    Ok(Settings { law: controller_params(base, p)?, stamp_tolerance, input, impact_velocity: (speed > 0.0).then_some(speed) })
 }
 
 /// The controller's parameters from the node's parameters; errors name the parameter.
 pub fn controller_params(base: &ModelConfig, p: &Params) -> Result<ControllerParams, String> {
+    let v = Values(p);
     let cfg = seat_node::config_from_parameters(base, p).map_err(|e| e.to_string())?;
-    let name = seat_node::param_string(p, "law").map_err(|e| e.to_string())?;
+    let kind: LawKind = v.choice(&LAW).map_err(|e| e.to_string())?;
     // Each law with its defaults from the model, then the node's own parameters of that law.
-    let law = match ControlLaw::from_name(&name, &cfg) {
-        Some(ControlLaw::Constant(_)) => {
-            ControlLaw::Constant(seat_node::param_yield_force(p, "constant_force", &cfg).map_err(|e| e.to_string())?)
+    let law = match ControlLaw::of_kind(kind, &cfg) {
+        ControlLaw::Constant(_) => ControlLaw::Constant(v.yield_force(&CONSTANT_FORCE, &cfg).map_err(|e| e.to_string())?),
+        ControlLaw::Skyhook(_) => ControlLaw::Skyhook(SkyhookParams { c_sky: v.number(&SKYHOOK).map_err(|e| e.to_string())? }),
+        ControlLaw::SoftLanding(d) => {
+            ControlLaw::SoftLanding(SoftLandingParams { margin: v.number(&SOFT_LANDING).map_err(|e| e.to_string())?, ..d })
         }
-        Some(ControlLaw::Skyhook(_)) => ControlLaw::Skyhook(SkyhookParams {
-            c_sky: seat_node::param_f64(p, "skyhook_damping", &SKYHOOK_DAMPING).map_err(|e| e.to_string())?,
-        }),
-        Some(ControlLaw::SoftLanding(d)) => ControlLaw::SoftLanding(SoftLandingParams {
-            margin: seat_node::param_f64(p, "soft_landing_margin", &SOFT_LANDING_MARGIN).map_err(|e| e.to_string())?,
-            ..d
-        }),
-        Some(law) => law,
-        None => return Err(format!("parameter `law` = `{name}`: allowed {}", ControlLaw::NAMES.join(", "))),
+        law => law,
     };
     let params = ControllerParams::from_model(&cfg, law);
     params.validate().map_err(|e| e.to_string())?;
@@ -200,6 +245,19 @@ mod tests {
             assert_ne!(a, b, "{name}: setting it changes nothing");
         }
         assert_eq!(refused, ["model_config_file", "use_sim_time", "input"]);
+    }
+
+    #[test]
+    fn the_readme_lists_every_parameter_as_the_node_declares_it() {
+        let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md")).unwrap();
+        let section = param_table::generated_section(&readme, "mr_controller_node parameters")
+            .expect("README.md has no GENERATED mr_controller_node parameters section");
+        let want = markdown(&Config::default());
+        assert!(
+            section.trim() == want.trim(),
+            "README.md's controller parameters differ from the node's; replace the section with the output of \
+             `mr_controller_node --print-parameters`:\n{want}"
+        );
     }
 
     #[test]
