@@ -1,4 +1,4 @@
-"""The control-loop benchmark (issue 10): the node pair's round trip at 1 kHz real time (from the
+"""The control-loop benchmark: the node pair's round trip at 1 kHz real time (from the
 plant's own report: state published -> its command received), lockstep control steps per
 second, and, side by side in the same run, Cyclone DDS's ddsperf ping/pong at 1 kHz (it prints
 half the round trip; doubled here) and a raw UDP ping/pong on loopback (Python endpoints, so an

@@ -33,7 +33,7 @@
 #     never command the damper.
 #   - private keys are 0600 (sros2 leaves them to the umask).
 #
-# Use it (once the nodes honour ROS 2's security variables, see third_party/SECURITY-NOTES.md):
+# Use it (the nodes read ROS 2's security variables as rcl does; see docs/SECURITY-NOTES.md):
 #   export ROS_SECURITY_KEYSTORE=KEYSTORE_DIR ROS_SECURITY_ENABLE=true ROS_SECURITY_STRATEGY=Enforce
 #   seat_plant_node --ros-args --enclave /seat_testbed/seat_plant_node
 #

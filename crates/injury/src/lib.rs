@@ -11,7 +11,7 @@
 //! except that HIC takes accelerations in g ([`G`]). z is positive downward, so deceleration = -z̈;
 //! the peak measures use |deceleration| and do not depend on that sign.
 //!
-//! Beyond the paper (issue 13 §2), three measures used to judge crew seats:
+//! Beyond the paper, three measures used to judge crew seats:
 //!
 //! * **DRI** ([`dri`], [`DriStream`]): the Dynamic Response Index of MIL-S-9479 / MIL-S-58095,
 //!   AGARD and NASA, the peak compression of a single-DOF spine (ω = 52.9 rad/s, ζ = 0.224)

@@ -1,10 +1,10 @@
-//! The rig's instruments as a drop-tower data-acquisition system has them (issue 9): two
+//! The rig's instruments as a drop-tower data-acquisition system has them: two
 //! accelerometers (carriage/floor and seat pan), a stroke sensor and a light gate for the impact
 //! velocity, plus what the controller's state estimator assumes about them. Not the paper's
 //! physics: a measurement chain in front of its controller. `seat_sensors` simulates it,
 //! `seat_estimator` inverts it.
 //!
-//! Defaults are a typical crash-test DAQ (the README's "Sensors" table says why each value):
+//! Defaults are a typical crash-test DAQ (the README's "Rig sensing" section says why each value):
 //! piezoresistive ±500 g crash accelerometers (Endevco 7264-class), a string potentiometer,
 //! 16-bit converters behind a two-pole anti-alias filter at a fifth of the sample rate, 10 kHz per
 //! channel (SAE J211's rate for CFC 1000 channels), 0.2 ms from acquisition to the bridge.

@@ -1,6 +1,6 @@
 //! Certification measures: the injury measures a crash lab reports, computed on SAE J211-1
 //! channel-class filtered channels, by the same code for a simulated run and for a rig's
-//! recording (issue 13).
+//! recording.
 //!
 //! [`certification`] takes a [`History`] (a simulation's, or one read from a rig's CSV by
 //! [`history_from_channels_csv`]), filters each channel it uses with its

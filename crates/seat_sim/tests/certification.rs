@@ -1,4 +1,4 @@
-//! Certification measures (issue 13): J211-filtered channels on a simulated 6.71 m/s crash,
+//! Certification measures: J211-filtered channels on a simulated 6.71 m/s crash,
 //! against the unfiltered RunMeasures of the same run, and the same code on the run's CSV.
 
 use seat_config::Config;

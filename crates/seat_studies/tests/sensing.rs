@@ -1,4 +1,4 @@
-//! The loop through the instruments and the estimator against the ideal loop (issue 9's target:
+//! The loop through the instruments and the estimator against the ideal loop (the target:
 //! within 2 % in every injury measure with the default DAQ, at 1 kHz and 10 kHz control).
 
 use seat_config::Config;

@@ -1,4 +1,4 @@
-//! The default crash window holds the whole event (issue: "the whole event"): the rebound's
+//! The default crash window holds the whole event: the rebound's
 //! cervical tension is measured, and nothing reported changes when the window grows.
 
 use seat_config::Config;

@@ -1,5 +1,5 @@
 // eProsima Fast DDS 2.9 (C++) on the secured pair's topics: the other DDS implementation of the
-// security interop test (tests/security/test_secure_interop.py, issue 12).
+// security interop test (tests/security/test_secure_interop.py).
 //
 // A participant secured by an SROS2 enclave directory (PKI-DH, Access-Permissions, AES-GCM-GMAC:
 // the builtin plugins, configured by the DDS Security property names) subscribes to rt/seat/state
