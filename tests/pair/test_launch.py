@@ -8,9 +8,7 @@ import subprocess
 import pytest
 
 from testlib import REPO, SUSPENSIONS, base_env, compare_measures, offline_shock, run_plant
-from testlib.launch_file import LAUNCH_FILE, command_line, evaluate
-
-LAUNCH_DIR = REPO / "launch-scripts"
+from testlib.launch_file import LAUNCH_DIR, LAUNCH_FILE, evaluate, run_launch
 
 
 def test_launch_file_compiles(tmp_path):
@@ -32,32 +30,6 @@ def test_launch_arguments_declared():
 def test_launch_refuses_bad_arguments(bad):
     with pytest.raises(ValueError, match=next(iter(bad))):
         evaluate(**bad)
-
-
-def run_launch(domain, tmp_path, **args):
-    """Runs what the launch file starts: the controller first (if any), then the plant; when the
-    plant exits (exit_after_run) the launch would shut down: the controller gets SIGINT."""
-    _, env_vars, nodes = evaluate(exec_dir=str(REPO / "target" / "release"), **args)
-    env = base_env(domain, **env_vars)
-    procs = []
-    try:
-        for n in nodes:
-            out = open(tmp_path / f"{n.name}.out", "w+")
-            err = open(tmp_path / f"{n.name}.err", "w")
-            procs.append((n, out, subprocess.Popen(command_line(n, tmp_path), stdout=out, stderr=err, env=env)))
-        plant = [x for x in procs if x[0].name == "seat_plant_node"][0]
-        assert plant[2].wait(60) == 0, (tmp_path / "seat_plant_node.err").read_text()[-2000:]
-        for n, _, proc in procs:
-            if n.name != "seat_plant_node":
-                proc.send_signal(2)  # what launch's Shutdown sends first
-                assert proc.wait(10) == 0
-        plant[1].seek(0)
-        lines = [json.loads(x) for x in plant[1].read().splitlines()]
-        return nodes, env_vars, lines
-    finally:
-        for _, _, proc in procs:
-            if proc.poll() is None:
-                proc.kill()
 
 
 @pytest.mark.parametrize("suspension", SUSPENSIONS)

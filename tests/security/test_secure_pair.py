@@ -185,7 +185,7 @@ def test_enforce_refuses_a_missing_enclave_and_permissive_runs_unsecured(launch,
 def test_the_launch_file_and_run_pair_secure_the_pair(domain, keystore, tmp_path, monkeypatch):
     """`enclave_prefix:=/seat_testbed` gives each node its enclave; security itself comes from
     the environment, as in ROS 2. run-pair.sh --keystore does both for its three crashes."""
-    from test_launch import LAUNCH_DIR, run_launch
+    from testlib.launch_file import LAUNCH_DIR, run_launch
 
     for k, v in (("ROS_SECURITY_ENABLE", "true"), ("ROS_SECURITY_STRATEGY", "Enforce"), ("ROS_SECURITY_KEYSTORE", str(keystore))):
         monkeypatch.setenv(k, v)

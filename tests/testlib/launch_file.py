@@ -1,14 +1,17 @@
 """The ROS 2 launch file (launch-scripts/seat_testbed.launch.py, or an installed copy) evaluated
 against the stand-in of the launch API in tests/pair/launch_stub (no ROS 2 on these machines),
-and the command line launch_ros would run for each Node it returns (tests/pair/test_launch.py,
-tests/colcon/test_colcon.py)."""
+the command line launch_ros would run for each Node it returns, and a run of those commands as
+launch would run them (tests/pair/test_launch.py, tests/colcon, tests/security)."""
 import importlib.util
 import json
+import subprocess
 import sys
 
-from .paths import REPO, TESTS
+from .pair import base_env
+from .paths import BIN, REPO, TESTS
 
-LAUNCH_FILE = REPO / "launch-scripts" / "seat_testbed.launch.py"
+LAUNCH_DIR = REPO / "launch-scripts"
+LAUNCH_FILE = LAUNCH_DIR / "seat_testbed.launch.py"
 STUB = TESTS / "pair" / "launch_stub"
 
 
@@ -83,3 +86,32 @@ def command_line(node, tmp_path):
     for a, b in node.remappings:
         cmd += ["-r", f"{a}:={b}"]
     return cmd
+
+
+def run_launch(domain, tmp_path, **args):
+    """Runs what the launch file starts (the repository's build, exec_dir target/release): the
+    controller first (if any), then the plant; when the plant exits (exit_after_run) the launch
+    would shut down: the controller gets SIGINT. Each node's stdout and stderr go to
+    tmp_path/<node name>.out / .err, as launch's log files would. Returns (Node stubs, env vars
+    set, the plant's stdout JSON lines)."""
+    _, env_vars, nodes = evaluate(exec_dir=str(BIN), **args)
+    env = base_env(domain, **env_vars)
+    procs = []
+    try:
+        for n in nodes:
+            out = open(tmp_path / f"{n.name}.out", "w+")
+            err = open(tmp_path / f"{n.name}.err", "w")
+            procs.append((n, out, subprocess.Popen(command_line(n, tmp_path), stdout=out, stderr=err, env=env)))
+        plant = [x for x in procs if x[0].name == "seat_plant_node"][0]
+        assert plant[2].wait(60) == 0, (tmp_path / "seat_plant_node.err").read_text()[-2000:]
+        for n, _, proc in procs:
+            if n.name != "seat_plant_node":
+                proc.send_signal(2)  # what launch's Shutdown sends first
+                assert proc.wait(10) == 0
+        plant[1].seek(0)
+        lines = [json.loads(x) for x in plant[1].read().splitlines()]
+        return nodes, env_vars, lines
+    finally:
+        for _, _, proc in procs:
+            if proc.poll() is None:
+                proc.kill()
