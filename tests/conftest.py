@@ -3,7 +3,7 @@
 - the network rule: no test starts (so no DDS process starts) outside a private network
   namespace holding only loopback (testlib.netns; docs/LAB.md's SEAT_DRIVER_ALLOW_NETWORK=1
   is a lab machine's explicit opt-out);
-- the suite scripts' closing line: with SEAT_TESTBED_SUITE=NAME (tests/suites/lib.sh sets it),
+- the suite scripts' closing line: with SEAT_TESTBED_SUITE=NAME (tests/suites/lib.bash sets it),
   "NAME: N passed, N failed" is the last line printed, the contract every suite keeps with
   tests/run-all.sh's log.
 """

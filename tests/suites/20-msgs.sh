@@ -8,7 +8,7 @@
 # The harness runs it inside a private network namespace (loopback + multicast route only);
 # it refuses to start DDS anywhere else.
 set -u
-. "$(dirname "$0")/lib.sh"
+. "$(dirname "$0")/lib.bash"
 require_loopback_only
 
 # The Rust peers (no-op when setup.sh already built them).

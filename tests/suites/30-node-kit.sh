@@ -10,7 +10,7 @@
 # The harness runs it inside a private network namespace (loopback + multicast route only); it
 # refuses to start DDS anywhere else. The veth pair is created there (both ends) and removed.
 set -u
-. "$(dirname "$0")/lib.sh"
+. "$(dirname "$0")/lib.bash"
 unset ROS_AUTOMATIC_DISCOVERY_RANGE ROS_LOCALHOST_ONLY ROS_STATIC_PEERS ROS_DOMAIN_ID
 require_loopback_only
 # The example under test is built by setup.sh / cargo test (the session names the build if not).

@@ -8,9 +8,9 @@
 #   launch-scripts/: the ROS 2 launch file compiles and its YAML files are accepted by the
 #   nodes; run-pair.sh prints the injury table and writes recordings and Fig. 4.
 # The harness runs it inside a private network namespace (loopback + multicast route only);
-# the conftest refuses to start DDS anywhere else.
+# the suite (and tests/conftest.py) refuses to start DDS anywhere else.
 set -u
-. "$(dirname "$0")/lib.sh"
+. "$(dirname "$0")/lib.bash"
 unset ROS_AUTOMATIC_DISCOVERY_RANGE ROS_LOCALHOST_ONLY ROS_STATIC_PEERS ROS_DOMAIN_ID
 require_loopback_only
 # The binaries under test (no-op when setup.sh already built them).

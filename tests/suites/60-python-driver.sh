@@ -6,7 +6,7 @@
 # by CSV replay on remapped topics, namespaces/domains without cross-talk, parameter services.
 # The harness runs it inside a private network namespace; it refuses to start DDS anywhere else.
 set -u
-. "$(dirname "$0")/lib.sh"
+. "$(dirname "$0")/lib.bash"
 unset ROS_AUTOMATIC_DISCOVERY_RANGE ROS_LOCALHOST_ONLY ROS_STATIC_PEERS ROS_DOMAIN_ID
 require_loopback_only
 # The binaries under test (no-op when setup.sh already built them).

@@ -17,7 +17,7 @@
 # The harness runs it inside a private network namespace (loopback + multicast route only); (f)
 # speaks DDS, so the suite refuses to run anywhere else.
 set -u
-. "$(dirname "$0")/lib.sh"
+. "$(dirname "$0")/lib.bash"
 unset ROS_AUTOMATIC_DISCOVERY_RANGE ROS_LOCALHOST_ONLY ROS_STATIC_PEERS ROS_DOMAIN_ID
 require_loopback_only
 # seat-testbed (the offline engine (f) compares with; no-op when setup.sh already built it).

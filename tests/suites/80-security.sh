@@ -12,7 +12,7 @@
 #     same keystore (tests/security/fastdds, built here with g++).
 # The harness runs it inside a private network namespace; it refuses to start DDS anywhere else.
 set -u
-. "$(dirname "$0")/lib.sh"
+. "$(dirname "$0")/lib.bash"
 require_loopback_only
 bash tests/security/fastdds/build.sh || echo "80-security: the Fast DDS secure peer did not build: its test fails" >&2
 run_pytest -q -rfEsxX tests/security

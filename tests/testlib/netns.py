@@ -1,6 +1,6 @@
 """The project's network rule: no DDS process outside a private network namespace holding only
 loopback (tests/run-all.sh makes one, and every suite runs inside it). The root conftest.py
-applies it to every pytest session under tests/; tests/suites/lib.sh applies the same test to
+applies it to every pytest session under tests/; tests/suites/lib.bash applies the same test to
 the suite scripts."""
 import os
 import subprocess

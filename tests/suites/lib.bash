@@ -1,5 +1,6 @@
 # Sourced by tests/suites/*.sh: the suite's name, the repository as the working directory, the
 # network rule and the pytest runner. Every suite's last line is "NAME: N passed, N failed".
+# Not itself a suite, hence .bash: tests/run-all.sh runs every tests/suites/*.sh.
 suite=$(basename "$0" .sh)
 top=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$top"
