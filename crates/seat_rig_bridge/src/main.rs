@@ -14,16 +14,47 @@
 
 use std::collections::BTreeMap;
 use std::error::Error;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 use clap::Parser;
+use ros2_client::{Node, Publisher, Subscription};
+use seat_msgs::geometry_msgs::TwistStamped;
 use seat_msgs::msg::{SeatState, YieldForceCommand};
+use seat_msgs::sensor_msgs::{Imu, JointState};
 use seat_msgs::topics::typed;
 use seat_node::sensor_wire::{self, SensorMessage};
 use seat_sensors::SensorSample;
 use seat_studies::sensed::DropFrame;
+
+/// Why the bridge stopped (every one exits 2).
+#[derive(Debug, thiserror::Error)]
+enum BridgeError {
+    /// A flag or the drop's files (CSV, JSON beside it) are unusable.
+    #[error("{0}")]
+    Input(String),
+    /// ROS 2 set-up: arguments, environment, node, topics, endpoints.
+    #[error("{0}")]
+    Ros(Box<dyn Error>),
+    /// No controller matched, or the first tick went unanswered.
+    #[error("{0}")]
+    Controller(String),
+    /// The answers file could not be created.
+    #[error("{}: {source}", path.display())]
+    CreateAnswers { path: PathBuf, source: csv::Error },
+    /// Writing a row of the answers file failed.
+    #[error(transparent)]
+    WriteAnswers(#[from] csv::Error),
+    /// Flushing the answers file failed.
+    #[error(transparent)]
+    FlushAnswers(#[from] std::io::Error),
+}
+
+/// `?` on ROS 2 set-up errors (ros_node_kit, seat_node, ros2-client), displayed as they are.
+fn ros_err<E: Into<Box<dyn Error>>>(e: E) -> BridgeError {
+    BridgeError::Ros(e.into())
+}
 
 #[derive(Debug, Parser)]
 #[command(
@@ -95,97 +126,133 @@ fn impact_velocity(args: &Args) -> Result<f64, String> {
     seat_config::limits::SINK_RATE.check("--impact-velocity", v).map_err(|e| e.to_string())
 }
 
-async fn run() -> Result<(), Box<dyn Error>> {
-    let (ros, rest) = ros_node_kit::RosArgs::from_env()?;
-    let args = Args::parse_from(rest);
-    if !(args.speed > 0.0 && args.speed <= 1.0) {
-        return Err(format!("--speed = {}: allowed (0, 1]", args.speed).into());
-    }
-    ros_node_kit::init_logging(&ros)?;
-    let frames = read_drop(&args.drop)?;
-    let v0 = impact_velocity(&args)?;
-    let dds = ros_node_kit::DdsEnv::from_env()?;
-    let id = ros_node_kit::NodeIdentity::new("seat_rig_bridge", "/", &ros)?;
-    let context = ros_node_kit::make_context(&dds, &ros)?;
-    let mut node = context.new_node(id.node_name()?, ros_node_kit::node_options(&ros, &[]))?;
-    let spinner = ros_node_kit::spawn_spinner(node.spinner()?);
-    let (floor_t, _) = seat_node::create_topic(&node, &id, &typed::FLOOR_IMU)?;
-    let (seat_t, _) = seat_node::create_topic(&node, &id, &typed::SEAT_IMU)?;
-    let (stroke_t, _) = seat_node::create_topic(&node, &id, &typed::STROKE)?;
-    let (gate_t, _) = seat_node::create_topic(&node, &id, &typed::IMPACT_VELOCITY)?;
-    let (state_t, _) = seat_node::create_topic(&node, &id, &typed::SEAT_STATE)?;
-    let (cmd_t, _) = seat_node::create_topic(&node, &id, &typed::YIELD_FORCE_COMMAND)?;
-    let floor = node.create_publisher::<seat_msgs::sensor_msgs::Imu>(&floor_t, None)?;
-    let seat = node.create_publisher::<seat_msgs::sensor_msgs::Imu>(&seat_t, None)?;
-    let stroke = node.create_publisher::<seat_msgs::sensor_msgs::JointState>(&stroke_t, None)?;
-    let gate = node.create_publisher::<seat_msgs::geometry_msgs::TwistStamped>(&gate_t, None)?;
-    let ticks = node.create_publisher::<SeatState>(&state_t, None)?;
-    let commands = node.create_subscription::<YieldForceCommand>(&cmd_t, None)?;
+/// The bridge's endpoints: the sensor channels and state ticks it publishes, the commands it
+/// records (dropped in this order when closed).
+struct Endpoints {
+    floor: Publisher<Imu>,
+    seat: Publisher<Imu>,
+    stroke: Publisher<JointState>,
+    gate: Publisher<TwistStamped>,
+    ticks: Publisher<SeatState>,
+    commands: Subscription<YieldForceCommand>,
+}
 
-    let matched = async {
-        ticks.wait_for_subscription(&node).await;
-        stroke.wait_for_subscription(&node).await;
-        gate.wait_for_subscription(&node).await;
-        commands.wait_for_publisher(&node).await;
-    };
-    if tokio::time::timeout(Duration::from_secs_f64(args.startup_timeout), matched).await.is_err() {
-        return Err(format!(
-            "no controller matched within {} s (is mr_controller_node running with input:=sensors?)",
-            args.startup_timeout
-        )
-        .into());
+impl Endpoints {
+    fn create(node: &mut Node, id: &ros_node_kit::NodeIdentity) -> Result<Self, Box<dyn Error>> {
+        let (floor_t, _) = seat_node::create_topic(node, id, &typed::FLOOR_IMU)?;
+        let (seat_t, _) = seat_node::create_topic(node, id, &typed::SEAT_IMU)?;
+        let (stroke_t, _) = seat_node::create_topic(node, id, &typed::STROKE)?;
+        let (gate_t, _) = seat_node::create_topic(node, id, &typed::IMPACT_VELOCITY)?;
+        let (state_t, _) = seat_node::create_topic(node, id, &typed::SEAT_STATE)?;
+        let (cmd_t, _) = seat_node::create_topic(node, id, &typed::YIELD_FORCE_COMMAND)?;
+        Ok(Endpoints {
+            floor: node.create_publisher::<Imu>(&floor_t, None)?,
+            seat: node.create_publisher::<Imu>(&seat_t, None)?,
+            stroke: node.create_publisher::<JointState>(&stroke_t, None)?,
+            gate: node.create_publisher::<TwistStamped>(&gate_t, None)?,
+            ticks: node.create_publisher::<SeatState>(&state_t, None)?,
+            commands: node.create_subscription::<YieldForceCommand>(&cmd_t, None)?,
+        })
     }
-    tokio::time::sleep(Duration::from_millis(500)).await;
 
-    // The noise each channel's covariance states: unknown for a recorded file, so none (0).
-    let publish = |s: SensorSample| match sensor_wire::to_message(&s, 0.0) {
-        SensorMessage::Floor(m) => drop(floor.publish(m)),
-        SensorMessage::Seat(m) => drop(seat.publish(m)),
-        SensorMessage::Stroke(m) => drop(stroke.publish(m)),
-    };
-    // The light gate first (reliable, latched: delivered once the reader has the writer).
-    let _ = gate.publish(sensor_wire::impact_velocity_message(v0));
-    let mut answers: BTreeMap<u64, YieldForceCommand> = BTreeMap::new();
-    let take = |answers: &mut BTreeMap<u64, YieldForceCommand>| {
-        while let Ok(Some((c, _))) = commands.take() {
+    /// Waits (up to `timeout` s) until a controller reads the ticks, the stroke and the light
+    /// gate and writes commands, then half a second more for the rest of discovery.
+    async fn wait_for_controller(&self, node: &Node, timeout: f64) -> Result<(), BridgeError> {
+        let matched = async {
+            self.ticks.wait_for_subscription(node).await;
+            self.stroke.wait_for_subscription(node).await;
+            self.gate.wait_for_subscription(node).await;
+            self.commands.wait_for_publisher(node).await;
+        };
+        if tokio::time::timeout(Duration::from_secs_f64(timeout), matched).await.is_err() {
+            return Err(BridgeError::Controller(format!(
+                "no controller matched within {timeout} s (is mr_controller_node running with input:=sensors?)"
+            )));
+        }
+        tokio::time::sleep(Duration::from_millis(500)).await;
+        Ok(())
+    }
+
+    /// One DAQ sample on its sensor topic. The noise each channel's covariance states is
+    /// unknown for a recorded file, so none (0).
+    fn publish(&self, s: SensorSample) {
+        match sensor_wire::to_message(&s, 0.0) {
+            SensorMessage::Floor(m) => drop(self.floor.publish(m)),
+            SensorMessage::Seat(m) => drop(self.seat.publish(m)),
+            SensorMessage::Stroke(m) => drop(self.stroke.publish(m)),
+        }
+    }
+
+    /// Every command received so far, keyed by the state it answers.
+    fn take(&self, answers: &mut BTreeMap<u64, YieldForceCommand>) {
+        while let Ok(Some((c, _))) = self.commands.take() {
             answers.insert(c.state_seq, c);
         }
-    };
-    let tick = |f: &DropFrame, seq: u64| {
-        let nan = f64::NAN;
-        SeatState {
-            header: seat_node::header(f.time_s),
-            seq,
-            floor_position: nan,
-            floor_velocity: nan,
-            floor_acceleration: nan,
-            seat_position: nan,
-            seat_velocity: nan,
-            seat_acceleration: nan,
-        }
-    };
-    let first_after = frames.iter().position(|f| f.time_s >= 0.0).expect("checked");
-    // The start-up handshake, as the plant's real-time mode does it: the pre-trigger record and
-    // the first frame, then its tick re-sent every 5 ms until it is answered (a re-sent tick gets
-    // the same answer; one that came before the light gate had arrived is refused, so the gate's
-    // reliable delivery is awaited here rather than guessed), then the replay is paced from there.
+    }
+}
+
+/// A frame's `seat/state` tick: header and seq, every value NaN (a rig measures none of them).
+fn tick(f: &DropFrame, seq: u64) -> SeatState {
+    let nan = f64::NAN;
+    SeatState {
+        header: seat_node::header(f.time_s),
+        seq,
+        floor_position: nan,
+        floor_velocity: nan,
+        floor_acceleration: nan,
+        seat_position: nan,
+        seat_velocity: nan,
+        seat_acceleration: nan,
+    }
+}
+
+/// What the replay sent and heard: each tick's (seq, frame time) and the answers by seq.
+struct Replay {
+    seq_times: Vec<(u64, f64)>,
+    answers: BTreeMap<u64, YieldForceCommand>,
+    /// When the paced replay started (after the handshake).
+    start: Instant,
+}
+
+/// The start-up handshake, as the plant's real-time mode does it: the pre-trigger record and
+/// the first frame after impact, then its tick re-sent every 5 ms until it is answered (a
+/// re-sent tick gets the same answer; one that came before the light gate had arrived is
+/// refused, so the gate's reliable delivery is awaited here rather than guessed).
+async fn handshake(
+    ep: &Endpoints,
+    frames: &[DropFrame],
+    first_after: usize,
+    timeout: f64,
+    answers: &mut BTreeMap<u64, YieldForceCommand>,
+) -> Result<(), BridgeError> {
     for f in &frames[..=first_after] {
         for s in f.samples() {
-            publish(s);
+            ep.publish(s);
         }
     }
     let handshake = Instant::now();
     loop {
-        let _ = ticks.publish(tick(&frames[first_after], 0));
+        let _ = ep.ticks.publish(tick(&frames[first_after], 0));
         tokio::time::sleep(Duration::from_millis(5)).await;
-        take(&mut answers);
+        ep.take(answers);
         if answers.contains_key(&0) {
-            break;
+            return Ok(());
         }
-        if handshake.elapsed().as_secs_f64() > args.startup_timeout {
-            return Err(format!("the first tick got no answer within {} s (see the controller's log for why)", args.startup_timeout).into());
+        if handshake.elapsed().as_secs_f64() > timeout {
+            return Err(BridgeError::Controller(format!(
+                "the first tick got no answer within {timeout} s (see the controller's log for why)"
+            )));
         }
     }
+}
+
+/// The light gate (reliable, latched: delivered once the reader has the writer), the handshake,
+/// then every later frame paced from impact at `speed`, and the stragglers' answers.
+async fn replay(ep: &Endpoints, frames: &[DropFrame], v0: f64, args: &Args) -> Result<Replay, BridgeError> {
+    let _ = ep.gate.publish(sensor_wire::impact_velocity_message(v0));
+    let mut answers = BTreeMap::new();
+    let first_after = frames.iter().position(|f| f.time_s >= 0.0).expect("checked");
+    handshake(ep, frames, first_after, args.startup_timeout, &mut answers).await?;
     let start = Instant::now();
     let mut seq_times = vec![(0u64, frames[first_after].time_s)];
     for (i, f) in frames.iter().enumerate().skip(first_after + 1) {
@@ -195,24 +262,30 @@ async fn run() -> Result<(), Box<dyn Error>> {
             std::thread::sleep(wait);
         }
         for s in f.samples() {
-            publish(s);
+            ep.publish(s);
         }
         let seq = (i - first_after) as u64;
-        let _ = ticks.publish(tick(f, seq));
+        let _ = ep.ticks.publish(tick(f, seq));
         seq_times.push((seq, f.time_s));
-        take(&mut answers);
+        ep.take(&mut answers);
     }
     // Stragglers: answers still on their way.
     let end = Instant::now() + Duration::from_millis(500);
     while Instant::now() < end {
-        take(&mut answers);
+        ep.take(&mut answers);
         tokio::time::sleep(Duration::from_millis(10)).await;
     }
-    let mut w = csv::Writer::from_path(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
+    Ok(Replay { seq_times, answers, start })
+}
+
+/// The answers CSV: one row per tick (time_s, state_seq, yield_force_n, desired_force_n, the
+/// forces empty when unanswered); returns how many were answered.
+fn write_answers(path: &Path, r: &Replay) -> Result<usize, BridgeError> {
+    let mut w = csv::Writer::from_path(path).map_err(|source| BridgeError::CreateAnswers { path: path.to_path_buf(), source })?;
     w.write_record(["time_s", "state_seq", "yield_force_n", "desired_force_n"])?;
     let mut answered = 0;
-    for (seq, t) in &seq_times {
-        let (y, d) = match answers.get(seq) {
+    for (seq, t) in &r.seq_times {
+        let (y, d) = match r.answers.get(seq) {
             Some(c) => {
                 answered += 1;
                 (c.yield_force.to_string(), c.desired_force.to_string())
@@ -222,11 +295,32 @@ async fn run() -> Result<(), Box<dyn Error>> {
         w.write_record([t.to_string(), seq.to_string(), y, d])?;
     }
     w.flush()?;
-    let wall = start.elapsed().as_secs_f64();
+    Ok(answered)
+}
+
+async fn run() -> Result<(), BridgeError> {
+    let (ros, rest) = ros_node_kit::RosArgs::from_env().map_err(ros_err)?;
+    let args = Args::parse_from(rest);
+    if !(args.speed > 0.0 && args.speed <= 1.0) {
+        return Err(BridgeError::Input(format!("--speed = {}: allowed (0, 1]", args.speed)));
+    }
+    ros_node_kit::init_logging(&ros).map_err(ros_err)?;
+    let frames = read_drop(&args.drop).map_err(BridgeError::Input)?;
+    let v0 = impact_velocity(&args).map_err(BridgeError::Input)?;
+    let dds = ros_node_kit::DdsEnv::from_env().map_err(ros_err)?;
+    let id = ros_node_kit::NodeIdentity::new("seat_rig_bridge", "/", &ros).map_err(ros_err)?;
+    let context = ros_node_kit::make_context(&dds, &ros).map_err(ros_err)?;
+    let mut node = context.new_node(id.node_name().map_err(ros_err)?, ros_node_kit::node_options(&ros, &[])).map_err(ros_err)?;
+    let spinner = ros_node_kit::spawn_spinner(node.spinner().map_err(ros_err)?);
+    let ep = Endpoints::create(&mut node, &id).map_err(BridgeError::Ros)?;
+    ep.wait_for_controller(&node, args.startup_timeout).await?;
+    let r = replay(&ep, &frames, v0, &args).await?;
+    let answered = write_answers(&args.out, &r)?;
+    let wall = r.start.elapsed().as_secs_f64();
     println!(
         "{}",
-        serde_json::json!({"event": "summary", "frames": frames.len(), "ticks": seq_times.len(), "commands": answered, "impact_velocity_m_s": v0, "wall_s": wall, "out": args.out})
+        serde_json::json!({"event": "summary", "frames": frames.len(), "ticks": r.seq_times.len(), "commands": answered, "impact_velocity_m_s": v0, "wall_s": wall, "out": args.out})
     );
-    ros_node_kit::close_node((floor, seat, stroke, gate, ticks, commands), node, Some(spinner), context).await;
+    ros_node_kit::close_node(ep, node, Some(spinner), context).await;
     Ok(())
 }
