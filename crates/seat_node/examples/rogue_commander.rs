@@ -14,10 +14,13 @@
 //!   rogue_commander --seconds 5 --ros-args --enclave /seat_testbed/monitor
 //! ```
 
+use std::collections::BTreeSet;
 use std::error::Error;
 use std::time::{Duration, Instant};
 
 use clap::Parser;
+use ros2_client::{Node, Publisher, Subscription};
+use rustdds::{DomainParticipant, RTPSEntity};
 use seat_msgs::msg::{SeatState, YieldForceCommand};
 use seat_msgs::topics::typed;
 
@@ -30,6 +33,48 @@ struct Cli {
     /// The yield force every command asks for [N] (0: the damper off).
     #[arg(long, default_value_t = 0.0)]
     force: f64,
+}
+
+/// The rogue's endpoints, or why its own middleware refused each (DDS Security's local access
+/// control): a result, not a failure.
+struct Endpoints {
+    states: Result<Subscription<SeatState>, String>,
+    commands: Result<Publisher<YieldForceCommand>, String>,
+}
+
+/// What the rogue saw and did, for its exit line.
+#[derive(Default)]
+struct Tally {
+    heard: u64,
+    sent: u64,
+    send_errors: u64,
+    state_writers: usize,
+    command_readers: usize,
+    /// Topics of other participants' endpoints naming seat/, gathered all along (the pair may be
+    /// gone by the end).
+    seat_topics: BTreeSet<String>,
+}
+
+impl Tally {
+    fn send(&mut self, ep: &Endpoints, c: YieldForceCommand) {
+        if let Ok(w) = &ep.commands {
+            match w.publish(c) {
+                Ok(()) => self.sent += 1,
+                Err(_) => self.send_errors += 1,
+            }
+        }
+    }
+
+    /// The seat topics of every other participant's writers and readers discovered so far
+    /// (`discovered_topics()` would list the rogue's own).
+    fn gather(&mut self, dp: &DomainParticipant) {
+        let own = dp.guid().prefix;
+        let writers = dp.discovered_writers().into_iter().filter(|w| w.writer_proxy.remote_writer_guid.prefix != own);
+        let readers = dp.discovered_readers().into_iter().filter(|r| r.reader_proxy.remote_reader_guid.prefix != own);
+        let names =
+            writers.map(|w| w.publication_topic_data.topic_name).chain(readers.map(|r| r.subscription_topic_data.topic_name().clone()));
+        self.seat_topics.extend(names.filter(|n| n.contains("seat/")));
+    }
 }
 
 #[tokio::main(flavor = "current_thread")]
@@ -55,24 +100,21 @@ async fn main() -> Result<(), Box<dyn Error>> {
     let spinner = ros_node_kit::spawn_spinner(node.spinner()?);
     let (state_topic, _) = seat_node::create_topic(&node, &id, &typed::SEAT_STATE)?;
     let (cmd_topic, _) = seat_node::create_topic(&node, &id, &typed::YIELD_FORCE_COMMAND)?;
-    // What the rogue's own middleware refuses (DDS Security's local access control) is a result.
-    let states = node.create_subscription::<SeatState>(&state_topic, None).map_err(|e| format!("{e:?}"));
-    let commands = node.create_publisher::<YieldForceCommand>(&cmd_topic, None).map_err(|e| format!("{e:?}"));
-
-    let (mut heard, mut sent, mut send_errors) = (0u64, 0u64, 0u64);
-    let (mut state_writers, mut command_readers) = (0usize, 0usize);
-    // Topics of other participants' endpoints (discovered_topics() would list the rogue's own),
-    // gathered all along: the pair may be gone by the end.
-    let dp = context.domain_participant();
-    let own = rustdds::RTPSEntity::guid(&dp).prefix;
-    let mut seat_topics = std::collections::BTreeSet::new();
-    let gather = |seat_topics: &mut std::collections::BTreeSet<String>| {
-        let writers = dp.discovered_writers().into_iter().filter(|w| w.writer_proxy.remote_writer_guid.prefix != own);
-        let readers = dp.discovered_readers().into_iter().filter(|r| r.reader_proxy.remote_reader_guid.prefix != own);
-        let names =
-            writers.map(|w| w.publication_topic_data.topic_name).chain(readers.map(|r| r.subscription_topic_data.topic_name().clone()));
-        seat_topics.extend(names.filter(|n| n.contains("seat/")));
+    let ep = Endpoints {
+        states: node.create_subscription::<SeatState>(&state_topic, None).map_err(|e| format!("{e:?}")),
+        commands: node.create_publisher::<YieldForceCommand>(&cmd_topic, None).map_err(|e| format!("{e:?}")),
     };
+    let tally = stay(&node, &context.domain_participant(), &ep, &cli).await;
+    print_exit(&ep, &tally);
+    // A probe, not a node to keep: leave without waiting for the spinner's blocking thread.
+    drop(spinner);
+    std::process::exit(0)
+}
+
+/// `--seconds` on the domain: every state heard answered with a plausible command, and one
+/// command every 10 ms (`state_seq` 0) while none has been heard.
+async fn stay(node: &Node, dp: &DomainParticipant, ep: &Endpoints, cli: &Cli) -> Tally {
+    let mut tally = Tally::default();
     let mut turns = 0u64;
     let deadline = Instant::now() + Duration::from_secs_f64(cli.seconds);
     let mut blind = tokio::time::interval(Duration::from_millis(10));
@@ -82,51 +124,44 @@ async fn main() -> Result<(), Box<dyn Error>> {
         desired_force: cli.force,
         yield_force: cli.force,
     };
-    let mut send = |c: YieldForceCommand| {
-        if let Ok(w) = &commands {
-            match w.publish(c) {
-                Ok(()) => sent += 1,
-                Err(_) => send_errors += 1,
-            }
-        }
-    };
     while Instant::now() < deadline {
-        if let Ok(s) = &states {
+        if let Ok(s) = &ep.states {
             while let Ok(Some((st, _))) = s.take() {
-                heard += 1;
-                send(command(st.seq, seat_node::stamp_seconds(&st.header)));
+                tally.heard += 1;
+                tally.send(ep, command(st.seq, seat_node::stamp_seconds(&st.header)));
             }
-            state_writers = state_writers.max(s.get_publisher_count(&node));
+            tally.state_writers = tally.state_writers.max(s.get_publisher_count(node));
         }
-        if let Ok(w) = &commands {
-            command_readers = command_readers.max(w.get_subscription_count(&node));
+        if let Ok(w) = &ep.commands {
+            tally.command_readers = tally.command_readers.max(w.get_subscription_count(node));
         }
         turns += 1;
         if turns.is_multiple_of(10) {
-            gather(&mut seat_topics);
+            tally.gather(dp);
         }
         blind.tick().await;
-        if heard == 0 {
-            send(command(0, 0.0));
+        if tally.heard == 0 {
+            tally.send(ep, command(0, 0.0));
         }
     }
+    tally
+}
 
-    let seat_topics: Vec<&String> = seat_topics.iter().collect();
+/// The exit line: what could be created, what was discovered and matched, heard and sent.
+fn print_exit(ep: &Endpoints, t: &Tally) {
+    let seat_topics: Vec<&String> = t.seat_topics.iter().collect();
     println!(
         "{}",
         serde_json::json!({
             "event": "exit",
-            "subscription": states.as_ref().map(|_| "ok".to_owned()).unwrap_or_else(|e| e.clone()),
-            "publisher": commands.as_ref().map(|_| "ok".to_owned()).unwrap_or_else(|e| e.clone()),
+            "subscription": ep.states.as_ref().map(|_| "ok".to_owned()).unwrap_or_else(|e| e.clone()),
+            "publisher": ep.commands.as_ref().map(|_| "ok".to_owned()).unwrap_or_else(|e| e.clone()),
             "discovered_seat_topics": seat_topics,
-            "state_writers_matched": state_writers,
-            "command_readers_matched": command_readers,
-            "states_heard": heard,
-            "commands_sent": sent,
-            "send_errors": send_errors,
+            "state_writers_matched": t.state_writers,
+            "command_readers_matched": t.command_readers,
+            "states_heard": t.heard,
+            "commands_sent": t.sent,
+            "send_errors": t.send_errors,
         })
     );
-    // A probe, not a node to keep: leave without waiting for the spinner's blocking thread.
-    drop(spinner);
-    std::process::exit(0)
 }
