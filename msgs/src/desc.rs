@@ -205,31 +205,10 @@ impl MsgDesc {
     /// name), without default values, serialised like Python's
     /// `json.dumps(..., separators=(', ', ': '), ensure_ascii=True)` in rosidl_generator_type_description.
     pub fn type_description_json(&self) -> String {
-        fn one(d: &MsgDesc) -> String {
-            let fields: Vec<String> = d
-                .fields
-                .iter()
-                .map(|f| {
-                    let nested = match *f.ty.element() {
-                        FieldType::Nested(sub) => sub().full_name(),
-                        _ => String::new(),
-                    };
-                    format!(
-                        "{{\"name\": {}, \"type\": {{\"type_id\": {}, \"capacity\": {}, \"string_capacity\": 0, \
-             \"nested_type_name\": {}}}}}",
-                        json_str(f.name),
-                        f.ty.type_id(),
-                        f.ty.capacity(),
-                        json_str(&nested)
-                    )
-                })
-                .collect();
-            format!("{{\"type_name\": {}, \"fields\": [{}]}}", json_str(&d.full_name()), fields.join(", "))
-        }
         let mut refs = self.dependencies();
         refs.sort_by_key(|d| d.full_name());
-        let refs: Vec<String> = refs.into_iter().map(one).collect();
-        format!("{{\"type_description\": {}, \"referenced_type_descriptions\": [{}]}}", one(self), refs.join(", "))
+        let refs: Vec<String> = refs.into_iter().map(description_json).collect();
+        format!("{{\"type_description\": {}, \"referenced_type_descriptions\": [{}]}}", description_json(self), refs.join(", "))
     }
 
     /// REP-2011 type hash `RIHS01_<sha256 hex>`, as Jazzy's rosidl computes it from the .msg.
@@ -238,6 +217,28 @@ impl MsgDesc {
         let hex: String = digest.iter().map(|b| format!("{b:02x}")).collect();
         format!("RIHS01_{hex}")
     }
+}
+
+/// One type's entry of the REP-2011 JSON: its name and fields.
+fn description_json(d: &MsgDesc) -> String {
+    let fields: Vec<String> = d.fields.iter().map(field_json).collect();
+    format!("{{\"type_name\": {}, \"fields\": [{}]}}", json_str(&d.full_name()), fields.join(", "))
+}
+
+/// One field of the REP-2011 JSON: name, type id, capacity and the nested type's name (empty
+/// for a primitive); `string_capacity` is 0, as no field of these types is a bounded string.
+fn field_json(f: &FieldDesc) -> String {
+    let nested = match *f.ty.element() {
+        FieldType::Nested(sub) => sub().full_name(),
+        _ => String::new(),
+    };
+    let ty = format!(
+        "{{\"type_id\": {}, \"capacity\": {}, \"string_capacity\": 0, \"nested_type_name\": {}}}",
+        f.ty.type_id(),
+        f.ty.capacity(),
+        json_str(&nested)
+    );
+    format!("{{\"name\": {}, \"type\": {ty}}}", json_str(f.name))
 }
 
 /// A JSON string literal with Python's ensure_ascii escaping (names here are ASCII anyway).
