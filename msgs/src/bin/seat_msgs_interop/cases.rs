@@ -1,7 +1,7 @@
 //! The sample values every golden-byte and interop test exchanges, one "typical" and one
 //! "awkward" (NaN with payloads, -NaN, ±inf, -0.0, subnormals, extremes, u64::MAX, 5 KB UTF-8
 //! strings, odd string lengths) per type. Written a second time, independently, in Python
-//! (tests/msgs/seat_types.py); msgs/tests/golden.rs proves both give the same bytes.
+//! (tests/testlib/seat_types.py); msgs/tests/golden.rs proves both give the same bytes.
 
 use seat_msgs::*;
 
