@@ -81,7 +81,36 @@ pub fn hic(t: &[f64], a_g: &[f64], max_window: f64) -> Hic {
         return none;
     }
 
-    // Prefix integral; increments are >= 0 so P is non-decreasing and every P_j - P_i >= 0.
+    let p = prefix_integral(t, a_g);
+    let last = last_reachable(t, max_window * (1.0 + WINDOW_REL_TOL));
+    let (a15, bbound) = start_block_bounds(a_g, &p, &last);
+    let nb = bbound.len();
+
+    let ctx = Ctx { t, p: &p, last: &last };
+    let b0 = (0..nb).fold(0, |m, b| if bbound[b] > bbound[m] { b } else { m });
+    let mut best = Best { h: 0.0, i: 0, j: 0 };
+    ctx.scan_start(b0 * BLOCK, a15[b0], &mut best);
+    let mut order: Vec<usize> = (0..nb).filter(|&b| bbound[b] > best.h).collect();
+    order.sort_unstable_by(|&x, &y| bbound[y].total_cmp(&bbound[x]));
+    for b in order {
+        if bbound[b] <= best.h {
+            break; // sorted: no later block can beat `best` either
+        }
+        let il = b * BLOCK;
+        ctx.scan_tiles(il, (il + BLOCK - 1).min(n - 1), a15[b], &mut best);
+    }
+
+    if best.h > 0.0 {
+        Hic { value: best.h, t1: t[best.i], t2: t[best.j] }
+    } else {
+        none
+    }
+}
+
+/// Prefix integral of |a| by the trapezoid rule; increments are >= 0 so P is non-decreasing and
+/// every P_j - P_i >= 0.
+fn prefix_integral(t: &[f64], a_g: &[f64]) -> Vec<f64> {
+    let n = t.len();
     let mut p = Vec::with_capacity(n);
     p.push(0.0);
     let mut acc = 0.0;
@@ -89,8 +118,13 @@ pub fn hic(t: &[f64], a_g: &[f64], max_window: f64) -> Hic {
         acc += 0.5 * (a_g[k - 1].abs() + a_g[k].abs()) * (t[k] - t[k - 1]);
         p.push(acc);
     }
-    // last[i]: the last end reachable from start i (t_last - t_i <= w); non-decreasing in i.
-    let w = max_window * (1.0 + WINDOW_REL_TOL);
+    p
+}
+
+/// last[i]: the last end reachable from start i (t_last - t_i <= w, `w` the window with its
+/// slack); non-decreasing in i.
+fn last_reachable(t: &[f64], w: f64) -> Vec<usize> {
+    let n = t.len();
     let mut last = Vec::with_capacity(n);
     let mut j = 0usize;
     for i in 0..n {
@@ -100,9 +134,13 @@ pub fn hic(t: &[f64], a_g: &[f64], max_window: f64) -> Hic {
         }
         last.push(j);
     }
+    last
+}
 
-    // Per start block b: Â_b^1.5 over a[b·BLOCK ..= last[block end]] (block maxima of |a|,
-    // then a sliding max over blocks; both ends move forward) and the block's bound Ī·Â^1.5.
+/// Per start block b: Â_b^1.5 over a[b·BLOCK ..= last[block end]] (block maxima of |a|, then a
+/// sliding max over blocks; both ends move forward) and the block's bound Ī·Â^1.5.
+fn start_block_bounds(a_g: &[f64], p: &[f64], last: &[usize]) -> (Vec<f64>, Vec<f64>) {
+    let n = a_g.len();
     let nb = n.div_ceil(BLOCK);
     let bmax: Vec<f64> = a_g.chunks(BLOCK).map(|c| c.iter().fold(0.0f64, |m, v| m.max(v.abs()))).collect();
     let mut a15 = Vec::with_capacity(nb);
@@ -128,26 +166,7 @@ pub fn hic(t: &[f64], a_g: &[f64], max_window: f64) -> Hic {
         a15.push(am15);
         bbound.push((p[last[ih]] - p[il]) * am15);
     }
-
-    let ctx = Ctx { t, p: &p, last: &last };
-    let b0 = (0..nb).fold(0, |m, b| if bbound[b] > bbound[m] { b } else { m });
-    let mut best = Best { h: 0.0, i: 0, j: 0 };
-    ctx.scan_start(b0 * BLOCK, a15[b0], &mut best);
-    let mut order: Vec<usize> = (0..nb).filter(|&b| bbound[b] > best.h).collect();
-    order.sort_unstable_by(|&x, &y| bbound[y].total_cmp(&bbound[x]));
-    for b in order {
-        if bbound[b] <= best.h {
-            break; // sorted: no later block can beat `best` either
-        }
-        let il = b * BLOCK;
-        ctx.scan_tiles(il, (il + BLOCK - 1).min(n - 1), a15[b], &mut best);
-    }
-
-    if best.h > 0.0 {
-        Hic { value: best.h, t1: t[best.i], t2: t[best.j] }
-    } else {
-        none
-    }
+    (a15, bbound)
 }
 
 struct Best {
