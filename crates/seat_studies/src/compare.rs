@@ -144,11 +144,9 @@ impl Default for Grid {
 pub fn compare(base: &Config, grid: &Grid, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<Vec<CaseResult>, RunError> {
     let mut cases = Vec::new();
     for p in &grid.pulses {
-        let pulse = PulsePreset::from_name(p).ok_or_else(|| RunError::Control(format!("pulse `{p}`: allowed {}", pulse_names())))?;
+        let pulse: PulsePreset = p.parse().map_err(|e| RunError::Control(format!("pulse {e}")))?;
         for o in &grid.occupants {
-            let occupant = Occupant::from_name(o).ok_or_else(|| {
-                RunError::Control(format!("occupant `{o}`: allowed hybrid3-5f, hybrid3-50m, hybrid3-95m or a mass in kg"))
-            })?;
+            let occupant: Occupant = o.parse().map_err(|e| RunError::Control(format!("occupant {e}")))?;
             for &f in &grid.sink_rate_fractions {
                 for l in &grid.laws {
                     law(l, &base.model)?;
@@ -166,10 +164,6 @@ pub fn compare(base: &Config, grid: &Grid, progress: &(dyn Fn(usize, usize) + Sy
             r
         })
         .collect()
-}
-
-fn pulse_names() -> String {
-    PulsePreset::ALL.iter().map(|p| p.name()).collect::<Vec<_>>().join(", ")
 }
 
 /// What the bound minimises.
@@ -321,8 +315,8 @@ pub fn bounds(base: &Config, grid: &Grid, objective: Objective, segments: usize,
     }
     jobs.par_iter()
         .map(|(p, o)| {
-            let pulse = PulsePreset::from_name(p).ok_or_else(|| RunError::Control(format!("pulse `{p}`: allowed {}", pulse_names())))?;
-            let occupant = Occupant::from_name(o).ok_or_else(|| RunError::Control(format!("occupant `{o}`")))?;
+            let pulse: PulsePreset = p.parse().map_err(|e| RunError::Control(format!("pulse {e}")))?;
+            let occupant: Occupant = o.parse().map_err(|e| RunError::Control(format!("occupant {e}")))?;
             let v0 = pulse.pulse().1;
             let cfg = case_config(base, occupant, pulse, v0);
             let mr: Vec<&String> = grid.laws.iter().filter(|l| l.as_str() != "hydraulic").collect();

@@ -69,17 +69,10 @@ fn check_names(cfg: &Config, grid: &Grid) -> Result<Vec<Occupant>, Failure> {
     let occupants: Vec<Occupant> = grid
         .occupants
         .iter()
-        .map(|o| {
-            Occupant::from_name(o).ok_or_else(|| {
-                Failure::Usage(format!(
-                    "--occupants: `{o}`: allowed hybrid3-5f, hybrid3-50m, hybrid3-95m or a whole-body mass in kg, 20 to 200"
-                ))
-            })
-        })
+        .map(|o| o.parse::<Occupant>().map_err(|e| Failure::Usage(format!("--occupants: {e}"))))
         .collect::<Result<_, _>>()?;
     for p in &grid.pulses {
-        PulsePreset::from_name(p)
-            .ok_or_else(|| Failure::Usage(format!("--pulses: `{p}`: allowed {}", PulsePreset::ALL.map(|p| p.name()).join(", "))))?;
+        p.parse::<PulsePreset>().map_err(|e| Failure::Usage(format!("--pulses: {e}")))?;
     }
     Ok(occupants)
 }

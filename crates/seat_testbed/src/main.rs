@@ -119,15 +119,11 @@ fn run(cli: Cli) -> Result<(), Failure> {
 fn shock(cfg: &Config, a: &cli::ShockArgs, out: Out) -> Result<(), Failure> {
     let mut cfg = cfg.clone();
     if let Some(o) = &a.occupant {
-        let occ = seat_config::Occupant::from_name(o).ok_or_else(|| {
-            Failure::Usage(format!("--occupant `{o}`: allowed hybrid3-5f, hybrid3-50m, hybrid3-95m or a whole-body mass in kg, 20 to 200"))
-        })?;
+        let occ: seat_config::Occupant = o.parse().map_err(|e| Failure::Usage(format!("--occupant {e}")))?;
         cfg.model = occ.apply(&cfg.model);
     }
     if let Some(p) = &a.pulse {
-        let preset = seat_config::PulsePreset::from_name(p).ok_or_else(|| {
-            Failure::Usage(format!("--pulse `{p}`: allowed {}", seat_config::PulsePreset::ALL.map(|p| p.name()).join(", ")))
-        })?;
+        let preset: seat_config::PulsePreset = p.parse().map_err(|e| Failure::Usage(format!("--pulse {e}")))?;
         preset.apply(&mut cfg.scenario.crash);
     }
     let v0 = a.v0.unwrap_or(cfg.scenario.crash.sink_rate);
