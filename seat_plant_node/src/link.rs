@@ -198,6 +198,15 @@ impl CommandLink for DdsLink {
         }
     }
 
+    fn clock_started(&mut self, answered_in: Option<std::time::Duration>) {
+        // The machine-readable form of the notice: tests and lab scripts wait on the event.
+        let event = serde_json::json!({
+            "event": "clock_started", "state_0_answered": answered_in.is_some(),
+            "answered_in_s": answered_in.map(|d| d.as_secs_f64()),
+        });
+        println!("{event}");
+    }
+
     fn progress(&mut self, counters: &Counters, in_fallback: bool) {
         let mut counters = *counters;
         // Counted by the reader thread as they come (the loop's copy is filled at the end).

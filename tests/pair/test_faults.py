@@ -46,7 +46,7 @@ def test_controller_killed_and_restarted_closes_the_loop_again(launch, kill_at):
     ctrl.wait_event("start", 15)
     plant = launch("plant", *p(mode="realtime", run_duration=3.0, realtime_period=0.001, exit_after_run=True,
                                 max_fallback_share=1.0))
-    plant.wait_stderr("real-time clock started: state 0 answered", 15)
+    assert plant.wait_event("clock_started", 15)["state_0_answered"], plant.stderr_tail()
     time.sleep(kill_at)
     ctrl.signal(signal.SIGKILL)
     assert ctrl.wait(5) == -signal.SIGKILL
@@ -70,7 +70,7 @@ def test_killed_plant_leaves_readable_recordings(launch, tmp_path):
     ctrl.wait_event("start", 15)
     plant = launch("plant", *p(mode="realtime", run_duration=5.0, realtime_period=0.001, output_dir=tmp_path, max_fallback_share=1.0,
                                exit_after_run=True))
-    plant.wait_stderr("real-time clock started: state 0 answered", 15)
+    assert plant.wait_event("clock_started", 15)["state_0_answered"], plant.stderr_tail()
     time.sleep(1.6)
     plant.signal(signal.SIGKILL)
     assert plant.wait(5) == -signal.SIGKILL

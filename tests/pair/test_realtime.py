@@ -74,11 +74,11 @@ def start_realtime_pair(launch, timeout, period, duration=2.0):
                                command_timeout=timeout, exit_after_run=True, max_fallback_share=1.0))
     plant.wait_event("start", 15)
     # The run starts (after discovery and discovery_settle) with the plant's "run" event; its
-    # clock starts once the controller has answered state 0 (the start-up handshake), which
-    # only a rosout notice tells (no event).
+    # clock starts once the controller has answered state 0 (the start-up handshake): the
+    # "clock_started" event.
     run = plant.wait_event("run", 15)
     assert run["mode"] == "realtime" and run["control_period"] == period, run
-    plant.wait_stderr("real-time clock started: state 0 answered", 15)
+    assert plant.wait_event("clock_started", 15)["state_0_answered"], plant.stderr_tail()
     return ctrl, plant
 
 
@@ -152,7 +152,7 @@ def test_memory_stays_flat_in_a_long_realtime_run(launch, tmp_path):
     ctrl.wait_event("start", 15)
     plant = launch("plant", *p(mode="realtime", run_duration=8.0, realtime_period=0.001, output_dir=tmp_path,
                                exit_after_run=True))
-    plant.wait_stderr("real-time clock started: state 0 answered", 15)
+    assert plant.wait_event("clock_started", 15)["state_0_answered"], plant.stderr_tail()
     time.sleep(1.5)
     early = rss_kib(plant.proc.pid)
     time.sleep(5.0)

@@ -63,7 +63,7 @@ def test_lockstep_recovers_after_a_stall(launch, who, seconds):
 
 def test_realtime_recovers_after_a_controller_stall(launch):
     ctrl, plant = start_pair(launch, *p(mode="realtime", run_duration=2.0, realtime_period=0.001, command_timeout=0.02))
-    plant.wait_stderr("real-time clock started: state 0 answered", 15)
+    assert plant.wait_event("clock_started", 15)["state_0_answered"], plant.stderr_tail()
     time.sleep(0.3)
     stall(ctrl, 0.3)
     rep, _ = finish(ctrl, plant)

@@ -37,6 +37,9 @@ pub trait CommandLink {
     fn read(&mut self, deadline: Option<Instant>) -> Option<(Command, Instant)>;
     /// A notice for the operator (the node's rosout).
     fn notice(&mut self, level: Level, text: &str);
+    /// A real-time run's clock starts: after the answer to state 0 (`Some(how long it took)`),
+    /// or without one (`None`: the handshake timed out).
+    fn clock_started(&mut self, _answered_in: Option<std::time::Duration>) {}
     /// Called after each control period is integrated (a recorder streams the history here).
     fn after_period(&mut self, _sim: &seat_sim::Simulation) {}
     /// The supervisor's counters after each period and whether the fail-safe is on (a node's

@@ -51,7 +51,7 @@ pub fn lockstep(
         let first = sim.step_index();
         let changes = if controlled {
             let wait = if sup.in_fallback() { FALLBACK_WAIT.min(timeout) } else { timeout };
-            match wait_for_answer(&mut sup, link, sample.seq, t, wait, timeout, resend) {
+            match wait_for_answer(&mut sup, link, (sample.seq, t), &Patience { wait, full: timeout, resend }) {
                 Some(((y, d), arrived)) => {
                     timing.round_trip(arrived.duration_since(sent).as_secs_f64());
                     timing.applied_delay(delay as f64 * sim.spec().time_step);
@@ -79,21 +79,29 @@ pub fn lockstep(
     Ok(Outcome { sim, supervisor: sup, interrupted, timing })
 }
 
-/// Waits (at most `wait`) for the command answering state `seq`, re-sending the state every
-/// `resend`; returns its forces and when it arrived. Valid late commands are counted but not
-/// applied; one that ends a fallback (the controller is back) extends the wait to `full`, so
-/// the state it is catching up to gets its answer instead of the loop falling back again. The
-/// deadline and the re-send are checked after every command, so a stream of rejected ones
-/// cannot hold them off.
+/// How long a state waits for its answer.
+pub(crate) struct Patience {
+    /// At most this long...
+    pub wait: Duration,
+    /// ...or this long once an answer ends a fallback (the controller is back).
+    pub full: Duration,
+    /// The state is re-sent this often while its answer is overdue.
+    pub resend: Duration,
+}
+
+/// Waits (at most `p.wait`) for the command answering `state` (seq, stamp time), re-sending
+/// the state every `p.resend`; returns its forces and when it arrived. Valid late commands are
+/// counted but not applied; one that ends a fallback extends the wait to `p.full`, so the state
+/// it is catching up to gets its answer instead of the loop falling back again. The deadline
+/// and the re-send are checked after every command, so a stream of rejected ones cannot hold
+/// them off.
 pub(crate) fn wait_for_answer(
     sup: &mut Supervisor,
     link: &mut dyn CommandLink,
-    seq: u64,
-    t: f64,
-    wait: Duration,
-    full: Duration,
-    resend: Duration,
+    state: (u64, f64),
+    p: &Patience,
 ) -> Option<((f64, f64), Instant)> {
+    let ((seq, t), (wait, full, resend)) = (state, (p.wait, p.full, p.resend));
     let start = Instant::now();
     let mut deadline = start + wait;
     let mut resend_at = start + resend;

@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 use seat_sim::{DelayLine, ForceChange, RunError, SeatSample, Simulation};
 
 use crate::link::{CommandLink, Level};
-use crate::lockstep::wait_for_answer;
+use crate::lockstep::{wait_for_answer, Patience};
 use crate::supervisor::{Offer, Supervisor};
 use crate::timing::TimingLog;
 use crate::{delay_steps, send_sample, LoopSettings, Outcome};
@@ -104,15 +104,19 @@ fn handshake(sup: &mut Supervisor, s: &LoopSettings, link: &mut dyn CommandLink,
     let t0 = Instant::now();
     let t = sim_time::stamp_seconds(sample.time);
     let handshake = Duration::from_secs_f64(s.lockstep_timeout);
-    match wait_for_answer(sup, link, sample.seq, t, handshake, handshake, Duration::from_millis(5)) {
+    let patience = Patience { wait: handshake, full: handshake, resend: Duration::from_millis(5) };
+    match wait_for_answer(sup, link, (sample.seq, t), &patience) {
         Some(((y, d), _)) => {
             line.push(0, y, d);
-            let ms = t0.elapsed().as_secs_f64() * 1e3;
+            let answered_in = t0.elapsed();
+            let ms = answered_in.as_secs_f64() * 1e3;
             link.notice(Level::Info, &format!("real-time clock started: state 0 answered in {ms:.1} ms"));
+            link.clock_started(Some(answered_in));
             true
         }
         None => {
             link.notice(Level::Warn, &format!("real-time clock started without an answer to state 0 within {} s", s.lockstep_timeout));
+            link.clock_started(None);
             false
         }
     }
