@@ -130,7 +130,11 @@ impl Controller {
         let spinner = ros_node_kit::spawn_spinner(node.spinner().map_err(|e| dds_err(&e))?);
         let (io, names) =
             Endpoints::create(&mut node, &id, first.input == params::Input::Sensors).map_err(|e| StartError::Dds(e.to_string()))?;
-        let plant = Admitter::new(WriterBinding::new(None, Duration::from_secs(1)), Default::default(), &admission::STATES);
+        // The plant by identity (`plant_writer`, or the participant announcing
+        // /ns/seat_plant_node); every other state writer's samples dropped on arrival.
+        let plant = Admitter::new(WriterBinding::new(first.plant_writer, Duration::from_secs(1)), Default::default(), &admission::STATES)
+            .preferring(&admission::peer_in_namespace(&id, "seat_plant_node"))
+            .dropping_with(context.domain_participant());
         let incompatible = Arc::new(AtomicU64::new(0));
         let qos_task = qos_watch(&node, io.endpoints(&id, &names), &plant, &incompatible);
         let law = seat_node::param_string(&store.snapshot(), params::LAW.name).unwrap_or_default();
@@ -167,7 +171,7 @@ impl Controller {
         loop {
             tokio::select! {
                 s = stop.recv() => break s,
-                _ = names_tick.tick() => self.plant.names().refresh(&self.node),
+                _ = names_tick.tick() => self.maintain(),
                 _ = diag_tick.tick() => self.publish_diagnostics(),
                 c = self.io.clock.async_take(), if self.use_sim_time => {
                     if let Ok((c, _)) = c {
@@ -180,6 +184,14 @@ impl Controller {
                     }
                 }
             }
+        }
+    }
+
+    /// The peers' names from discovery; ignored writers heard again once the plant is silent.
+    fn maintain(&self) {
+        self.plant.names().refresh(&self.node);
+        if let Some((level, text)) = self.plant.maintain(Instant::now()) {
+            rosout(&self.node, admission::log_level(level), &text);
         }
     }
 
@@ -273,6 +285,7 @@ impl Controller {
             "event": "exit", "signal": format!("{signal:?}"), "counters": self.responder.counters,
             "sensors": self.io.sensors.is_some().then_some(self.sensed.counters),
             "incompatible_qos_matches": self.incompatible.load(Ordering::Relaxed), "state_writers": self.plant.writers(),
+            "ignored_messages": self.plant.dropped(),
         });
         println!("{exit}");
         let io = self.io;

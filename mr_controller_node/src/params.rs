@@ -116,9 +116,28 @@ pub const IMPACT_VELOCITY: Param = Param {
     start_up_only: None,
 };
 
+pub const PLANT_WRITER: Param = Param {
+    name: "plant_writer",
+    kind: Kind::Text,
+    default: |_| ParameterValue::String(String::new()),
+    description: "GUID prefix (24 hex digits) of the only participant whose states are answered; empty: the one announcing \
+                  seat_plant_node in this namespace, else (a plain DDS rig) the first plausible writer",
+    start_up_only: RESTART,
+};
+
 /// Every parameter of the controller but the model's, in declaration order.
-pub const PARAMETERS: [&Param; 9] =
-    [&LAW, &CONSTANT_FORCE, &SKYHOOK, &SOFT_LANDING, &MODEL_CONFIG_FILE, &USE_SIM_TIME, &STAMP_TOLERANCE, &INPUT, &IMPACT_VELOCITY];
+pub const PARAMETERS: [&Param; 10] = [
+    &LAW,
+    &CONSTANT_FORCE,
+    &SKYHOOK,
+    &SOFT_LANDING,
+    &MODEL_CONFIG_FILE,
+    &USE_SIM_TIME,
+    &STAMP_TOLERANCE,
+    &INPUT,
+    &IMPACT_VELOCITY,
+    &PLANT_WRITER,
+];
 
 /// The model keys the laws read (Eq. 30, the clip/lag, the soft landing's free travel); only
 /// these are parameters here.
@@ -166,6 +185,8 @@ pub struct Settings {
     pub input: Input,
     /// `impact_velocity` (m/s downward) when no light-gate message comes; None when 0 (unset).
     pub impact_velocity: Option<f64>,
+    /// `plant_writer`: the only participant answered (None: the plant by name, else the first).
+    pub plant_writer: Option<[u8; 12]>,
 }
 
 /// The node's settings from its parameters; errors name the parameter and its range.
@@ -174,7 +195,12 @@ pub fn settings(base: &ModelConfig, p: &Params) -> Result<Settings, String> {
     let stamp_tolerance = v.number(&STAMP_TOLERANCE).map_err(|e| e.to_string())?;
     let input = v.choice(&INPUT).map_err(|e| e.to_string())?;
     let speed = v.number(&IMPACT_VELOCITY).map_err(|e| e.to_string())?;
-    Ok(Settings { law: controller_params(base, p)?, stamp_tolerance, input, impact_velocity: (speed > 0.0).then_some(speed) })
+    let plant_writer = match v.text(&PLANT_WRITER).map_err(|e| e.to_string())?.as_str() {
+        "" => None,
+        g => Some(seat_node::admission::parse_guid_prefix(g).map_err(|e| format!("parameter `plant_writer`: {e}"))?),
+    };
+    let law = controller_params(base, p)?;
+    Ok(Settings { law, stamp_tolerance, input, impact_velocity: (speed > 0.0).then_some(speed), plant_writer })
 }
 
 /// The controller's parameters from the node's parameters; errors name the parameter.
@@ -244,7 +270,7 @@ mod tests {
             let b = settings(&cfg.model, &after).unwrap_or_else(|e| panic!("{name} = {other:?} refused: {e}"));
             assert_ne!(a, b, "{name}: setting it changes nothing");
         }
-        assert_eq!(refused, ["model_config_file", "use_sim_time", "input"]);
+        assert_eq!(refused, ["model_config_file", "use_sim_time", "input", "plant_writer"]);
     }
 
     #[test]

@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 
 use ros2_client::Subscription;
 use seat_msgs::msg::YieldForceCommand;
-use seat_node::admission::{self, Admitter, WriterBinding};
+use seat_node::admission::{self, Admitter};
 
 use crate::notices::Notices;
 
@@ -49,11 +49,11 @@ impl Drop for Running {
 }
 
 impl CommandReader {
-    pub fn new(sub: Subscription<YieldForceCommand>, names: seat_node::peer_names::PeerNames) -> Self {
-        let binding = WriterBinding::new(None, Duration::from_secs(1));
+    /// `admitter`: the binding of the command topic (its peer `/ns/mr_controller_node`).
+    pub fn new(sub: Subscription<YieldForceCommand>, admitter: Admitter) -> Self {
         CommandReader {
             sub: Arc::new(sub),
-            admitter: Admitter::new(binding, names, &admission::COMMANDS),
+            admitter,
             undecodable: Default::default(),
             published_seq: Arc::new(AtomicU64::new(u64::MAX)),
             running: None,

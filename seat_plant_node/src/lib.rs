@@ -38,7 +38,8 @@ use std::sync::{Arc, Mutex};
 use ros2_client::ParameterValue;
 use ros_node_kit::{close_node, make_context, node_options, rosout, LogLevel, ShutdownSignal};
 use seat_config::Config;
-use seat_node::admission::Admitter;
+use seat_node::admission::{self, Admitter, WriterBinding};
+use std::time::Duration;
 
 use run::{PlantShell, Run};
 use tasks::Flags;
@@ -119,7 +120,11 @@ impl Plant {
         let spinner = ros_node_kit::spawn_spinner(node.spinner().map_err(|e| StartError::Dds(format!("{e:?}")))?);
         let topics = publishers::Topics::create(&mut node, &id)?;
         let endpoints = topics.endpoints();
-        let reader = commands::CommandReader::new(topics.commands, seat_node::peer_names::PeerNames::default());
+        // Commands from its controller by identity; every other writer's dropped on arrival.
+        let admitter = Admitter::new(WriterBinding::new(None, Duration::from_secs(1)), Default::default(), &admission::COMMANDS)
+            .preferring(&admission::peer_in_namespace(&id, "mr_controller_node"))
+            .dropping_with(context.domain_participant());
+        let reader = commands::CommandReader::new(topics.commands, admitter);
         let (state, commands, admitter): (_, _, Admitter) =
             (topics.publishers.state.clone(), reader.subscription().clone(), reader.admitter().clone());
         let progress = link::Progress::default();

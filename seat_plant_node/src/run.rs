@@ -187,6 +187,9 @@ impl<'a> Run<'a> {
 
     /// The controller gone, or back (logged, and in the report's peers).
     fn watch_controller(&mut self, there_before: &mut bool) {
+        if let Some((level, text)) = self.shell.admitter.maintain(Instant::now()) {
+            rosout(self.node(), seat_node::admission::log_level(level), &text);
+        }
         let there = self.matched().0 > 0;
         let at = self.t0.elapsed().as_secs_f64();
         if *there_before && !there {
@@ -258,6 +261,7 @@ impl<'a> Run<'a> {
         peers.incompatible_qos = self.shell.incompatible.lock().unwrap().clone();
         self.shell.admitter.names().refresh(self.node());
         (peers.command_writers, rep.counters.commands_foreign) = self.shell.admitter.snapshot();
+        peers.ignored_messages = self.shell.admitter.dropped();
         rep.peers = peers;
         rep.timing.scheduling = scheduling;
         rep.problems = crate::judge::problems(&rep, s);

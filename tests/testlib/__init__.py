@@ -15,8 +15,8 @@ tests/ on the import path, so nothing edits sys.path):
 from .node import Node
 from .pair import (SUSPENSIONS, base_env, check_counter_identities, compare_measures, leaves, offline_shock, p,
                    rel_close, run_plant)
-from .paths import BIN, BRIDGE, CONTROLLER, PLANT, REPO, ROGUE, TALKER, TESTBED, TESTS, VENV_BIN
+from .paths import BIN, BRIDGE, CONTROLLER, FLOODER, PLANT, REPO, ROGUE, TALKER, TESTBED, TESTS, VENV_BIN
 
 __all__ = ["Node", "SUSPENSIONS", "base_env", "check_counter_identities", "compare_measures", "leaves",
-           "offline_shock", "p", "rel_close", "run_plant", "BIN", "BRIDGE", "CONTROLLER", "PLANT", "REPO", "ROGUE",
+           "offline_shock", "p", "rel_close", "run_plant", "BIN", "BRIDGE", "CONTROLLER", "FLOODER", "PLANT", "REPO", "ROGUE",
            "TALKER", "TESTBED", "TESTS", "VENV_BIN"]

@@ -13,6 +13,7 @@ TESTBED = BIN / "seat-testbed"
 BRIDGE = BIN / "seat_rig_bridge"
 TALKER = BIN / "examples" / "talker"
 ROGUE = BIN / "examples" / "rogue_commander"
+FLOODER = BIN / "examples" / "flooder"
 VENV_BIN = REPO / ".venv" / "bin"
 
 # The node pair and the offline engine the pair is compared with.

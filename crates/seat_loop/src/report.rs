@@ -82,6 +82,10 @@ pub struct Peers {
     /// bound to, and every other (its commands rejected and counted, never applied).
     #[serde(default)]
     pub command_writers: Vec<crate::WriterSeen>,
+    /// Datagrams and submessages dropped on arrival because their writer had been rejected and
+    /// ignored (a flood costs receiving them, nothing more).
+    #[serde(default)]
+    pub ignored_messages: u64,
 }
 
 fn yes() -> bool {

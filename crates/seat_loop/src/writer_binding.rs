@@ -53,7 +53,8 @@ pub struct WriterBinding {
     pinned: Option<[u8; 12]>,
     rebind_after: Duration,
     bound: Option<(Guid, Instant)>,
-    seen: Vec<(Guid, u64, u64)>,
+    /// Every writer heard from: GUID, accepted, rejected, when first heard.
+    seen: Vec<(Guid, u64, u64, Instant)>,
     rebinds: u64,
 }
 
@@ -73,10 +74,17 @@ impl WriterBinding {
     /// One sample of `writer` received at `now`; `plausible`: it answers a state just published
     /// with finite forces in range (only such a sample binds or rebinds).
     pub fn admit(&mut self, writer: Guid, now: Instant, plausible: bool) -> Admission {
+        self.admit_as(writer, now, plausible, false)
+    }
+
+    /// As [`Self::admit`]; a `preferred` writer (the peer named by identity, where the bound
+    /// one is not) rebinds an unpinned binding at once, without waiting for the bound writer's
+    /// silence: whoever spoke first cannot keep the node from its peer.
+    pub fn admit_as(&mut self, writer: Guid, now: Instant, plausible: bool, preferred: bool) -> Admission {
         let i = match self.seen.iter().position(|s| s.0 == writer) {
             Some(i) => i,
             None => {
-                self.seen.push((writer, 0, 0));
+                self.seen.push((writer, 0, 0, now));
                 self.seen.len() - 1
             }
         };
@@ -86,7 +94,9 @@ impl WriterBinding {
             (_, None) if plausible => Admission::Bind,
             (_, None) => Admission::Unbound,
             (_, Some((b, _))) if b == writer => Admission::Accept,
-            (_, Some((b, last))) if plausible && self.pinned.is_none() && now.saturating_duration_since(last) >= self.rebind_after => {
+            (_, Some((b, last)))
+                if plausible && self.pinned.is_none() && (preferred || now.saturating_duration_since(last) >= self.rebind_after) =>
+            {
                 Admission::Rebind { previous: b }
             }
             // Pinned to a participant with several writers on the topic: only the bound one.
@@ -121,6 +131,21 @@ impl WriterBinding {
         self.bound.map(|b| b.0)
     }
 
+    /// How long the bound writer has been silent (None: nobody bound).
+    pub fn bound_silent_for(&self, now: Instant) -> Option<Duration> {
+        self.bound.map(|(_, last)| now.saturating_duration_since(last))
+    }
+
+    /// How long ago `writer` was first heard from this run (None: never).
+    pub fn known_for(&self, writer: &Guid, now: Instant) -> Option<Duration> {
+        self.seen.iter().find(|s| s.0 == *writer).map(|s| now.saturating_duration_since(s.3))
+    }
+
+    /// The silence after which an unpinned binding moves to another writer.
+    pub fn rebind_after(&self) -> Duration {
+        self.rebind_after
+    }
+
     /// Every writer of this run, in the order first heard, without node names.
     pub fn writers(&self) -> Vec<WriterSeen> {
         self.writers_named(|_| None)
@@ -131,7 +156,7 @@ impl WriterBinding {
     pub fn writers_named(&self, node_of: impl Fn(&[u8; 12]) -> Option<String>) -> Vec<WriterSeen> {
         self.seen
             .iter()
-            .map(|&(g, accepted, rejected)| {
+            .map(|&(g, accepted, rejected, _)| {
                 let prefix: [u8; 12] = g[..12].try_into().expect("a GUID holds a 12-byte prefix");
                 WriterSeen { guid: format_guid(&g), accepted, rejected, bound: self.bound() == Some(g), node: node_of(&prefix) }
             })
@@ -237,6 +262,23 @@ mod tests {
         assert_eq!(b.admit(garbage, t0, true), Admission::Reject { first: false });
         assert_eq!(b.admit(garbage, t0 + Duration::from_secs(5), false), Admission::Reject { first: false });
         assert_eq!((b.rejected(), b.bound()), (2, Some(ctrl)));
+    }
+
+    #[test]
+    fn the_preferred_peer_takes_over_from_whoever_spoke_first_at_once() {
+        let t0 = Instant::now();
+        let (flood, plant) = (guid(9, 3), guid(1, 3));
+        let mut b = WriterBinding::new(None, Duration::from_millis(1000));
+        assert_eq!(b.admit(flood, t0, true), Admission::Bind);
+        assert_eq!(b.admit_as(plant, t0 + Duration::from_millis(1), true, true), Admission::Rebind { previous: flood });
+        assert_eq!(b.admit(flood, t0 + Duration::from_millis(2), true), Admission::Reject { first: false });
+        assert_eq!(b.known_for(&flood, t0 + Duration::from_millis(1500)), Some(Duration::from_millis(1500)));
+        assert_eq!(b.bound_silent_for(t0 + Duration::from_millis(11)), Some(Duration::from_millis(10)));
+        // Preferred or not, an implausible sample binds nothing and a pin is never left.
+        assert!(matches!(b.admit_as(flood, t0, false, true), Admission::Reject { .. }));
+        let mut pinned = WriterBinding::new(Some([2; 12]), Duration::from_millis(1));
+        assert_eq!(pinned.admit(guid(2, 3), t0, true), Admission::Bind);
+        assert!(matches!(pinned.admit_as(plant, t0, true, true), Admission::Reject { .. }));
     }
 
     #[test]

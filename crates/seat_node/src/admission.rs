@@ -3,7 +3,7 @@
 //! line a verdict is worth. The plant admits commands with it, the controller states.
 
 use std::sync::{Arc, Mutex};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use ros2_client::MessageInfo;
 pub use seat_loop::writer_binding::{format_guid, labelled, parse_guid_prefix, Admission, Guid, WriterBinding, WriterSeen};
@@ -26,6 +26,8 @@ pub struct Role {
     pub bind: fn(&str) -> String,
     /// The bound writer fell silent and another is bound: `(previous, writer)`.
     pub rebind: fn(&str, &str) -> String,
+    /// The peer by identity takes the binding from whoever spoke first: `(previous, writer)`.
+    pub prefer: fn(&str, &str) -> String,
     /// The first sample of another writer, rejected: `(writer)`.
     pub reject: fn(&str) -> String,
 }
@@ -34,6 +36,7 @@ pub struct Role {
 pub const COMMANDS: Role = Role {
     bind: |w| format!("obeying command writer {w} (the first heard from)"),
     rebind: |prev, w| format!("command writer {prev} silent: obeying {w} now (a restarted controller?)"),
+    prefer: |prev, w| format!("obeying the controller by identity, command writer {w}, instead of {prev} (rejected from now on)"),
     reject: |w| format!("a second writer {w} publishes seat/yield_force_command: its commands are rejected and counted"),
 };
 
@@ -41,6 +44,7 @@ pub const COMMANDS: Role = Role {
 pub const STATES: Role = Role {
     bind: |w| format!("answering the plant at state writer {w}"),
     rebind: |prev, w| format!("state writer {prev} silent: answering {w} now (a restarted plant?)"),
+    prefer: |prev, w| format!("answering the plant by identity, state writer {w}, instead of {prev} (rejected from now on)"),
     reject: |w| format!("a second writer {w} publishes seat/state: its states are rejected and counted"),
 };
 
@@ -52,12 +56,29 @@ pub struct Verdict {
     pub notice: Option<(Level, String)>,
 }
 
+/// A rejected writer whose participant announces no ROS node is ignored once it has been heard
+/// from this long: a ROS peer's `ros_discovery_info` has named it by then (its first samples
+/// may come before its name), a plain DDS flooder never names itself.
+pub const IGNORE_UNNAMED_AFTER: Duration = Duration::from_secs(1);
+
 /// One topic's binding, shared by whoever reads it (a reader thread, the report, /diagnostics).
 #[derive(Clone)]
 pub struct Admitter {
     binding: Arc<Mutex<WriterBinding>>,
     names: PeerNames,
     role: &'static Role,
+    /// The peer by identity: the fully qualified name of its ROS node (`/ns/seat_plant_node`).
+    prefer: Option<Arc<str>>,
+    /// Where rejected writers are ignored (their samples dropped on arrival), and which are.
+    dropping: Option<(rustdds::DomainParticipant, Arc<Mutex<Vec<Guid>>>)>,
+}
+
+/// The fully qualified name of the node `peer` in the namespace of the node `id`: the peer a
+/// node prefers by identity (`/rig2/seat_plant_node` for `/rig2/mr_controller_node`).
+pub fn peer_in_namespace(id: &ros_node_kit::NodeIdentity, peer: &str) -> String {
+    let fqn = id.fully_qualified_name();
+    let ns = fqn.rsplit_once('/').map_or("", |(ns, _)| ns);
+    format!("{ns}/{peer}")
 }
 
 /// The writer of a received sample (the first 16 bytes of its ROS gid).
@@ -69,7 +90,21 @@ pub fn writer_of(info: &MessageInfo) -> Guid {
 
 impl Admitter {
     pub fn new(binding: WriterBinding, names: PeerNames, role: &'static Role) -> Self {
-        Admitter { binding: Arc::new(Mutex::new(binding)), names, role }
+        Admitter { binding: Arc::new(Mutex::new(binding)), names, role, prefer: None, dropping: None }
+    }
+
+    /// The peer by identity: a writer whose participant announces the node `fqn` takes the
+    /// binding from one that does not, at once (whoever spoke first does not keep it).
+    pub fn preferring(mut self, fqn: &str) -> Self {
+        self.prefer = Some(fqn.into());
+        self
+    }
+
+    /// Rejected writers are ignored by `participant` (DDS ignore_publication): a flood of them
+    /// costs receiving datagrams, and cannot evict the peer's samples from the reader's history.
+    pub fn dropping_with(mut self, participant: rustdds::DomainParticipant) -> Self {
+        self.dropping = Some((participant, Arc::default()));
+        self
     }
 
     /// A new run's binding (pinned or not, its rebind delay).
@@ -82,18 +117,70 @@ impl Admitter {
         self.binding.lock().unwrap().reset();
     }
 
+    /// Whether `writer`'s participant announces the preferred peer's node.
+    fn is_peer(&self, writer: &Guid) -> bool {
+        let (Some(want), Some(nodes)) = (&self.prefer, self.names.node_of(writer)) else { return false };
+        nodes.split(", ").any(|n| n == &**want)
+    }
+
     /// The verdict on one sample of `writer` (`plausible`: it could be the peer's).
     pub fn admit(&self, writer: Guid, plausible: bool, now: Instant) -> Verdict {
-        let verdict = self.binding.lock().unwrap().admit(writer, now, plausible);
+        let peer = self.is_peer(&writer);
+        let mut b = self.binding.lock().unwrap();
+        let bound_is_peer = b.bound().is_some_and(|w| self.is_peer(&w));
+        let by_identity = peer && !bound_is_peer && b.bound_silent_for(now).is_some_and(|d| d < b.rebind_after());
+        let verdict = b.admit_as(writer, now, plausible, peer && !bound_is_peer);
+        let bound_is_peer = bound_is_peer || (peer && matches!(verdict, Admission::Bind | Admission::Rebind { .. }));
+        let ignore = matches!(verdict, Admission::Reject { .. }) && !peer && self.ignorable(&b, &writer, now, bound_is_peer);
+        drop(b);
         // Formatted only for a log line, never per sample.
         let label = || labelled(&format_guid(&writer), self.names.node_of(&writer).as_deref());
         let notice = match verdict {
             Admission::Bind => Some((Level::Info, (self.role.bind)(&label()))),
+            Admission::Rebind { previous } if by_identity => Some((Level::Warn, (self.role.prefer)(&format_guid(&previous), &label()))),
             Admission::Rebind { previous } => Some((Level::Warn, (self.role.rebind)(&format_guid(&previous), &label()))),
             Admission::Reject { first: true } => Some((Level::Warn, (self.role.reject)(&label()))),
             Admission::Reject { first: false } | Admission::Accept | Admission::Unbound => None,
         };
+        let notice = if ignore { self.ignore(writer, label()).or(notice) } else { notice };
         Verdict { accepted: !matches!(verdict, Admission::Reject { .. }), notice }
+    }
+
+    /// A rejected writer (not the peer's) is ignored at once when the binding is the peer's by
+    /// identity or its participant names other ROS nodes; else (no named peer: a plain DDS rig)
+    /// once it has been heard from for [`IGNORE_UNNAMED_AFTER`].
+    fn ignorable(&self, b: &WriterBinding, writer: &Guid, now: Instant, bound_is_peer: bool) -> bool {
+        let Some((_, ignored)) = &self.dropping else { return false };
+        let named = self.prefer.is_some() && self.names.node_of(writer).is_some();
+        let long_enough = b.known_for(writer, now).is_some_and(|d| d >= IGNORE_UNNAMED_AFTER);
+        (bound_is_peer || named || long_enough) && !ignored.lock().unwrap().contains(writer)
+    }
+
+    fn ignore(&self, writer: Guid, label: String) -> Option<(Level, String)> {
+        let (participant, ignored) = self.dropping.as_ref()?;
+        participant.ignore_publication(rustdds::GUID::from_bytes(writer));
+        ignored.lock().unwrap().push(writer);
+        Some((Level::Warn, format!("ignoring writer {label} from now on: its samples are dropped on arrival")))
+    }
+
+    /// Called every few hundred ms: once the bound writer has been silent for the rebind delay,
+    /// every ignored writer is heard again (a restarted peer must be able to bind).
+    pub fn maintain(&self, now: Instant) -> Option<(Level, String)> {
+        let (participant, ignored) = self.dropping.as_ref()?;
+        let b = self.binding.lock().unwrap();
+        let silent = b.bound_silent_for(now).is_some_and(|d| d >= b.rebind_after());
+        let mut ignored = ignored.lock().unwrap();
+        if !silent || ignored.is_empty() {
+            return None;
+        }
+        participant.unignore_all();
+        let n = std::mem::take(&mut *ignored).len();
+        Some((Level::Info, format!("the bound writer is silent: hearing the {n} ignored writer(s) again")))
+    }
+
+    /// Datagrams and submessages dropped because their writer was ignored.
+    pub fn dropped(&self) -> u64 {
+        self.dropping.as_ref().map_or(0, |(p, _)| p.ignored_message_count())
     }
 
     /// Samples rejected so far (other writers').
@@ -144,5 +231,21 @@ mod tests {
         let (writers, rejected) = a.snapshot();
         assert_eq!((writers.len(), rejected), (2, 2));
         assert_eq!(writers.iter().find(|w| w.bound).unwrap().node.as_deref(), Some("/mr_controller_node"));
+    }
+
+    #[test]
+    fn the_peer_by_identity_takes_over_from_a_writer_that_spoke_first() {
+        let names = PeerNames::default();
+        names.set([1; 12], vec!["/rig2/seat_plant_node".into()]);
+        let a = Admitter::new(WriterBinding::new(None, Duration::from_secs(1)), names, &STATES).preferring("/rig2/seat_plant_node");
+        let t = Instant::now();
+        let (plant, flood) = ([1u8; 16], [9u8; 16]);
+        assert!(a.admit(flood, true, t).accepted, "nobody else yet: the first plausible writer binds");
+        let v = a.admit(plant, true, t + Duration::from_millis(5));
+        assert!(v.accepted);
+        assert!(v.notice.unwrap().1.starts_with("answering the plant by identity"));
+        assert!(!a.admit(flood, true, t + Duration::from_millis(6)).accepted);
+        assert!(a.admit(plant, true, t + Duration::from_millis(7)).accepted);
+        assert_eq!(a.writers().iter().find(|w| w.bound).unwrap().node.as_deref(), Some("/rig2/seat_plant_node"));
     }
 }
