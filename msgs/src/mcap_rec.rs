@@ -13,7 +13,9 @@ use crate::desc::RosMsg;
 
 #[derive(Debug, thiserror::Error)]
 pub enum RecordError {
-    #[error("MCAP: {0}")]
+    /// The OS's cause of an I/O failure is shown (the mcap crate's own message for it says only
+    /// "I/O error from writing, or reading a compression stream").
+    #[error("MCAP: {}", cause(.0))]
     Mcap(#[from] mcap::McapError),
     #[error("creating {path}: {source}")]
     Create { path: String, source: std::io::Error },
@@ -21,6 +23,13 @@ pub enum RecordError {
     Cdr(#[from] crate::cdr::CdrError),
     #[error("topic {topic} was first recorded with type {first}, now with {now}")]
     TypeChanged { topic: String, first: String, now: String },
+}
+
+fn cause(e: &mcap::McapError) -> String {
+    match e {
+        mcap::McapError::Io(io) => io.to_string(),
+        other => other.to_string(),
+    }
 }
 
 struct Channel {

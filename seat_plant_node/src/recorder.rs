@@ -11,8 +11,9 @@ use seat_msgs::McapRecorder;
 
 use crate::notices::Notices;
 
-/// Recordings are flushed at least this often.
-pub const FLUSH_INTERVAL: Duration = Duration::from_millis(500);
+/// Recordings are flushed at least this often (each flush closes the MCAP's chunk): a killed
+/// plant loses at most this much wall time of recording.
+pub const FLUSH_INTERVAL: Duration = Duration::from_millis(50);
 
 /// The history CSV of a run, written row by row as the steps are integrated.
 struct CsvStream {

@@ -279,6 +279,8 @@ impl<'a> Run<'a> {
         let text = serde_json::to_string_pretty(&rep).expect("a report serialises");
         let tmp = path.with_extension("json.tmp");
         if let Err(e) = std::fs::write(&tmp, text).and_then(|_| std::fs::rename(&tmp, &path)) {
+            // Nothing half-written stays behind: the placeholder says the run did not report.
+            let _ = std::fs::remove_file(&tmp);
             rep.output_errors.push(format!("{}: {e}", path.display()));
         }
     }

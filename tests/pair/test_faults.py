@@ -71,7 +71,7 @@ def test_killed_plant_leaves_readable_recordings(launch, tmp_path):
     plant = launch("plant", *p(mode="realtime", run_duration=5.0, realtime_period=0.001, output_dir=tmp_path, max_fallback_share=1.0,
                                exit_after_run=True))
     assert plant.wait_event("clock_started", 15)["state_0_answered"], plant.stderr_tail()
-    time.sleep(1.6)
+    time.sleep(1.45)
     plant.signal(signal.SIGKILL)
     assert plant.wait(5) == -signal.SIGKILL
     ctrl.stop()
@@ -80,7 +80,8 @@ def test_killed_plant_leaves_readable_recordings(launch, tmp_path):
     assert rep["complete"] is False and rep["mode"] == "realtime", rep
     o = subprocess.run([str(TESTBED), "report", str(tmp_path)], capture_output=True, text=True)
     assert o.returncode == 2 and "incomplete" in o.stderr, o.stderr
-    # The CSV holds whole rows up to the last flush (every 0.5 s): at least 1 s of the 1.6 s.
+    # The CSV holds whole rows up to the last flush (every 50 ms): at least 1.3 s of the 1.45 s
+    # (flushed every 0.5 s it kept only 1.0 s).
     with open(tmp_path / "semi-active.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     complete = [r for r in rows if None not in r.values() and all(v != "" for v in r.values())]
@@ -96,10 +97,10 @@ def test_killed_plant_leaves_readable_recordings(launch, tmp_path):
                 n += isinstance(record, Message)
         except Exception as e:  # the cut-off chunk
             tail = e
-    print(f"\nplant SIGKILLed 1.6 s into a real-time run: CSV rows to t = {t_last:.3f} s, {n} MCAP messages "
+    print(f"\nplant SIGKILLed 1.45 s into a real-time run: CSV rows to t = {t_last:.3f} s, {n} MCAP messages "
           f"readable (then: {type(tail).__name__})")
-    assert t_last >= 0.9, t_last
-    assert n >= 900 * 3, n  # state + body + clock per period, >= 0.9 s of them
+    assert t_last >= 1.3, t_last
+    assert n >= 1300 * 3, n  # state + body + clock per period, >= 1.3 s of them
 
 
 @pytest.mark.parametrize("mode,percent", [("lockstep", 5), ("lockstep", 20), ("lockstep", 50), ("realtime", 5), ("realtime", 20),
@@ -147,8 +148,11 @@ def test_full_disk_names_every_file_and_finishes_the_others(launch, domain, tmp_
     mnt.mkdir()
     ctrl = launch("controller")
     ctrl.wait_event("start", 15)
-    script = (f"mount -t tmpfs -o size={size} tmpfs {mnt} && exec {pathlib.Path(__file__).parents[2]}/target/release/"
-              f"seat_plant_node --ros-args -p output_dir:={mnt}/out -p exit_after_run:=true")
+    # What is left in the tmpfs is listed before its mount namespace (and the tmpfs) goes.
+    left = tmp_path / "left.txt"
+    script = (f"mount -t tmpfs -o size={size} tmpfs {mnt} || exit 9; {pathlib.Path(__file__).parents[2]}/target/release/"
+              f"seat_plant_node --ros-args -p output_dir:={mnt}/out -p exit_after_run:=true; rc=$?; "
+              f"find {mnt} -type f > {left}; exit $rc")
     out = subprocess.run(["unshare", "-m", "sh", "-c", script], capture_output=True, text=True, timeout=60,
                          env=base_env(domain))
     ctrl.stop()
@@ -160,5 +164,10 @@ def test_full_disk_names_every_file_and_finishes_the_others(launch, domain, tmp_
     assert rep["sim_time_s"] == pytest.approx(0.3) and rep["counters"]["commands_missing"] == 0
     assert errors, "a 1.3 MB CSV cannot fit: something must be reported"
     assert all(str(mnt) in e for e in errors), errors
+    # Each failure says why, the OS's own words included (the MCAP's said only "I/O error from
+    # writing, or reading a compression stream").
+    assert all("No space left on device" in e for e in errors), errors
+    files = left.read_text().split()
+    assert not [f for f in files if f.endswith(".tmp")], f"temporary files left behind: {files}"
     assert out.returncode == 1
     assert "output" in out.stderr
