@@ -76,3 +76,142 @@ fn yaml_block(text: &str, indent: usize) -> String {
     }
     s
 }
+
+/// Why a bag could not be repaired.
+#[derive(Debug, thiserror::Error)]
+pub enum RepairError {
+    #[error("{path}: {source}")]
+    Io { path: String, source: std::io::Error },
+    #[error("{path}: no MCAP file in the bag directory")]
+    NoMcap { path: String },
+    #[error("{path}: not an MCAP file, or nothing readable in it: {why}")]
+    Unreadable { path: String, why: String },
+}
+
+/// What [`repair`] kept of a bag.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Repaired {
+    pub mcap: std::path::PathBuf,
+    pub summary: BagSummary,
+    /// Why reading stopped before the end of the file (None: the file was whole).
+    pub cut_off: Option<String>,
+}
+
+/// Rebuilds a bag directory that its writer did not finish (a killed plant): every message of
+/// its MCAP readable up to the first damaged record is written into a new MCAP with a summary
+/// and footer (so indexed readers open it), which replaces the old one, and `metadata.yaml` is
+/// written from it, as `ros2 bag reindex` does for the metadata. Topic types, QoS profiles and
+/// type hashes come from the MCAP's own schemas and channel metadata.
+pub fn repair(dir: &std::path::Path) -> Result<Repaired, RepairError> {
+    let io = |path: &std::path::Path| {
+        let path = path.display().to_string();
+        move |source| RepairError::Io { path, source }
+    };
+    let mcap = std::fs::read_dir(dir)
+        .map_err(io(dir))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .find(|p| p.extension().is_some_and(|x| x == "mcap"))
+        .ok_or_else(|| RepairError::NoMcap { path: dir.display().to_string() })?;
+    let bytes = std::fs::read(&mcap).map_err(io(&mcap))?;
+    let unreadable = |why: String| RepairError::Unreadable { path: mcap.display().to_string(), why };
+    let stream =
+        mcap::MessageStream::new_with_options(&bytes, mcap::read::Options::IgnoreEndMagic.into()).map_err(|e| unreadable(e.to_string()))?;
+    let tmp = mcap.with_extension("mcap.repair");
+    let result = rewrite(stream, &tmp);
+    let (summary, cut_off) = match result {
+        Ok(r) => r,
+        Err(e) => {
+            let _ = std::fs::remove_file(&tmp);
+            return Err(unreadable(e.to_string()));
+        }
+    };
+    std::fs::rename(&tmp, &mcap).map_err(io(&mcap))?;
+    let name = mcap.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let yaml = dir.join("metadata.yaml");
+    std::fs::write(&yaml, summary.metadata_yaml(&name)).map_err(io(&yaml))?;
+    Ok(Repaired { mcap, summary, cut_off })
+}
+
+/// Copies the readable messages into a finished MCAP at `to`; the summary of what was kept and
+/// why reading stopped early, if it did.
+fn rewrite(stream: mcap::MessageStream, to: &std::path::Path) -> Result<(BagSummary, Option<String>), mcap::McapError> {
+    let file = std::io::BufWriter::new(std::fs::File::create(to)?);
+    let mut w = mcap::WriteOptions::new()
+        .profile("ros2")
+        .library(concat!("seat_msgs-", env!("CARGO_PKG_VERSION"), " (bag repair)"))
+        .compression(None)
+        .create(file)?;
+    let (mut topics, mut span, mut cut_off) = (std::collections::BTreeMap::<String, BagTopic>::new(), None, None);
+    for m in stream {
+        let m = match m {
+            Ok(m) => m,
+            // The record the writer was in the middle of: everything before it is kept.
+            Err(e) => {
+                cut_off = Some(e.to_string());
+                break;
+            }
+        };
+        w.write(&m)?;
+        let c = &m.channel;
+        let t = topics.entry(c.topic.clone()).or_insert_with(|| BagTopic {
+            name: c.topic.clone(),
+            type_name: c.schema.as_ref().map(|s| s.name.clone()).unwrap_or_default(),
+            offered_qos_profiles: c.metadata.get("offered_qos_profiles").cloned().unwrap_or_default(),
+            type_hash: c.metadata.get("topic_type_hash").cloned().unwrap_or_default(),
+            message_count: 0,
+        });
+        t.message_count += 1;
+        span = Some(span.map_or((m.log_time, m.log_time), |(a, b): (u64, u64)| (a.min(m.log_time), b.max(m.log_time))));
+    }
+    w.finish()?;
+    use std::io::Write;
+    w.into_inner().flush()?;
+    let (start_ns, end_ns) = span.unwrap_or((0, 0));
+    Ok((BagSummary { topics: topics.into_values().collect(), start_ns, end_ns }, cut_off))
+}
+
+#[cfg(test)]
+mod repair_tests {
+    use super::*;
+    use crate::msg::SeatState;
+
+    #[test]
+    fn a_killed_bag_is_rebuilt_with_every_flushed_message_and_its_metadata() {
+        let dir = std::env::temp_dir().join(format!("bag-repair-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("run_0.mcap");
+        let mut rec = crate::McapRecorder::create(&path).unwrap();
+        let mut flushed = 0;
+        for k in 0..100u64 {
+            rec.record("seat/state", &SeatState { seq: k, ..Default::default() }, k * 1_000_000).unwrap();
+            if k == 59 {
+                rec.flush().unwrap();
+                flushed = std::fs::metadata(&path).unwrap().len();
+            }
+        }
+        rec.flush().unwrap();
+        // Killed while writing the second chunk: never finished (no summary or footer; dropping
+        // would finish it), and the file ends 50 bytes into that chunk.
+        std::mem::forget(rec);
+        let f = std::fs::OpenOptions::new().write(true).open(&path).unwrap();
+        f.set_len(flushed + 50).unwrap();
+        drop(f);
+        assert!(mcap::Summary::read(&std::fs::read(&path).unwrap()).is_err(), "an indexed reader refuses the killed file");
+        let r = repair(&dir).unwrap();
+        assert!(r.cut_off.is_some(), "{r:?}");
+        let t = &r.summary.topics;
+        assert_eq!(
+            (t.len(), t[0].name.as_str(), t[0].type_name.as_str(), t[0].message_count),
+            (1, "/seat/state", "seat_msgs/msg/SeatState", 60)
+        );
+        assert!(t[0].type_hash.starts_with("RIHS01_") && t[0].offered_qos_profiles.contains("reliability"), "{t:?}");
+        assert_eq!((r.summary.start_ns, r.summary.end_ns), (0, 59_000_000));
+        let bytes = std::fs::read(&path).unwrap();
+        let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary now");
+        assert_eq!(summary.stats.unwrap().message_count, 60);
+        let yaml = std::fs::read_to_string(dir.join("metadata.yaml")).unwrap();
+        assert!(yaml.contains("message_count: 60") && yaml.contains("relative_file_paths:\n    - run_0.mcap"), "{yaml}");
+        assert!(!dir.join("run_0.mcap.repair").exists());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

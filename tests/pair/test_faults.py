@@ -101,6 +101,20 @@ def test_killed_plant_leaves_readable_recordings(launch, tmp_path):
           f"readable (then: {type(tail).__name__})")
     assert t_last >= 1.3, t_last
     assert n >= 1300 * 3, n  # state + body + clock per period, >= 1.3 s of them
+    # `seat-testbed bag repair` rebuilds the killed bag (summary, metadata.yaml): rosbag2's
+    # reader (rosbags) then opens it, with every message the streaming reader could read.
+    bag = tmp_path / "semi-active"
+    assert not (bag / "metadata.yaml").exists()
+    o = subprocess.run([str(TESTBED), "bag", "repair", str(bag), "--format", "json"], capture_output=True, text=True)
+    assert o.returncode == 0, o.stderr
+    repaired = json.loads(o.stdout)
+    assert repaired["message_count"] == n, (repaired, n)
+    from rosbags.rosbag2 import Reader
+    with Reader(bag) as r:
+        got = {c.topic: c.msgcount for c in r.connections}
+        read = sum(1 for _ in r.messages())
+    print(f"repaired bag: {got}")
+    assert read == n and got["/seat/state"] >= 1300, got
 
 
 @pytest.mark.parametrize("mode,percent", [("lockstep", 5), ("lockstep", 20), ("lockstep", 50), ("realtime", 5), ("realtime", 20),

@@ -92,8 +92,23 @@ pub enum Command {
     /// the mass-aware laws told the right and the wrong occupant, and with --bound the best any
     /// yield-force history of the same damper achieves (the gap of every law to it).
     Compare(CompareArgs),
+    /// Recorded bags: `bag repair DIR` rebuilds a bag its writer did not finish (a killed
+    /// plant): the MCAP up to its first damaged record, with a summary, and metadata.yaml.
+    #[command(subcommand)]
+    Bag(BagCommand),
     /// Print the effective model configuration as TOML (same as --dump-config).
     Config,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum BagCommand {
+    /// Rebuild DIR (a rosbag2 directory, e.g. OUTPUT_DIR/semi-active) so every reader opens it,
+    /// as `ros2 bag reindex` does for its metadata.
+    Repair {
+        /// The bag directory (holding the MCAP)
+        #[arg(value_name = "DIR")]
+        dir: PathBuf,
+    },
 }
 
 #[derive(Debug, Args)]

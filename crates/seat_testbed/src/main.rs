@@ -111,8 +111,31 @@ fn run(cli: Cli) -> Result<(), Failure> {
         Command::Sensing(a) => sensing(&cfg, &a, out),
         Command::DropRecord(a) => drop_record(&cfg, &a, out),
         Command::Compare(a) => compare::run(&cfg, &a, out),
+        Command::Bag(cli::BagCommand::Repair { dir }) => bag_repair(&dir, out),
         Command::Config => unreachable!("handled above"),
     }
+}
+
+/// `bag repair DIR`: the bag rebuilt; what it kept (JSON with `--format json`).
+fn bag_repair(dir: &Path, out: Out) -> Result<(), Failure> {
+    let r = seat_msgs::bag::repair(dir).map_err(|e| Failure::Run(e.to_string()))?;
+    let s = &r.summary;
+    let topics: Vec<_> =
+        s.topics.iter().map(|t| serde_json::json!({"name": t.name, "type": t.type_name, "message_count": t.message_count})).collect();
+    match out.format {
+        Format::Json => {
+            let j = serde_json::json!({"mcap": r.mcap, "message_count": s.message_count(), "topics": topics,
+                "start_ns": s.start_ns, "end_ns": s.end_ns, "cut_off": r.cut_off});
+            println!("{j}");
+        }
+        Format::Table => {
+            println!("{}: {} messages kept, {} topics", r.mcap.display(), s.message_count(), s.topics.len());
+            if let Some(why) = &r.cut_off {
+                println!("read up to a damaged record ({why}); metadata.yaml written");
+            }
+        }
+    }
+    Ok(())
 }
 
 /// `shock`: one crash per suspension (Fig. 4), for the occupant and pulse preset if given.
