@@ -64,8 +64,10 @@ def test_hostile_commands_at_10khz_are_rejected_and_change_nothing(procs, driver
     c = rep["counters"]
     print(f"\nrogue sent {rogue.sent} hostile commands; plant counters {c}")
     # Rejected on their values before the controller's first answer binds the plant to it, as a
-    # foreign writer's after (test_rogue_writers.py): never applied either way.
-    assert c["commands_rejected"] + c["commands_foreign"] > 100, c
+    # foreign writer's after (test_rogue_writers.py), then dropped on arrival once its writer is
+    # ignored: never applied either way.
+    ignored = rep["peers"]["ignored_messages"]
+    assert c["commands_rejected"] + c["commands_foreign"] + ignored > 100, (c, ignored)
     assert c["commands_missing"] == 0 and c["fallback_activations"] == 0, c
     worst = assert_measures_close(rep, reference_run["report"], 1e-9, "with a rogue flooding bad commands")
     print(f"worst relative difference vs the undisturbed run: {worst:.3g}")

@@ -46,8 +46,11 @@ def test_a_plausible_rogue_commander_is_rejected_by_writer_and_changes_nothing(p
     writers = rep["peers"]["command_writers"]
     print(f"\nrogue sent {rogue.sent} plausible commands; plant counters {c}; writers {writers}")
     assert rogue.sent > 1000, rogue.sent
-    # Every rogue command that reached the plant was refused as foreign; none applied.
-    assert c["commands_foreign"] > 1000 and c["commands_missing"] == 0 and c["fallback_activations"] == 0, c
+    # Every rogue command that reached the plant was refused as foreign, then (its writer
+    # ignored) dropped on arrival; none applied.
+    ignored = rep["peers"]["ignored_messages"]
+    assert c["commands_foreign"] >= 1 and c["commands_foreign"] + ignored > 1000, (c, ignored)
+    assert c["commands_missing"] == 0 and c["fallback_activations"] == 0, c
     bound = [w for w in writers if w["bound"]]
     others = [w for w in writers if not w["bound"]]
     assert len(bound) == 1 and bound[0]["accepted"] >= 3000 and bound[0]["rejected"] == 0, writers
@@ -95,7 +98,10 @@ def test_a_second_plant_is_not_answered(procs, driver, domain, reference_run):
     exit_line = ctl.wait_event("exit", 2)
     cc = exit_line["counters"]
     print(f"\nsecond plant sent {sent[0]} states; controller counters {cc}; writers {exit_line['state_writers']}")
-    assert sent[0] > 20 and cc["rejected_foreign_writer"] > 20, (sent, cc)
+    # Rejected by writer, then dropped on arrival (its writer ignored: the controller is bound to
+    # its plant by name).
+    ignored = exit_line["ignored_messages"]
+    assert sent[0] > 20 and cc["rejected_foreign_writer"] >= 1 and cc["rejected_foreign_writer"] + ignored > 20, (sent, cc, ignored)
     assert cc["runs_started"] == 1 and cc["rejected_backwards"] == 0, cc
     assert rep["counters"]["commands_missing"] == 0 and rep["counters"]["fallback_activations"] == 0
     assert_measures_close(rep, reference_run["report"], 1e-9, "with a second plant on seat/state")

@@ -100,7 +100,8 @@ def test_a_a_rogue_without_credentials_sees_nothing_and_commands_nothing(launch,
     rep, _ = crash(launch, base_env(domain))
     seen = rogue.result()
     assert "rt/seat/state" in seen["discovered_seat_topics"] and seen["states_heard"] > 100, seen
-    assert rep["counters"]["commands_foreign"] > 100, rep["counters"]
+    # (Rejected by writer, then dropped on arrival once that writer is ignored.)
+    assert rep["counters"]["commands_foreign"] + rep["peers"]["ignored_messages"] > 100, (rep["counters"], rep["peers"])
     assert len(rep["peers"]["command_writers"]) == 2, rep["peers"]
 
     # Secured: the rogue has no credentials at all.

@@ -142,7 +142,7 @@ impl Admitter {
             Admission::Reject { first: true } => Some((Level::Warn, (self.role.reject)(&label()))),
             Admission::Reject { first: false } | Admission::Accept | Admission::Unbound => None,
         };
-        let notice = if ignore { self.ignore(writer, label()).or(notice) } else { notice };
+        let notice = if ignore { self.ignore(writer, notice) } else { notice };
         Verdict { accepted: !matches!(verdict, Admission::Reject { .. }), notice }
     }
 
@@ -156,11 +156,18 @@ impl Admitter {
         (bound_is_peer || named || long_enough) && !ignored.lock().unwrap().contains(writer)
     }
 
-    fn ignore(&self, writer: Guid, label: String) -> Option<(Level, String)> {
-        let (participant, ignored) = self.dropping.as_ref()?;
+    /// Ignores `writer`; the notice says so after the rejection's own (if any).
+    fn ignore(&self, writer: Guid, notice: Option<(Level, String)>) -> Option<(Level, String)> {
+        let Some((participant, ignored)) = self.dropping.as_ref() else { return notice };
         participant.ignore_publication(rustdds::GUID::from_bytes(writer));
         ignored.lock().unwrap().push(writer);
-        Some((Level::Warn, format!("ignoring writer {label} from now on: its samples are dropped on arrival")))
+        let label = labelled(&format_guid(&writer), self.names.node_of(&writer).as_deref());
+        let ignoring = format!("ignoring writer {label} from now on: its samples are dropped on arrival");
+        let text = match notice {
+            Some((_, said)) => format!("{said}; {ignoring}"),
+            None => ignoring,
+        };
+        Some((Level::Warn, text))
     }
 
     /// Called every few hundred ms: once the bound writer has been silent for the rebind delay,
