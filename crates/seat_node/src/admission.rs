@@ -119,8 +119,7 @@ impl Admitter {
 
     /// Whether `writer`'s participant announces the preferred peer's node.
     fn is_peer(&self, writer: &Guid) -> bool {
-        let (Some(want), Some(nodes)) = (&self.prefer, self.names.node_of(writer)) else { return false };
-        nodes.split(", ").any(|n| n == &**want)
+        self.prefer.as_deref().is_some_and(|want| self.names.hosts(writer, want))
     }
 
     /// The verdict on one sample of `writer` (`plausible`: it could be the peer's).

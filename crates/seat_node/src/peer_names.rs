@@ -45,6 +45,12 @@ impl PeerNames {
         self.of(&prefix)
     }
 
+    /// Whether a writer's participant announces the node `fqn` (per sample: no allocation).
+    pub fn hosts(&self, writer: &[u8; 16], fqn: &str) -> bool {
+        let prefix: [u8; 12] = writer[..12].try_into().expect("a GUID holds a 12-byte prefix");
+        self.0.lock().unwrap().get(&prefix).is_some_and(|nodes| nodes.iter().any(|n| n == fqn))
+    }
+
     /// The participant's nodes, comma-separated; `None` if it announced none.
     pub fn of(&self, prefix: &[u8; 12]) -> Option<String> {
         self.0.lock().unwrap().get(prefix).filter(|n| !n.is_empty()).map(|n| n.join(", "))
@@ -67,6 +73,7 @@ mod tests {
         assert_eq!(names.of(&[3; 12]), None);
         assert_eq!(names.node_of(&[1; 16]).as_deref(), Some("/mr_controller_node"));
         assert_eq!(names.node_of(&[3; 16]), None);
+        assert!(names.hosts(&[2; 16], "/rig2/b") && !names.hosts(&[2; 16], "/rig2") && !names.hosts(&[4; 16], "/a"));
         // A later announcement replaces the earlier one, but an empty one (the node closed)
         // does not forget it.
         names.set([1; 12], vec!["/other".into()]);
