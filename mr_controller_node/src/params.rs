@@ -6,6 +6,7 @@ use mr_control::{ControlLaw, ControllerParams, LawKind, SkyhookParams, SoftLandi
 use ros2_client::ParameterValue;
 use seat_config::{limits, Bound, Choice, Config, Limit, ModelConfig};
 use seat_node::param_table::{self, names_of, Defaults, Kind, Param, Values};
+use seat_node::ModelKeys;
 
 pub type Params = Vec<(String, ParameterValue)>;
 
@@ -158,17 +159,17 @@ pub const LAW_KEYS: [&str; 13] = [
 ];
 
 pub fn defaults(cfg: &Config, file: &str) -> Params {
-    param_table::defaults(&PARAMETERS, &Defaults { cfg, model_config_file: file }, Some(&LAW_KEYS))
+    param_table::defaults(&PARAMETERS, &Defaults { cfg, model_config_file: file }, ModelKeys::Only(&LAW_KEYS))
 }
 
 /// Every declared parameter's descriptor (`ros2 param describe`), from the limits table.
 pub fn descriptors(cfg: &Config) -> Vec<ros2_client::parameters::ParameterDescriptor> {
-    param_table::descriptors(&PARAMETERS, cfg, Some(&LAW_KEYS))
+    param_table::descriptors(&PARAMETERS, cfg, ModelKeys::Only(&LAW_KEYS))
 }
 
 /// The README's tables of the controller's parameters (`mr_controller_node --print-parameters`).
 pub fn markdown(cfg: &Config) -> String {
-    param_table::markdown("mr_controller_node", &PARAMETERS, cfg, Some(&LAW_KEYS))
+    param_table::markdown("mr_controller_node", &PARAMETERS, cfg, ModelKeys::Only(&LAW_KEYS))
 }
 
 /// Why a parameter cannot be set at run time (None: it can; it applies from the next run).
@@ -195,10 +196,7 @@ pub fn settings(base: &ModelConfig, p: &Params) -> Result<Settings, String> {
     let stamp_tolerance = v.number(&STAMP_TOLERANCE).map_err(|e| e.to_string())?;
     let input = v.choice(&INPUT).map_err(|e| e.to_string())?;
     let speed = v.number(&IMPACT_VELOCITY).map_err(|e| e.to_string())?;
-    let plant_writer = match v.text(&PLANT_WRITER).map_err(|e| e.to_string())?.as_str() {
-        "" => None,
-        g => Some(seat_node::admission::parse_guid_prefix(g).map_err(|e| format!("parameter `plant_writer`: {e}"))?),
-    };
+    let plant_writer = v.guid_prefix(&PLANT_WRITER).map_err(|e| e.to_string())?;
     let law = controller_params(base, p)?;
     Ok(Settings { law, stamp_tolerance, input, impact_velocity: (speed > 0.0).then_some(speed), plant_writer })
 }

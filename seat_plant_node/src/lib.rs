@@ -124,9 +124,8 @@ impl Plant {
         let admitter = Admitter::new(WriterBinding::new(None, Duration::from_secs(1)), Default::default(), &admission::COMMANDS)
             .preferring(&admission::peer_in_namespace(&id, "mr_controller_node"))
             .dropping_with(context.domain_participant());
-        let reader = commands::CommandReader::new(topics.commands, admitter);
-        let (state, commands, admitter): (_, _, Admitter) =
-            (topics.publishers.state.clone(), reader.subscription().clone(), reader.admitter().clone());
+        let reader = commands::CommandReader::new(topics.commands, admitter.clone());
+        let (state, commands) = (topics.publishers.state.clone(), reader.subscription().clone());
         let progress = link::Progress::default();
         let link = link::DdsLink::new(topics.publishers, topics.names.clone(), reader, progress.clone());
         let mut shell = PlantShell {

@@ -6,6 +6,7 @@ use ros2_client::ParameterValue;
 use seat_config::{limits, Choice, Gravity, Limit, Occupant, PulseShape};
 use seat_loop::Mode;
 use seat_node::param_table::{self, names_of, Defaults, Kind, Param};
+use seat_node::ModelKeys;
 use seat_physics::Suspension;
 
 pub type Params = Vec<(String, ParameterValue)>;
@@ -228,9 +229,7 @@ pub const PARAMETERS: [&Param; 34] = [
 pub const CONTROLLER_ONLY: [&str; 2] = ["mr_damper.tau", "controller.delta_gain"];
 
 /// The model keys the plant declares (`model.<key>`): all but [`CONTROLLER_ONLY`].
-fn model_keys(cfg: &seat_config::Config) -> Vec<String> {
-    cfg.model.flatten().into_iter().map(|(k, _)| k).filter(|k| !CONTROLLER_ONLY.contains(&k.as_str())).collect()
-}
+const MODEL_KEYS: ModelKeys = ModelKeys::Except(&CONTROLLER_ONLY);
 
 /// Parameters that define the model: refused while a run is in progress (a run must stay
 /// one model from start to end).
@@ -249,23 +248,17 @@ pub fn refusal(name: &str, running: bool) -> Option<String> {
 
 /// Every parameter with its default.
 pub fn defaults(cfg: &seat_config::Config, model_config_file: &str) -> Params {
-    let keys = model_keys(cfg);
-    let keys: Vec<&str> = keys.iter().map(String::as_str).collect();
-    param_table::defaults(&PARAMETERS, &Defaults { cfg, model_config_file }, Some(&keys))
+    param_table::defaults(&PARAMETERS, &Defaults { cfg, model_config_file }, MODEL_KEYS)
 }
 
 /// Every declared parameter's descriptor (`ros2 param describe`).
 pub fn descriptors(cfg: &seat_config::Config) -> Vec<ros2_client::parameters::ParameterDescriptor> {
-    let keys = model_keys(cfg);
-    let keys: Vec<&str> = keys.iter().map(String::as_str).collect();
-    param_table::descriptors(&PARAMETERS, cfg, Some(&keys))
+    param_table::descriptors(&PARAMETERS, cfg, MODEL_KEYS)
 }
 
 /// The README's tables of the plant's parameters (`seat_plant_node --print-parameters`).
 pub fn markdown(cfg: &seat_config::Config) -> String {
-    let keys = model_keys(cfg);
-    let keys: Vec<&str> = keys.iter().map(String::as_str).collect();
-    param_table::markdown("seat_plant_node", &PARAMETERS, cfg, Some(&keys))
+    param_table::markdown("seat_plant_node", &PARAMETERS, cfg, MODEL_KEYS)
 }
 
 /// The numeric parameters and their limits (the edge tests walk them).

@@ -75,10 +75,7 @@ pub fn run_settings(base: &Config, p: &Params) -> Result<RunSettings, NodeError>
     Ok(RunSettings {
         sensors: sensor_setup(&v, &cfg, &spec)?,
         max_fallback_share: v.number(&P::MAX_FALLBACK_SHARE)?,
-        controller_writer: match v.text(&P::CONTROLLER_WRITER)?.as_str() {
-            "" => None,
-            g => Some(seat_node::admission::parse_guid_prefix(g).map_err(|e| err(P::CONTROLLER_WRITER.name, e))?),
-        },
+        controller_writer: v.guid_prefix(&P::CONTROLLER_WRITER)?,
         rebind_after: v.number(&P::CONTROLLER_REBIND_AFTER)?,
         suspension,
         scenario,

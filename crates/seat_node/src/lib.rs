@@ -47,13 +47,29 @@ pub fn json_to_param(v: &Value) -> ParameterValue {
     }
 }
 
-/// The model parameters (`model.*`) of `cfg`, optionally only the keys in `only`.
-pub fn model_parameters(cfg: &ModelConfig, only: Option<&[&str]>) -> Vec<(String, ParameterValue)> {
-    cfg.flatten()
-        .into_iter()
-        .filter(|(k, _)| only.is_none_or(|keys| keys.contains(&k.as_str())))
-        .map(|(k, v)| (format!("{MODEL_PREFIX}{k}"), json_to_param(&v)))
-        .collect()
+/// Which model keys a node declares as `model.<key>` parameters.
+#[derive(Debug, Clone, Copy)]
+pub enum ModelKeys<'a> {
+    All,
+    /// Only these (the controller: the keys its laws read).
+    Only(&'a [&'a str]),
+    /// All but these (the plant: all but the controller's τ and δ).
+    Except(&'a [&'a str]),
+}
+
+impl ModelKeys<'_> {
+    pub fn includes(&self, key: &str) -> bool {
+        match self {
+            ModelKeys::All => true,
+            ModelKeys::Only(keys) => keys.contains(&key),
+            ModelKeys::Except(keys) => !keys.contains(&key),
+        }
+    }
+}
+
+/// The model parameters (`model.*`) of `cfg` with the keys `keys` includes.
+pub fn model_parameters(cfg: &ModelConfig, keys: ModelKeys) -> Vec<(String, ParameterValue)> {
+    cfg.flatten().into_iter().filter(|(k, _)| keys.includes(k)).map(|(k, v)| (format!("{MODEL_PREFIX}{k}"), json_to_param(&v))).collect()
 }
 
 /// Loads the base config: the paper's, or the TOML file named by `model_config_file` ("" = none).
@@ -312,7 +328,7 @@ mod tests {
     #[test]
     fn model_parameters_round_trip() {
         let cfg = ModelConfig::default();
-        let p = model_parameters(&cfg, None);
+        let p = model_parameters(&cfg, ModelKeys::All);
         assert!(p.iter().all(|(k, _)| !k.starts_with("model.crash") && !k.starts_with("model.numerics")), "{p:?}");
         assert!(p.iter().any(|(k, v)| k == "model.pelvis.mass" && *v == ParameterValue::Double(29.0)));
         assert!(p.iter().any(|(k, v)| k == "model.upper_torso.k3_reading" && matches!(v, ParameterValue::String(_))));
@@ -320,7 +336,7 @@ mod tests {
         let bad = vec![("model.head.mass".to_string(), ParameterValue::Double(-1.0))];
         let e = config_from_parameters(&cfg, &bad).unwrap_err().to_string();
         assert!(e.contains("head.mass"), "{e}");
-        let only = model_parameters(&cfg, Some(&["spring.k1"]));
+        let only = model_parameters(&cfg, ModelKeys::Only(&["spring.k1"]));
         assert_eq!(only, vec![("model.spring.k1".to_string(), ParameterValue::Double(22600.0))]);
     }
 }

@@ -7,7 +7,7 @@ use ros2_client::parameters::ParameterDescriptor;
 use ros2_client::ParameterValue;
 use seat_config::{Config, Limit, ModelConfig, UnknownChoice};
 
-use crate::NodeError;
+use crate::{ModelKeys, NodeError};
 
 /// What a parameter holds and how it is checked.
 pub enum Kind {
@@ -79,14 +79,14 @@ impl Param {
 }
 
 /// Every parameter of `table` with its default, then the model parameters of `model_keys`.
-pub fn defaults(table: &[&Param], d: &Defaults, model_keys: Option<&[&str]>) -> Vec<(String, ParameterValue)> {
+pub fn defaults(table: &[&Param], d: &Defaults, model_keys: ModelKeys) -> Vec<(String, ParameterValue)> {
     let mut p: Vec<(String, ParameterValue)> = table.iter().map(|x| (x.name.to_string(), (x.default)(d))).collect();
     p.extend(crate::model_parameters(&d.cfg.model, model_keys));
     p
 }
 
 /// Every declared parameter's descriptor, in declaration order.
-pub fn descriptors(table: &[&Param], cfg: &Config, model_keys: Option<&[&str]>) -> Vec<ParameterDescriptor> {
+pub fn descriptors(table: &[&Param], cfg: &Config, model_keys: ModelKeys) -> Vec<ParameterDescriptor> {
     let d = Defaults { cfg, model_config_file: "" };
     defaults(table, &d, model_keys)
         .iter()
@@ -126,6 +126,14 @@ impl Values<'_> {
         crate::param_string(self.0, p.name)
     }
 
+    /// A [`Kind::Text`] holding a participant's GUID prefix (24 hex digits), or empty (None).
+    pub fn guid_prefix(&self, p: &Param) -> Result<Option<[u8; 12]>, NodeError> {
+        match self.text(p)?.as_str() {
+            "" => Ok(None),
+            g => seat_loop::writer_binding::parse_guid_prefix(g).map(Some).map_err(|why| NodeError::Param { name: p.name.into(), why }),
+        }
+    }
+
     /// A [`Kind::Choice`] as its enum.
     pub fn choice<T: std::str::FromStr<Err = UnknownChoice>>(&self, p: &Param) -> Result<T, NodeError> {
         self.text(p)?.parse().map_err(|e: UnknownChoice| NodeError::Param { name: p.name.into(), why: e.to_string() })
@@ -134,7 +142,7 @@ impl Values<'_> {
 
 /// The README's tables of a node's parameters (what `--print-parameters` prints): the node's own,
 /// then its `model.*` ones.
-pub fn markdown(node: &str, table: &[&Param], cfg: &Config, model_keys: Option<&[&str]>) -> String {
+pub fn markdown(node: &str, table: &[&Param], cfg: &Config, model_keys: ModelKeys) -> String {
     let d = Defaults { cfg, model_config_file: "" };
     let mut out = format!("**{node} parameters** (defaults: the paper's, or `model_config_file`'s)\n\n");
     out += "| parameter | type | default | allowed | description |\n|---|---|---|---|---|\n";
@@ -218,14 +226,14 @@ mod tests {
     fn a_table_makes_defaults_refusals_descriptors_and_markdown() {
         let cfg = Config::default();
         let table = [&FLAG, &MODE];
-        let p = defaults(&table, &Defaults { cfg: &cfg, model_config_file: "" }, Some(&["spring.k1"]));
+        let p = defaults(&table, &Defaults { cfg: &cfg, model_config_file: "" }, ModelKeys::Only(&["spring.k1"]));
         assert_eq!(p.len(), 3);
         assert_eq!(refusal(&table, "autostart").unwrap(), "`autostart` is read at start-up only; set `start_run` to start a run");
         assert_eq!(refusal(&table, "mode"), None);
-        let d = descriptors(&table, &cfg, Some(&["spring.k1"]));
+        let d = descriptors(&table, &cfg, ModelKeys::Only(&["spring.k1"]));
         assert_eq!(d[1].additional_constraints, "one of lockstep, realtime");
         assert!(d[0].read_only && d[2].description.contains("K1"));
-        let md = markdown("n", &table, &cfg, Some(&["spring.k1"]));
+        let md = markdown("n", &table, &cfg, ModelKeys::Only(&["spring.k1"]));
         assert!(md.contains("| `mode` | string | `lockstep` | `lockstep`, `realtime` | how the loop is paced |"), "{md}");
         assert!(md.contains("| `model.spring.k1` | 22600 |"), "{md}");
         let e = Values(&[("mode".into(), ParameterValue::String("fast".into()))]).choice::<seat_loop::Mode>(&MODE).unwrap_err();
