@@ -42,6 +42,13 @@ struct Channel {
     count: u64,
 }
 
+/// A chunk is closed once it holds this many bytes (the mcap crate's default is 768 KiB). An
+/// open chunk is unreadable until closed (its length is written last), so this bounds what a
+/// full disk or a kill costs when messages come faster than the plant's 50 ms flush: a lockstep
+/// run writes ~4.5 MB/s of messages, i.e. ~225 KB between two flushes. The cost is a chunk
+/// index and message index headers per chunk: ~220 bytes per 64 KiB, 0.3% of the file.
+pub const CHUNK_BYTES: u64 = 64 * 1024;
+
 /// Writes messages of this crate's types to an MCAP file.
 ///
 /// ```no_run
@@ -69,6 +76,7 @@ impl McapRecorder {
             .profile("ros2")
             .library(concat!("seat_msgs-", env!("CARGO_PKG_VERSION")))
             .compression(None)
+            .chunk_size(Some(CHUNK_BYTES))
             .create(BufWriter::new(file))?;
         Ok(McapRecorder { writer: Some(writer), channels: HashMap::new(), schemas: HashMap::new(), span: None })
     }

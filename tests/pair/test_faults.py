@@ -166,7 +166,7 @@ def test_full_disk_names_every_file_and_finishes_the_others(launch, domain, tmp_
     left = tmp_path / "left.txt"
     script = (f"mount -t tmpfs -o size={size} tmpfs {mnt} || exit 9; {pathlib.Path(__file__).parents[2]}/target/release/"
               f"seat_plant_node --ros-args -p output_dir:={mnt}/out -p exit_after_run:=true; rc=$?; "
-              f"find {mnt} -type f > {left}; exit $rc")
+              f"find {mnt} -type f > {left}; cp -a {mnt}/out {tmp_path}/kept; exit $rc")
     out = subprocess.run(["unshare", "-m", "sh", "-c", script], capture_output=True, text=True, timeout=60,
                          env=base_env(domain))
     ctrl.stop()
@@ -185,3 +185,43 @@ def test_full_disk_names_every_file_and_finishes_the_others(launch, domain, tmp_
     assert not [f for f in files if f.endswith(".tmp")], f"temporary files left behind: {files}"
     assert out.returncode == 1
     assert "output" in out.stderr
+    # What was written before the disk filled stays readable: the MCAP's tail that no reader
+    # can use (the chunk open when the write failed) is at most one chunk, and `bag repair`
+    # on a copy with room rebuilds a bag rosbag2's reader opens, its states one per period
+    # from the start. With the mcap crate's 768 KiB chunks the 200 KiB disk kept 90 KB of
+    # which only the 4 messages of the first flush were readable.
+    kept = tmp_path / "kept" / "semi-active"
+    size, tail = mcap_unreadable_tail(kept / "semi-active_0.mcap")
+    states = repaired_states(kept)
+    print(f"MCAP of {size} B: {tail} B unreadable at its end; {len(states)} states kept after repair")
+    assert tail <= MCAP_CHUNK_BYTES + 4096, (size, tail)
+    assert states == pytest.approx([i * 1e-4 for i in range(len(states))], abs=1e-9)
+    assert len(states) >= (size - MCAP_CHUNK_BYTES - 8192) / 700, (size, len(states))
+
+
+# seat_msgs::mcap_rec::CHUNK_BYTES: a chunk is closed once it holds this much.
+MCAP_CHUNK_BYTES = 64 * 1024
+
+
+def mcap_unreadable_tail(path):
+    """(file size, bytes after the last whole record): walks the MCAP's records (opcode, u64
+    length, body) from the 8-byte magic; a record that runs past the end is the cut-off one."""
+    data = path.read_bytes()
+    at = 8
+    while at + 9 <= len(data):
+        end = at + 9 + int.from_bytes(data[at + 1:at + 9], "little")
+        if end > len(data):
+            break
+        at = end
+    return len(data), len(data) - at
+
+
+def repaired_states(bag):
+    """The sim times (s) of the /seat/state messages of `bag` after `seat-testbed bag repair`,
+    read by rosbag2's reader (rosbags)."""
+    o = subprocess.run([str(TESTBED), "bag", "repair", str(bag), "--format", "json"], capture_output=True, text=True)
+    assert o.returncode == 0, o.stderr
+    from rosbags.rosbag2 import Reader
+    with Reader(bag) as r:
+        conns = [c for c in r.connections if c.topic == "/seat/state"]
+        return [t * 1e-9 for _, t, _ in r.messages(connections=conns)]
