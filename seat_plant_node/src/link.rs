@@ -28,6 +28,21 @@ pub struct RunProgress {
 /// The latest period's progress (None between runs), shared with the node thread's /diagnostics.
 pub type Progress = Arc<Mutex<Option<RunProgress>>>;
 
+/// Real time: sim time between two `progress` events on stdout, s (and one after the last
+/// period), so a soak sees its per-second counters and the drift of sim time from wall time.
+const PROGRESS_EVENT_PERIOD: f64 = 1.0;
+
+/// A real-time run's `progress` events: the wall clock they are measured on and the next one due.
+struct ProgressEvents {
+    /// When the real-time clock started (the grid's t = 0).
+    clock_start: Instant,
+    /// Sim time reached by the last period integrated, s.
+    sim_time: f64,
+    finished: bool,
+    /// Sim time at or after which the next event is printed, s.
+    next: f64,
+}
+
 /// What one run sends besides states: the /clock schedule, the DAQ, the recordings.
 pub struct RunOutputs {
     /// None: no /clock; Some(period): sim time between two /clock messages, s (0: every state).
@@ -48,6 +63,8 @@ pub struct DdsLink {
     last_state: Option<SeatState>,
     /// Sim time of the last state written, s: received commands are recorded at it.
     now: f64,
+    /// Real time, once the clock has started: the run's `progress` events.
+    events: Option<ProgressEvents>,
 }
 
 impl DdsLink {
@@ -62,6 +79,7 @@ impl DdsLink {
             last_clock: None,
             last_state: None,
             now: 0.0,
+            events: None,
         }
     }
 
@@ -71,7 +89,7 @@ impl DdsLink {
         outputs.recorder.tell(notices.clone());
         self.run = Some(outputs);
         self.notices = notices.clone();
-        (self.last_state, self.last_clock) = (None, None);
+        (self.last_state, self.last_clock, self.events) = (None, None, None);
         self.reader.start(f_max, notices)
     }
 
@@ -190,6 +208,9 @@ impl CommandLink for DdsLink {
     }
 
     fn after_period(&mut self, sim: &seat_sim::Simulation) {
+        if let Some(e) = self.events.as_mut() {
+            (e.sim_time, e.finished) = (sim.time(), sim.is_finished());
+        }
         if let Some(run) = self.run.as_mut() {
             if let Some(daq) = run.daq.as_mut() {
                 daq.after_period(sim);
@@ -205,6 +226,7 @@ impl CommandLink for DdsLink {
             "answered_in_s": answered_in.map(|d| d.as_secs_f64()),
         });
         println!("{event}");
+        self.events = Some(ProgressEvents { clock_start: Instant::now(), sim_time: 0.0, finished: false, next: PROGRESS_EVENT_PERIOD });
     }
 
     fn progress(&mut self, counters: &Counters, in_fallback: bool) {
@@ -212,6 +234,18 @@ impl CommandLink for DdsLink {
         // Counted by the reader thread as they come (the loop's copy is filled at the end).
         counters.commands_foreign = self.reader.admitter().rejected();
         *self.progress.lock().unwrap() = Some(RunProgress { counters, in_fallback, sim_time: self.now });
+        // Real time, every PROGRESS_EVENT_PERIOD of sim time and after the last period: the
+        // counters so far, and the sim time reached against the wall clock since the clock
+        // started (the tick grid keeps them within a period; a drifting loop shows here).
+        if let Some(e) = self.events.as_mut().filter(|e| e.finished || e.sim_time >= e.next - 1e-9) {
+            let wall = e.clock_start.elapsed().as_secs_f64();
+            e.next = ((e.sim_time + 1e-9) / PROGRESS_EVENT_PERIOD).floor() * PROGRESS_EVENT_PERIOD + PROGRESS_EVENT_PERIOD;
+            let event = serde_json::json!({
+                "event": "progress", "sim_time_s": e.sim_time, "wall_time_s": wall,
+                "in_fallback": in_fallback, "counters": counters,
+            });
+            println!("{event}");
+        }
     }
 
     fn undecodable(&self) -> u64 {
