@@ -117,7 +117,8 @@ def test_realtime_1khz_across_the_link(hosts, loss):
     late, missing = shares(c)
     dropped = hosts.dropped() if loss else {"A": 0, "B": 0}
     print(f"\nreal time 1 kHz across the link, {loss}% loss (load {load()}): "
-          f"round trip median {rt['median'] * 1e6:.0f} us, p99 {rt['p99'] * 1e6:.0f} us, p99.9 {rt['p999'] * 1e6:.0f} us, max {rt['max'] * 1e6:.0f} us; "
+          f"round trip median {rt['median'] * 1e6:.0f} us, p99 {rt['p99'] * 1e6:.0f} us, "
+          f"p99.9 {rt['p999'] * 1e6:.0f} us, max {rt['max'] * 1e6:.0f} us; "
           f"late {100 * late:.2f}%, missing {100 * missing:.2f}%, fallback windows {c['fallback_activations']} "
           f"({c['fallback_periods']} periods), overruns {c['overruns']}; dropped by the loss rule {dropped}; "
           f"scheduling {t['scheduling']}")
@@ -130,14 +131,14 @@ def test_realtime_1khz_across_the_link(hosts, loss):
     # tail, on this shared 2-core machine, within a few periods.
     assert 0 < rt["count"] <= c["states_published"], rt
     assert 0 < rt["median"] <= rt["p99"] <= rt["p999"] <= rt["max"], rt
-    # Measured 190-380 us median (loopback on the same machine: 160-240 us), p99 0.4-1.1 ms.
+    # Measured 190-430 us median (loopback at the same load: 160-450 us), p99 0.4-1.1 ms.
     assert rt["median"] < PERIOD, rt
     assert rt["p99"] < 5 * PERIOD, rt
     # Late and missing shares: a quiet run (no stall of this shared VM: no overrun, no fail-safe
     # window) misses only what the link lost (1% each way: ~2% of the periods; measured 0.2%
     # clean, 2.4% at 1% loss) and at most 5%. A stall of the VM or of one node costs tens to
-    # hundreds of periods, on loopback just as much (measured side by side: 0.3-38% missing on
-    # both); the pair suite's bound then applies (tests/pair/test_realtime.py: the loop still
+    # hundreds of periods, on loopback just as much (measured side by side at load 1-7: 0.2-60%
+    # missing on both); the pair suite's bound then applies (tests/pair/test_realtime.py: the loop still
     # mostly closed).
     quiet = c["overruns"] == 0 and c["fallback_activations"] == 0
     bound = 0.05 if quiet else 0.5
@@ -193,7 +194,8 @@ def test_link_cut_engages_the_fail_safe_and_the_loop_closes_again(hosts, how):
           f"{1e3 * window[0]['wall_latency_s']:.1f} ms), loop closed again {back} "
           f"(+-{1e3 * (back1 - back0) / 2:.1f}), fail-safe window "
           f"{1e3 * (left[0] - t_engaged) if left else float('nan'):.0f} ms; link out {1e3 * (t_back - t_cut):.0f} ms; "
-          f"late {100 * late:.2f}%, missing {100 * missing:.2f}%, {c['fallback_periods']} periods on the fail-safe; counters {c}; "
+          f"late {100 * late:.2f}%, missing {100 * missing:.2f}%, {c['fallback_periods']} periods on the fail-safe; "
+          f"counters {c}; "
           f"fail-safe windows at sim {[round(e['at_s'], 3) for e in ft['events']]} s; "
           f"peers lost/back {rep['peers']['controller_lost_at_s']}/{rep['peers']['controller_back_at_s']}")
     assert c["states_published"] == 3000 and rep["interrupted"] is False, c
