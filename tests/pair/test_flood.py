@@ -10,7 +10,10 @@ Before the fix the controller answered the flooder and none of its plant's state
 run fell back every period, a real-time one ran 97% of its periods on the fail-safe (pelvis
 3.72 kN instead of 3.03)."""
 import json
+import pathlib
+import re
 import subprocess
+import sys
 import time
 
 import pytest
@@ -92,3 +95,52 @@ def test_a_flood_does_not_put_a_realtime_seat_on_the_fail_safe(launch, domain):
     assert c["commands_missing"] <= 900, c
     lock = offline_shock(V0, "semi-active")
     assert rep["forces_kN"]["pelvis"] == pytest.approx(lock["forces_kN"]["pelvis"], rel=0.05), rep["forces_kN"]
+
+
+def start_discovery_flood(domain, seconds, rate):
+    """A participant (the flooder's, captured from its first announcement; the flooder writes
+    nothing and exits) re-announcing itself on the SPDP group for `seconds`, `rate` times a
+    second (0: as fast as one thread can)."""
+    spdp = subprocess.Popen([sys.executable, "-m", "testlib.spdp_flood", "--domain", str(domain), "--seconds", str(seconds),
+                             "--rate", str(rate)], env=base_env(domain), cwd=pathlib.Path(__file__).parents[1], stdout=subprocess.PIPE, text=True)
+    time.sleep(0.3)  # its socket joined the group
+    subprocess.run([FLOODER, "--seconds", "0", "--no-states", "--no-commands"], env=base_env(domain), check=True,
+                   capture_output=True, timeout=15)
+    return spdp
+
+
+def rss_kib(pid):
+    with open(f"/proc/{pid}/status") as f:
+        return int(re.search(r"VmRSS:\s+(\d+)", f.read()).group(1))
+
+
+def test_a_participant_reannouncing_itself_does_not_take_the_seat(launch, domain):
+    ctrl = launch("controller")
+    ctrl.wait_event("start", 15)
+    spdp = start_discovery_flood(domain, 7.0, 0)
+    time.sleep(1.5)
+    rss0 = rss_kib(ctrl.proc.pid)
+    plant = launch("plant", *p(mode="realtime", run_duration=3.0, realtime_period=0.001, max_fallback_share=1.0,
+                               exit_after_run=True))
+    plant.wait_event("start", 15)
+    assert plant.wait(60) == 0, plant.stderr_tail()
+    rss1 = rss_kib(ctrl.proc.pid)
+    out, _ = spdp.communicate(timeout=30)
+    flood = json.loads(out.strip().splitlines()[-1])
+    rep = plant.events("report")[0]
+    ctrl.stop()
+    c = rep["counters"]
+    print(f"\nSPDP flood: {flood}\ncounters: {c}\ncontroller RSS {rss0} -> {rss1} KiB\nforces {rep['forces_kN']}")
+    # One Python thread announces ~50,000-70,000 times a second, on the same 2 cores.
+    assert flood["per_s"] > 20000, flood
+    assert c["states_published"] == 3000, c
+    # Each node now drops the repeats on arrival (vendored rustdds fix 5); what is left is
+    # receiving the datagrams, on cores the flood shares: 339-872 of the 3,000 periods ran on
+    # the fail-safe, against 2,232-2,820 before the fix (BENCHMARKS.md).
+    assert c["fallback_periods"] <= 1200, c
+    # Memory stays bounded: under a minute of this flood the controller's RSS levels off ~20 MB
+    # above its start (receive buffers), where a leak of 100 bytes an announcement would add
+    # 6 MB/s.
+    assert rss1 - rss0 < 24 * 1024, (rss0, rss1)
+    # Not asserted: the injury numbers. With a few hundred fail-safe periods they depend on
+    # when the stalls fall (pelvis 3.03-3.55 kN against 3.03 undisturbed, BENCHMARKS.md).

@@ -8,6 +8,8 @@ tests/ on the import path, so nothing edits sys.path):
 - pair: the node pair's environment, ROS args, offline numbers, comparisons, `run_plant`;
 - fixtures: the pair's `domain` and `launch` fixtures (tests/pair, tests/security);
 - veth: a veth pair standing in for a LAN (localhost-only proofs);
+- twohost: two "machines" (child namespaces joined by a veth; loss, cuts) for tests/two_hosts;
+- spdp_flood: a participant re-announcing itself in discovery as fast as it can (flood tests);
 - launch_file: the ROS 2 launch file evaluated against tests/pair/launch_stub;
 - seat_types: the seat_msgs IDL types for Cyclone DDS Python, and the interop cases (imported
   as `from testlib import seat_types`; it needs the cyclonedds wheel, so it is not imported here).
