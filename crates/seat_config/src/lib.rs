@@ -23,6 +23,7 @@ mod numerics;
 mod occupant;
 mod scenario;
 mod sensors;
+pub mod textfile;
 mod validate;
 
 pub use choice::{Choice, UnknownChoice};
