@@ -30,7 +30,14 @@ pub enum Excitation {
 pub enum ExcitationError {
     #[error("floor CSV {file}: {msg}")]
     Csv { file: String, msg: String },
+    /// Too large, unreadable or not UTF-8 (the message names the file).
+    #[error(transparent)]
+    File(#[from] seat_config::textfile::TextFileError),
 }
+
+/// The most samples a floor CSV may hold: 1,000,000 (10 s at 100 kHz; the table keeps four
+/// f64 per sample, 32 MB).
+pub const MAX_FLOOR_SAMPLES: usize = 1_000_000;
 
 impl Excitation {
     /// Floor motion at time t >= 0.
@@ -142,12 +149,53 @@ impl FloorTable {
 
     /// Reads a CSV with a header: `time_s` and one of `acceleration_m_s2` (downward positive),
     /// `acceleration_g` (downward positive, in g) or `deceleration_g` (a drop tower's usual
-    /// record: positive = slowing the downward motion).
+    /// record: positive = slowing the downward motion). `#` starts a comment line.
+    ///
+    /// A hostile file is refused naming the file, the line (of the file, comments counted) and
+    /// the rule: larger than [`seat_config::textfile::MAX_FLOOR_CSV_BYTES`] (by its size, before
+    /// reading), invalid UTF-8, more than [`MAX_FLOOR_SAMPLES`] samples, a value that is not a
+    /// finite number (NaN, inf: line and column), a time that repeats or goes back. A UTF-8
+    /// byte-order mark and CRLF line ends are read.
     pub fn from_csv(path: &std::path::Path, initial_velocity: f64) -> Result<Self, ExcitationError> {
+        use seat_config::textfile::{line_col, read_text, MAX_FLOOR_CSV_BYTES};
         let file = path.display().to_string();
         let err = |msg: String| ExcitationError::Csv { file: file.clone(), msg };
-        let mut rdr = csv::ReaderBuilder::new().trim(csv::Trim::All).comment(Some(b'#')).from_path(path).map_err(|e| err(e.to_string()))?;
-        let headers = rdr.headers().map_err(|e| err(e.to_string()))?.clone();
+        let text = read_text(path, "floor CSV", MAX_FLOOR_CSV_BYTES)?;
+        let bytes = text.as_bytes();
+        // Where a record really starts: csv's position can be the `\n` of a CRLF or a comment
+        // line before it. Lines are counted onward from the last record (linear in the file).
+        let record_start = |pos: Option<&csv::Position>| {
+            let mut at = pos.map_or(0, |p| p.byte() as usize).min(bytes.len());
+            loop {
+                while at < bytes.len() && matches!(bytes[at], b'\r' | b'\n') {
+                    at += 1;
+                }
+                if bytes.get(at) != Some(&b'#') {
+                    return at;
+                }
+                at = bytes[at..].iter().position(|&b| b == b'\n').map_or(bytes.len(), |i| at + i + 1);
+            }
+        };
+        let csv_err = |e: csv::Error| match e.position() {
+            Some(p) => {
+                let line = line_col(bytes, record_start(Some(p))).0;
+                match e.kind() {
+                    csv::ErrorKind::UnequalLengths { expected_len, len, .. } => {
+                        err(format!("line {line}: {len} field(s) where the header has {expected_len}: every row needs all its columns"))
+                    }
+                    _ => err(format!("line {line}: {e}")),
+                }
+            }
+            None => err(e.to_string()),
+        };
+        let mut counted = (0usize, 1usize);
+        let mut line_at = |at: usize| {
+            let at = at.max(counted.0);
+            counted = (at, counted.1 + bytes[counted.0..at].iter().filter(|&&b| b == b'\n').count());
+            counted.1
+        };
+        let mut rdr = csv::ReaderBuilder::new().trim(csv::Trim::All).comment(Some(b'#')).from_reader(bytes);
+        let headers = rdr.headers().map_err(csv_err)?.clone();
         let col = |name: &str| headers.iter().position(|h| h == name);
         let t_col = col("time_s").ok_or_else(|| err("missing column `time_s`".into()))?;
         let (a_col, scale) = if let Some(c) = col("acceleration_m_s2") {
@@ -160,13 +208,41 @@ impl FloorTable {
             return Err(err("need one of the columns `acceleration_m_s2`, `acceleration_g`, `deceleration_g`".into()));
         };
         let (mut time, mut acc) = (Vec::new(), Vec::new());
-        for (i, rec) in rdr.records().enumerate() {
-            let rec = rec.map_err(|e| err(e.to_string()))?;
-            let num = |c: usize, name: &str| -> Result<f64, ExcitationError> {
-                rec.get(c).and_then(|s| s.parse::<f64>().ok()).ok_or_else(|| err(format!("row {}: `{name}` is not a number", i + 2)))
+        let mut prev_line = 0;
+        let mut rec = csv::StringRecord::new();
+        while rdr.read_record(&mut rec).map_err(csv_err)? {
+            let start = record_start(rec.position());
+            let line = line_at(start);
+            if time.len() == MAX_FLOOR_SAMPLES {
+                return Err(err(format!("line {line}: more than {MAX_FLOOR_SAMPLES} samples: allowed at most {MAX_FLOOR_SAMPLES}")));
+            }
+            let num = |c: usize| -> Result<f64, ExcitationError> {
+                let name = &headers[c];
+                // The column of field c in the raw line (fields split at commas, as written).
+                let raw = text[start..].split(['\n', '\r']).next().unwrap_or("");
+                let skip: usize = raw.split(',').take(c).map(|f| f.len() + 1).sum();
+                let lead = raw.get(skip..).map_or(0, |f| f.len() - f.trim_start().len());
+                let at = format!("line {line}, column {}", skip + lead + 1);
+                let s = rec.get(c).unwrap_or("");
+                match s.parse::<f64>() {
+                    Ok(v) if v.is_finite() => Ok(v),
+                    Ok(v) => Err(err(format!("{at}: `{name}` is {v}: must be a finite number"))),
+                    Err(_) => Err(err(format!("{at}: `{name}` is not a number: {s:?}"))),
+                }
             };
-            time.push(num(t_col, "time_s")?);
-            acc.push(scale * num(a_col, &headers[a_col])?);
+            let t = num(t_col)?;
+            if let Some(&before) = time.last() {
+                if !(t > before) {
+                    return Err(err(format!(
+                        "line {line}: time {t} s repeats or goes back (after {before} s at line {prev_line}): times must increase strictly"
+                    )));
+                }
+            } else if t < 0.0 {
+                return Err(err(format!("line {line}: time {t} s: the first time must be >= 0 s")));
+            }
+            time.push(t);
+            acc.push(scale * num(a_col)?);
+            prev_line = line;
         }
         Self::new(time, acc, initial_velocity).map_err(err)
     }
@@ -319,5 +395,87 @@ mod tests {
         std::fs::write(&p, "time_s,accel\n0,0\n").unwrap();
         let e = FloorTable::from_csv(&p, 0.0).unwrap_err().to_string();
         assert!(e.contains("acceleration_m_s2"), "{e}");
+    }
+
+    fn csv_file(name: &str, bytes: &[u8]) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("floor-csv-hostile-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join(name);
+        std::fs::write(&p, bytes).unwrap();
+        p
+    }
+
+    fn csv_err(name: &str, bytes: &[u8]) -> (String, String) {
+        let p = csv_file(name, bytes);
+        (FloorTable::from_csv(&p, 1.0).unwrap_err().to_string(), p.display().to_string())
+    }
+
+    #[test]
+    fn hostile_csv_nan_inf_and_times_name_the_line() {
+        for (name, text, want) in [
+            (
+                "nan.csv",
+                "time_s,acceleration_m_s2\n0,0\n0.01,NaN\n0.02,0\n",
+                "line 3, column 6: `acceleration_m_s2` is NaN: must be a finite number",
+            ),
+            (
+                "inf.csv",
+                "# drop 7\n\ntime_s , acceleration_g\n0, 0\n0.01,  -inf\n",
+                "line 5, column 8: `acceleration_g` is -inf: must be a finite number",
+            ),
+            ("nan_time.csv", "time_s,deceleration_g\n0,0\nnan,1\n", "line 3, column 1: `time_s` is NaN: must be a finite number"),
+            ("word.csv", "time_s,deceleration_g\n0,0\n0.01,x1\n", "line 3, column 6: `deceleration_g` is not a number: \"x1\""),
+            (
+                "repeat.csv",
+                "time_s,acceleration_m_s2\r\n0,0\r\n# note\r\n0.01,1\r\n0.01,2\r\n",
+                "line 5: time 0.01 s repeats or goes back (after 0.01 s at line 4): times must increase strictly",
+            ),
+            (
+                "back.csv",
+                "# a\n# b\ntime_s,acceleration_m_s2\n0,0\n0.02,1\n0.01,2\n",
+                "line 6: time 0.01 s repeats or goes back (after 0.02 s at line 5): times must increase strictly",
+            ),
+            ("neg.csv", "time_s,acceleration_m_s2\n-1,0\n0,1\n", "line 2: time -1 s: the first time must be >= 0 s"),
+            (
+                "ragged.csv",
+                "time_s,acceleration_m_s2\r\n0,0\r\n#\r\n0.01\r\n",
+                "line 4: 1 field(s) where the header has 2: every row needs all its columns",
+            ),
+        ] {
+            let (e, f) = csv_err(name, text.as_bytes());
+            assert!(e.starts_with(&format!("floor CSV {f}: {want}")), "{name}: {e}");
+        }
+    }
+
+    #[test]
+    fn hostile_csv_size_utf8_bom_and_crlf() {
+        let p = csv_file("huge.csv", b"");
+        std::fs::File::options().write(true).open(&p).unwrap().set_len(1 << 30).unwrap();
+        let t = std::time::Instant::now();
+        let e = FloorTable::from_csv(&p, 1.0).unwrap_err().to_string();
+        std::fs::remove_file(&p).unwrap();
+        assert!(t.elapsed().as_millis() < 100, "{:?}", t.elapsed());
+        assert_eq!(
+            e,
+            format!(
+                "floor CSV {}: 1073741824 bytes is larger than the limit of 67108864 bytes (64 MiB); refused before reading",
+                p.display()
+            )
+        );
+        let (e, f) = csv_err("latin1.csv", b"time_s,acceleration_m_s2\n0,0\n0.01,1\xff\n");
+        assert_eq!(e, format!("floor CSV {f}: line 3, column 7 (byte offset 35): invalid UTF-8 (the file must be UTF-8 text)"));
+        // BOM and CRLF: the same table as the plain file.
+        let plain = FloorTable::from_csv(&csv_file("plain.csv", b"time_s,deceleration_g\n0,0\n0.01,10\n0.02,0\n"), 3.0).unwrap();
+        let bom = b"\xEF\xBB\xBF# drop\r\ntime_s,deceleration_g\r\n0,0\r\n0.01,10\r\n0.02,0\r\n";
+        assert_eq!(FloorTable::from_csv(&csv_file("bom.csv", bom), 3.0).unwrap(), plain);
+        let bom_header = b"\xEF\xBB\xBFtime_s,deceleration_g\r\n0,0\r\n0.01,10\r\n0.02,0";
+        assert_eq!(FloorTable::from_csv(&csv_file("bom2.csv", bom_header), 3.0).unwrap(), plain);
+        // More samples than a table holds: refused at the first one too many.
+        let mut big = String::from("time_s,acceleration_m_s2\n");
+        for i in 0..=MAX_FLOOR_SAMPLES {
+            big.push_str(&format!("{i},0\n"));
+        }
+        let (e, _) = csv_err("many.csv", big.as_bytes());
+        assert!(e.ends_with("line 1000002: more than 1000000 samples: allowed at most 1000000"), "{e}");
     }
 }
