@@ -26,6 +26,9 @@ use ros2_client::ParameterValue;
 pub enum ParamError {
     #[error("params file {file}: cannot read: {why}")]
     Read { file: String, why: String },
+    /// The file as a whole is refused: its size, its encoding, its YAML, its nesting, an alias.
+    #[error("params file {file}: {why}")]
+    File { file: String, why: String },
     #[error("params file {file}: line {line}: key `{key}`: {why}")]
     Yaml { file: String, line: usize, key: String, why: String },
     #[error("parameter `{name}`: expected {expected}, got {got}")]
@@ -42,7 +45,7 @@ pub type NodeSection = (String, Vec<(String, ParameterValue)>);
 /// Parses a params file's text; `source` names it in errors.
 pub fn parse_params_yaml(text: &str, source: &str) -> Result<Vec<NodeSection>, ParamError> {
     let err = |line: usize, key: &str, why: String| ParamError::Yaml { file: source.to_owned(), line, key: key.to_owned(), why };
-    let docs = parse_tree(text).map_err(|(line, why)| err(line, "", format!("not valid YAML: {why}")))?;
+    let docs = parse_tree(text).map_err(|(line, why)| ParamError::File { file: source.to_owned(), why: format!("line {line}: {why}") })?;
     let mut sections = Vec::new();
     for doc in &docs {
         match doc {
@@ -121,11 +124,61 @@ fn upsert(list: &mut Vec<(String, ParameterValue)>, name: &str, value: Parameter
     }
 }
 
-/// Reads and parses one params file.
+/// The largest params file read: 1 MiB (a node's parameters are a few KiB). Memory follows the
+/// number of values, not the bytes: a 4 MiB file of one-digit array elements (2 million values)
+/// took a plant to 339 MB of RSS; at 1 MiB the worst case is about a quarter of that.
+pub const MAX_PARAMS_FILE_BYTES: u64 = 1 << 20;
+
+/// Reads and parses one params file: at most [`MAX_PARAMS_FILE_BYTES`] (refused by its size
+/// before reading; a FIFO or device by reading one byte past it), UTF-8 (invalid bytes refused
+/// naming line, column and byte offset; a byte-order mark dropped; CRLF read).
 pub fn load_params_file(path: &Path) -> Result<Vec<NodeSection>, ParamError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| ParamError::Read { file: file.clone(), why: e.to_string() })?;
+    let text = read_bounded(path, MAX_PARAMS_FILE_BYTES).map_err(|e| match e {
+        Bounded::Io(why) => ParamError::Read { file: file.clone(), why },
+        Bounded::Refused(why) => ParamError::File { file: file.clone(), why },
+    })?;
     parse_params_yaml(&text, &file)
+}
+
+enum Bounded {
+    Io(String),
+    Refused(String),
+}
+
+/// The file's text, without a UTF-8 byte-order mark, if it is at most `limit` bytes of UTF-8.
+fn read_bounded(path: &Path, limit: u64) -> Result<String, Bounded> {
+    use std::io::Read;
+    let io = |e: std::io::Error| Bounded::Io(e.to_string());
+    let f = std::fs::File::open(path).map_err(io)?;
+    let too_large = |size: u64| {
+        Bounded::Refused(format!("{size} bytes is larger than the limit of {limit} bytes ({} MiB); refused before reading", limit >> 20))
+    };
+    let size = f.metadata().map_err(io)?.len();
+    if size > limit {
+        return Err(too_large(size));
+    }
+    let mut bytes = Vec::with_capacity(size as usize);
+    f.take(limit + 1).read_to_end(&mut bytes).map_err(io)?;
+    if bytes.len() as u64 > limit {
+        return Err(too_large(bytes.len() as u64));
+    }
+    let bom = if bytes.starts_with(b"\xEF\xBB\xBF") { 3 } else { 0 };
+    match String::from_utf8(bytes) {
+        Ok(mut text) => {
+            text.drain(..bom);
+            Ok(text)
+        }
+        Err(e) => {
+            let offset = e.utf8_error().valid_up_to();
+            let before = &e.as_bytes()[..offset];
+            let line = 1 + before.iter().filter(|&&b| b == b'\n').count();
+            let column = 1 + before.iter().rev().take_while(|&&b| b != b'\n').count();
+            Err(Bounded::Refused(format!(
+                "line {line}, column {column} (byte offset {offset}): invalid UTF-8 (the file must be UTF-8 text)"
+            )))
+        }
+    }
 }
 
 /// The node's parameter overrides: params files in order, then `-p` (see module doc).
@@ -261,7 +314,7 @@ mod tests {
         assert!(parse_yaml_value("[1, a]").unwrap_err().contains("same type"));
         assert!(parse_yaml_value("[[1]]").unwrap_err().contains("scalars"));
         assert!(parse_yaml_value("").is_err());
-        assert!(parse_yaml_value("[1,").unwrap_err().contains("not YAML"));
+        assert!(parse_yaml_value("[1,").unwrap_err().contains("not valid YAML"));
     }
 
     const FILE: &str = r#"
@@ -402,7 +455,7 @@ rig2:
         let m = e("/bad-name:\n  ros__parameters:\n    a: 1\n");
         assert!(m.contains("`/bad-name`") && m.contains("not allowed"), "{m}");
         let m = e("/**:\n  ros__parameters:\n    a: &x 1\n    b: *x\n");
-        assert!(m.contains("`b`") && m.contains("aliases"), "{m}");
+        assert!(m.contains("line 4: alias *x") && m.contains("aliases are not allowed"), "{m}");
         let m = e("/**:\n  ros__parameters:\n    a:\n");
         assert!(m.contains("`a`") && m.contains("no value"), "{m}");
         let m = e("- 1\n- 2\n");
@@ -429,5 +482,81 @@ rig2:
         assert_eq!(get_f64(&p, "rate").unwrap(), 4.0);
         assert!(get_f64(&p, "nope").unwrap_err().to_string().contains("`nope` is not set"));
         assert_eq!(to_json(&DoubleArray(vec![1.0, f64::NAN])), serde_json::json!([1.0, "NaN"]));
+    }
+
+    fn load_err(name: &str, bytes: &[u8]) -> (std::string::String, std::string::String) {
+        let p = tmp_file(name, "");
+        std::fs::write(&p, bytes).unwrap();
+        let t = std::time::Instant::now();
+        let e = load_params_file(&p).unwrap_err().to_string();
+        assert!(t.elapsed().as_secs_f64() < 1.0, "{name}: {:?}", t.elapsed());
+        (e, p.display().to_string())
+    }
+
+    #[test]
+    fn hostile_alias_bomb_is_refused_at_the_first_alias() {
+        let bomb = "/**:\n  ros__parameters:\n    a: &a [lol, lol, lol, lol, lol, lol, lol, lol, lol]\n    b: &b [*a, *a, *a, *a, *a, *a, *a, *a, *a]\n    c: &c [*b, *b, *b, *b, *b, *b, *b, *b, *b]\n";
+        let (e, f) = load_err("bomb.yaml", bomb.as_bytes());
+        assert_eq!(e, format!("params file {f}: line 4: alias *a: YAML aliases are not allowed in parameter files (as in rcl)"));
+        // A scalar alias and a merge key too.
+        let (e, _) = load_err("alias.yaml", b"/**:\n  ros__parameters:\n    x: &x 1.0\n    y: *x\n");
+        assert!(e.contains("line 4: alias *x"), "{e}");
+        let (e, _) = load_err("merge.yaml", b"base: &b {ros__parameters: {x: 1}}\n/**:\n  <<: *b\n");
+        assert!(e.contains("line 3: alias *b"), "{e}");
+    }
+
+    #[test]
+    fn hostile_deep_nesting_is_refused_by_depth_without_recursing() {
+        for (name, text, line) in [
+            ("block.yaml", format!("/**:\n  ros__parameters:\n    x:\n      {}1\n", "- ".repeat(400_000)), 4),
+            ("flow.yaml", format!("/**:\n  ros__parameters:\n    x: {}1{}\n", "[".repeat(200), "]".repeat(200)), 3),
+            ("maps.yaml", format!("/**:\n  ros__parameters:\n    x: {}1{}\n", "{a: ".repeat(100), "}".repeat(100)), 3),
+            (
+                "indent.yaml",
+                (0..70).map(|i| format!("{}a{i}:\n", " ".repeat(i))).collect::<std::string::String>() + &" ".repeat(70) + "x: 1\n",
+                65,
+            ),
+        ] {
+            let (e, f) = load_err(name, text.as_bytes());
+            assert_eq!(
+                e,
+                format!("params file {f}: line {line}: maps and sequences nested deeper than allowed: at most 64 levels"),
+                "{name}"
+            );
+        }
+        // 64 levels are read: the nested names flatten to a dotted name.
+        let text: std::string::String =
+            (0..61).map(|i| format!("{}a{i}:\n", " ".repeat(i))).collect::<std::string::String>() + &" ".repeat(61) + "x: 1\n";
+        let p = tmp_file(
+            "deep_ok.yaml",
+            &format!("/**:\n ros__parameters:\n{}", text.lines().map(|l| format!("  {l}\n")).collect::<std::string::String>()),
+        );
+        let s = load_params_file(&p).unwrap();
+        assert!(s[0].1[0].0.ends_with("a60.x"), "{:?}", s[0].1[0].0);
+    }
+
+    #[test]
+    fn hostile_size_utf8_bom_and_crlf() {
+        let p = tmp_file("huge.yaml", "");
+        std::fs::File::options().write(true).open(&p).unwrap().set_len(1 << 30).unwrap();
+        let t = std::time::Instant::now();
+        let e = load_params_file(&p).unwrap_err().to_string();
+        std::fs::remove_file(&p).unwrap();
+        assert!(t.elapsed().as_millis() < 100, "{:?}", t.elapsed());
+        assert_eq!(
+            e,
+            format!(
+                "params file {}: 1073741824 bytes is larger than the limit of 1048576 bytes (1 MiB); refused before reading",
+                p.display()
+            )
+        );
+        let (e, f) = load_err("latin1.yaml", b"/**:\n  ros__parameters:\n    name: caf\xe9\n");
+        assert_eq!(e, format!("params file {f}: line 3, column 14 (byte offset 37): invalid UTF-8 (the file must be UTF-8 text)"));
+        let p = tmp_file("bom.yaml", "");
+        std::fs::write(&p, b"\xEF\xBB\xBF/**:\r\n  ros__parameters:\r\n    rate: 5.0\r\n    name: \"a b\"\r\n").unwrap();
+        assert_eq!(
+            load_params_file(&p).unwrap(),
+            vec![("/**".to_string(), vec![("rate".to_string(), Double(5.0)), ("name".to_string(), String("a b".into()))])]
+        );
     }
 }

@@ -2,7 +2,7 @@
 //! quoting style and tag), for `-p` values and params files alike.
 
 use ros2_client::ParameterValue;
-use yaml_rust2::parser::{Event, MarkedEventReceiver, Parser};
+use yaml_rust2::parser::{Event, Parser};
 use yaml_rust2::scanner::{Marker, TScalarStyle};
 
 // ----- a tiny YAML tree that keeps what rcl types by (quoting style, tag) -----
@@ -12,13 +12,12 @@ pub(crate) enum Node {
     Scalar { text: String, quoted: bool, str_tag: bool, line: usize },
     Seq { items: Vec<Node>, line: usize },
     Map { entries: Vec<(Node, Node)>, pending_key: Option<Box<Node>>, line: usize },
-    Alias { line: usize },
 }
 
 impl Node {
     pub(crate) fn line(&self) -> usize {
         match self {
-            Node::Scalar { line, .. } | Node::Seq { line, .. } | Node::Map { line, .. } | Node::Alias { line } => *line,
+            Node::Scalar { line, .. } | Node::Seq { line, .. } | Node::Map { line, .. } => *line,
         }
     }
 }
@@ -43,31 +42,55 @@ impl TreeBuilder {
     }
 }
 
-impl MarkedEventReceiver for TreeBuilder {
-    fn on_event(&mut self, ev: Event, mark: Marker) {
-        let line = mark.line();
-        match ev {
-            Event::Scalar(text, style, _, tag) => {
-                let quoted = matches!(style, TScalarStyle::SingleQuoted | TScalarStyle::DoubleQuoted);
-                let str_tag = tag.is_some_and(|t| t.suffix == "str" && (t.handle == "!!" || t.handle == "tag:yaml.org,2002:"));
-                self.push_value(Node::Scalar { text, quoted, str_tag, line });
-            }
-            Event::SequenceStart(..) => self.stack.push(Node::Seq { items: Vec::new(), line }),
-            Event::MappingStart(..) => self.stack.push(Node::Map { entries: Vec::new(), pending_key: None, line }),
-            Event::SequenceEnd | Event::MappingEnd => {
-                if let Some(n) = self.stack.pop() {
-                    self.push_value(n);
-                }
-            }
-            Event::Alias(_) => self.push_value(Node::Alias { line }),
-            _ => {}
-        }
+/// The deepest nesting of maps and sequences a parameter YAML may have: 64 (a params file's is
+/// node namespaces + `ros__parameters` + nested parameter names, a handful). Deeper is refused
+/// naming the line, so the tree, its walk and its drop stay shallow.
+pub const MAX_YAML_DEPTH: usize = 64;
+
+/// The anchor's name of the alias starting at `mark` (`*name`), for the error message.
+fn alias_name(text: &str, mark: &Marker) -> String {
+    let line = text.lines().nth(mark.line().saturating_sub(1)).unwrap_or("");
+    let name: String = line.chars().skip(mark.col()).take_while(|c| !c.is_whitespace() && !",[]{}".contains(*c)).take(64).collect();
+    if name.starts_with('*') {
+        name
+    } else {
+        "*".into()
     }
 }
 
+/// Parses `text` into its documents; Err is (line, why). Events are pulled one at a time, so a
+/// refused file stops the parse where it is refused: an alias (rcl refuses them: "Will not
+/// support aliasing"; so no alias bomb can expand), or nesting deeper than [`MAX_YAML_DEPTH`].
 pub(crate) fn parse_tree(text: &str) -> Result<Vec<Node>, (usize, String)> {
     let mut b = TreeBuilder::default();
-    Parser::new_from_str(text).load(&mut b, true).map_err(|e| (e.marker().line(), e.info().to_owned()))?;
+    let mut parser = Parser::new_from_str(text);
+    loop {
+        let (ev, mark) = parser.next_token().map_err(|e| (e.marker().line(), format!("not valid YAML: {}", e.info())))?;
+        let line = mark.line();
+        match ev {
+            Event::StreamEnd => break,
+            Event::Scalar(text, style, _, tag) => {
+                let quoted = matches!(style, TScalarStyle::SingleQuoted | TScalarStyle::DoubleQuoted);
+                let str_tag = tag.is_some_and(|t| t.suffix == "str" && (t.handle == "!!" || t.handle == "tag:yaml.org,2002:"));
+                b.push_value(Node::Scalar { text, quoted, str_tag, line });
+            }
+            Event::SequenceStart(..) | Event::MappingStart(..) if b.stack.len() >= MAX_YAML_DEPTH => {
+                return Err((line, format!("maps and sequences nested deeper than allowed: at most {MAX_YAML_DEPTH} levels")));
+            }
+            Event::SequenceStart(..) => b.stack.push(Node::Seq { items: Vec::new(), line }),
+            Event::MappingStart(..) => b.stack.push(Node::Map { entries: Vec::new(), pending_key: None, line }),
+            Event::SequenceEnd | Event::MappingEnd => {
+                if let Some(n) = b.stack.pop() {
+                    b.push_value(n);
+                }
+            }
+            Event::Alias(_) => {
+                let name = alias_name(text, &mark);
+                return Err((line, format!("alias {name}: YAML aliases are not allowed in parameter files (as in rcl)")));
+            }
+            _ => {}
+        }
+    }
     Ok(b.docs)
 }
 
@@ -189,7 +212,6 @@ pub(crate) fn value_of(n: &Node) -> Result<ParameterValue, String> {
             })
         }
         Node::Map { .. } => Err("a map is not a parameter value".into()),
-        Node::Alias { .. } => Err("YAML aliases are not supported (as in rcl)".into()),
     }
 }
 
@@ -198,7 +220,7 @@ pub fn parse_yaml_value(text: &str) -> Result<ParameterValue, String> {
     if text.is_empty() {
         return Err("no value (write '' for an empty string)".into());
     }
-    let docs = parse_tree(text).map_err(|(_, why)| format!("not YAML: {why}"))?;
+    let docs = parse_tree(text).map_err(|(_, why)| why)?;
     match docs.as_slice() {
         [one] => value_of(one),
         _ => Err("expected one YAML scalar or [list]".into()),
