@@ -3,7 +3,8 @@ tests/pair/test_soak.py: 2 min), sampled from outside every second, then checked
 
 - resident memory (VmRSS) of each node flat within 1 MB after the first 10 s of the run;
 - sim time within one period of wall time at the end (the plant's `progress` events: the sim
-  time reached against the wall clock since its real-time clock started);
+  time reached against the wall clock since its real-time clock started; the least lag of the
+  last 10 s, so a stall on the very last ticks is not taken for a drift);
 - late and missing commands, and overruns, per minute of sim time (the plant's `progress`
   events carry its counters every second of sim time);
 - every file complete: the report JSON (complete, the report event's counters), the CSV (one row
@@ -264,20 +265,25 @@ def memory(samples, t_clock, t_run_end, settle=SETTLE, flat_kb=FLAT_KB):
     return figs, bad
 
 
-def drift(progress, period):
-    """Sim time against the plant's wall clock at the end (the last `progress` event, after the
-    last period) and the largest lag seen during the run."""
+def drift(progress, period, window=10.0):
+    """Sim time against the plant's wall clock at the end: wall - sim of the progress events of
+    the last `window` s of sim time (one a second, the last one after the last period), judged by
+    the smallest. A tick grid that drifts (a relative sleep, missed periods skipped) is behind by
+    as much in every one of them; a stall that happens to fall on the run's last ticks (this VM
+    stalls a process for up to ~100 ms under load) delays only those, and the loop catches up."""
     if not progress:
         return {}, ["no progress event from the plant"]
     last = progress[-1]
-    d_end = last["wall_time_s"] - last["sim_time_s"]
+    end = [p for p in progress if p["sim_time_s"] >= last["sim_time_s"] - window + 1e-9]
+    lag = min(p["wall_time_s"] - p["sim_time_s"] for p in end)
     lags = [p["wall_time_s"] - p["sim_time_s"] for p in progress]
-    figs = {"sim_time_s": last["sim_time_s"], "wall_time_s": last["wall_time_s"], "wall_minus_sim_s": d_end,
+    figs = {"sim_time_s": last["sim_time_s"], "wall_time_s": last["wall_time_s"],
+            "wall_minus_sim_s": last["wall_time_s"] - last["sim_time_s"], "end_lag_s": lag, "end_events": len(end),
             "max_wall_minus_sim_s": max(lags), "min_wall_minus_sim_s": min(lags), "events": len(progress)}
     bad = []
-    if abs(d_end) > period:
-        bad.append(f"sim time {last['sim_time_s']:.6f} s vs wall {last['wall_time_s']:.6f} s at the end: "
-                   f"{d_end * 1e3:+.3f} ms, more than one period ({period * 1e3:g} ms)")
+    if abs(lag) > period:
+        bad.append(f"sim time {last['sim_time_s']:.6f} s vs wall {last['wall_time_s']:.6f} s at the end: wall - sim is at "
+                   f"least {lag * 1e3:+.3f} ms over the last {window:g} s, more than one period ({period * 1e3:g} ms)")
     return figs, bad
 
 
@@ -462,7 +468,7 @@ def summary_lines(f):
                        f"CPU {x['cpu_share']:.1%} of a core")
     if d:
         out.append(f"  sim {d['sim_time_s']:.3f} s vs wall {d['wall_time_s']:.6f} s at the end: {d['wall_minus_sim_s'] * 1e6:+.0f} µs "
-                   f"(largest lag during the run {d['max_wall_minus_sim_s'] * 1e3:.1f} ms)")
+                   f"(least over the last 10 s {d['end_lag_s'] * 1e6:+.0f} µs; largest lag during the run {d['max_wall_minus_sim_s'] * 1e3:.1f} ms)")
     if "late_share_min" in s:
         out.append(f"  per minute ({s['minutes']}): late {s['late_share_min']:.3%}-{s['late_share_max']:.3%}, "
                    f"missing {s['missing_share_min']:.3%}-{s['missing_share_max']:.3%}")

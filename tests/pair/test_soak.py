@@ -45,14 +45,19 @@ def test_two_minute_soak(domain, tmp_path):
 
 def test_the_soak_checks_catch_a_leak_a_drift_and_a_short_file(tmp_path):
     """The checks themselves, on made-up material: a node growing 24 bytes a period (what keeping
-    one f64 per period for three series costs), a loop whose ticks slip 20 µs each (a relative
+    one f64 per period for three series costs) or 7 KiB a second, a loop whose ticks slip 20 µs each (a relative
     sleep instead of the fixed grid), a degrading late share, and a CSV one row short."""
     period, n = 0.001, 120
     flat = [(float(t), 20_000 + (t % 3), 0.1 * t) for t in range(n + 1)]
     leaky = [(float(t), 20_000 + 24 * t, 0.1 * t) for t in range(n + 1)]
     figs, bad = soak.memory({"plant": leaky, "controller": flat}, 0.0, float(n))
-    assert len(bad) == 1 and bad[0].startswith("plant:"), bad
+    assert len(bad) == 2 and all(b.startswith("plant:") for b in bad), bad  # over 1 MB, and its slope
     assert figs["plant"]["rss_growth_kb"] == 24 * (n - 10)
+    # Growth too slow to pass 1 MB in 2 minutes (7 KiB/s: the MCAP writer's chunk index at ~19
+    # chunks/s) still fails, by its slope: ~12 MB over the 30-minute soak.
+    slow = [(float(t), 20_000 + 7 * t, 0.1 * t) for t in range(n + 1)]
+    figs, bad = soak.memory({"plant": slow}, 0.0, float(n))
+    assert figs["plant"]["rss_growth_kb"] < 1024 and len(bad) == 1 and "30-minute soak" in bad[0], (figs, bad)
 
     def progress(slip, late_per_s):
         out, late = [], 0
@@ -67,6 +72,12 @@ def test_the_soak_checks_catch_a_leak_a_drift_and_a_short_file(tmp_path):
     assert soak.drift(steady, period)[1] == []
     drifting = progress(20e-6, lambda s: 2)
     assert soak.drift(drifting, period)[1], "a loop 2.4 s behind wall time must fail"
+    # A 50 ms stall on the last tick is a stall, not a drift; sim time 2 ms behind for the last
+    # 10 s is a drift.
+    stalled = steady[:-1] + [dict(steady[-1], wall_time_s=steady[-1]["wall_time_s"] + 0.05)]
+    assert soak.drift(stalled, period)[1] == []
+    behind = steady[:-10] + [dict(p, wall_time_s=p["wall_time_s"] + 0.002) for p in steady[-10:]]
+    assert soak.drift(behind, period)[1]
     minutes = soak.per_minute(steady)
     assert [m["late_share"] for m in minutes] == [pytest.approx(0.002)] * 2
     assert soak.shares(minutes, LATE_BOUND, MISSING_BOUND)[1] == []
