@@ -6,7 +6,7 @@
 # a check fails. Inside a private network namespace (made here unless already in one). Figures,
 # not a CI test: its 2-minute version is tests/pair/test_soak.py.
 #   bash bench/soak.sh [--minutes N | --seconds S] [--out DIR] [--no-build] [--late-bound F] [--missing-bound F]
-#   (default 30 min, out/soak; the recordings stay in DIR/recordings: ~0.9 GB for 30 min)
+#   (default 30 min, out/soak; the recordings stay in DIR/recordings: 1.6 GB for 30 min)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 cd "$top"
