@@ -165,7 +165,14 @@ def test_memory_stays_flat_in_a_long_realtime_run(launch, tmp_path):
           f"(CSV {(tmp_path / 'semi-active.csv').stat().st_size / 1e6:.0f} MB on disk)")
     assert rep["counters"]["states_published"] == 8000, rep["counters"]
     # 80,000 CSV rows were written; in memory they would be 16 MB (25 f64 each). Allow 0.2 MB/s
-    # (the per-period timing samples kept for the report's percentiles: 24 bytes a period).
+    # (the per-period timing samples, 24 bytes a period until 2^14 are kept, and the MCAP
+    # writer's chunk index, ~6 KB/s; tests/pair/test_soak.py judges a longer run).
     assert growth_mb_s < 0.2, (early, late)
     # The streamed measures are the run's: a complete report with a finite HIC.
     assert rep["complete"] is True and rep["hic15"] > 0
+    # RUST_LOG=info (the tests' default) logs no line per sample: RustDDS logged every
+    # wake-up byte its full socketpair refused ("PollEventSender.send: Resource temporarily
+    # unavailable", ~1,900 lines/s from the controller; vendored rustdds fix 6).
+    for node in (plant, ctrl):
+        noise = node.stderr().count("PollEventSender.send")
+        assert noise == 0, f"{node.name}: {noise} PollEventSender lines"
