@@ -48,6 +48,13 @@ FLAT_KB = 1024
 # FLAT_KB too, so slow growth that only a long run would push past 1 MB fails in 2 minutes.
 SLOPE_FROM = 30.0
 SOAK_SECONDS = 1800.0
+# The one growth allowed for, and only for the plant, which records: the MCAP writer (mcap 0.24)
+# keeps a chunk index entry in memory per chunk until it writes the summary at the end, and the
+# plant closes a chunk every 50 ms flush so a killed plant loses at most 50 ms: ~19 chunks/s at
+# ~340 bytes each, measured 6.4 KB/s (11.5 MB over 30 minutes, 23 MB at the 3600 s maximum run).
+# Splitting the bag into files, as rosbag2's max_bag_duration does, would bound it; until then the
+# checks judge the growth beyond it and print both.
+MCAP_INDEX_KB_PER_S = {"plant": 6.5}
 # Late and missing commands of any one minute, as a share of its 60,000 periods. Measured on this
 # 2-core VM: 0.1-0.3% each when the machine is otherwise idle; ~4% late and 17-21% missing (fail-
 # safe windows: the controller is not real-time scheduled) while other sessions compiled with rustc
@@ -240,28 +247,32 @@ def memory(samples, t_clock, t_run_end, settle=SETTLE, flat_kb=FLAT_KB):
         if len(run) < 2:
             bad.append(f"{name}: {len(run)} RSS samples between {settle} s and the run's end")
             continue
+        allowed = MCAP_INDEX_KB_PER_S.get(name, 0.0)
         base = run[0][1]
         top = max(s[1] for s in run)
         t_top = next(s[0] for s in run if s[1] == top) - t_clock
+        # Growth beyond the allowance: RSS less the index written by each sample's time.
+        net_top = max(s[1] - allowed * (s[0] - run[0][0]) for s in run) - base
         cpu = (run[-1][2] - run[0][2]) / (run[-1][0] - run[0][0])
         tail = [s for s in run if s[0] >= t_clock + SLOPE_FROM]
         slope = None
         if len(tail) >= 10:
             mt, mr = sum(s[0] for s in tail) / len(tail), sum(s[1] for s in tail) / len(tail)
             slope = sum((s[0] - mt) * (s[1] - mr) for s in tail) / sum((s[0] - mt) ** 2 for s in tail)
-        projected = None if slope is None else slope * (SOAK_SECONDS - settle)
+        projected = None if slope is None else (slope - allowed) * (SOAK_SECONDS - settle)
         after = [s[1] for s in ss if s[0] > t_run_end]
         figs[name] = {"rss_at_settle_kb": base, "rss_max_kb": top, "rss_max_at_s": round(t_top, 1),
                       "rss_growth_kb": top - base, "rss_end_kb": run[-1][1], "rss_max_after_run_kb": max(after, default=None),
                       "rss_first_kb": ss[0][1] if ss else None, "cpu_share": round(cpu, 4), "samples": len(run),
                       "rss_slope_kb_per_min": None if slope is None else round(slope * 60, 2),
-                      "rss_projected_soak_growth_kb": None if projected is None else round(projected)}
-        if top - base > flat_kb:
+                      "rss_projected_soak_growth_kb": None if projected is None else round(projected),
+                      "mcap_index_allowance_kb_per_s": allowed, "rss_growth_beyond_allowance_kb": round(net_top)}
+        if net_top > flat_kb:
             bad.append(f"{name}: RSS {base} KiB at {settle:.0f} s -> max {top} KiB at {t_top:.0f} s "
-                       f"(+{top - base} KiB > {flat_kb} KiB)")
+                       f"(+{net_top:.0f} KiB beyond the MCAP index's {allowed} KiB/s > {flat_kb} KiB)")
         if projected is not None and projected > flat_kb:
-            bad.append(f"{name}: RSS grows {slope * 60:.0f} KiB/min from {SLOPE_FROM:.0f} s on: {projected:.0f} KiB over a "
-                       f"{SOAK_SECONDS / 60:.0f}-minute soak (> {flat_kb} KiB)")
+            bad.append(f"{name}: RSS grows {slope * 60:.0f} KiB/min from {SLOPE_FROM:.0f} s on ({allowed * 60:.0f} KiB/min "
+                       f"allowed for the MCAP index): {projected:.0f} KiB more over a {SOAK_SECONDS / 60:.0f}-minute soak (> {flat_kb} KiB)")
     return figs, bad
 
 
@@ -464,7 +475,8 @@ def summary_lines(f):
         if k in m:
             x = m[k]
             out.append(f"  {k:10s} RSS {x['rss_at_settle_kb'] / 1024:.2f} MB at {SETTLE:.0f} s, max {x['rss_max_kb'] / 1024:.2f} MB "
-                       f"(+{x['rss_growth_kb']} KiB, at {x['rss_max_at_s']:.0f} s; slope {x['rss_slope_kb_per_min']} KiB/min), "
+                       f"(+{x['rss_growth_kb']} KiB, at {x['rss_max_at_s']:.0f} s; slope {x['rss_slope_kb_per_min']} KiB/min; "
+                       f"+{x['rss_growth_beyond_allowance_kb']} KiB beyond the MCAP index's {x['mcap_index_allowance_kb_per_s']} KiB/s), "
                        f"CPU {x['cpu_share']:.1%} of a core")
     if d:
         out.append(f"  sim {d['sim_time_s']:.3f} s vs wall {d['wall_time_s']:.6f} s at the end: {d['wall_minus_sim_s'] * 1e6:+.0f} µs "

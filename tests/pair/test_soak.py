@@ -45,7 +45,7 @@ def test_two_minute_soak(domain, tmp_path):
 
 def test_the_soak_checks_catch_a_leak_a_drift_and_a_short_file(tmp_path):
     """The checks themselves, on made-up material: a node growing 24 bytes a period (what keeping
-    one f64 per period for three series costs) or 7 KiB a second, a loop whose ticks slip 20 µs each (a relative
+    one f64 per period for three series cost) or 7 KiB a second beyond what is allowed for, a loop whose ticks slip 20 µs each (a relative
     sleep instead of the fixed grid), a degrading late share, and a CSV one row short."""
     period, n = 0.001, 120
     flat = [(float(t), 20_000 + (t % 3), 0.1 * t) for t in range(n + 1)]
@@ -53,11 +53,18 @@ def test_the_soak_checks_catch_a_leak_a_drift_and_a_short_file(tmp_path):
     figs, bad = soak.memory({"plant": leaky, "controller": flat}, 0.0, float(n))
     assert len(bad) == 2 and all(b.startswith("plant:") for b in bad), bad  # over 1 MB, and its slope
     assert figs["plant"]["rss_growth_kb"] == 24 * (n - 10)
-    # Growth too slow to pass 1 MB in 2 minutes (7 KiB/s: the MCAP writer's chunk index at ~19
-    # chunks/s) still fails, by its slope: ~12 MB over the 30-minute soak.
+    # Growth too slow to pass 1 MB in 2 minutes (7 KiB/s) still fails, by its slope: ~12 MB
+    # over the 30-minute soak.
     slow = [(float(t), 20_000 + 7 * t, 0.1 * t) for t in range(n + 1)]
-    figs, bad = soak.memory({"plant": slow}, 0.0, float(n))
-    assert figs["plant"]["rss_growth_kb"] < 1024 and len(bad) == 1 and "30-minute soak" in bad[0], (figs, bad)
+    figs, bad = soak.memory({"controller": slow}, 0.0, float(n))
+    assert figs["controller"]["rss_growth_kb"] < 1024 and len(bad) == 1 and "30-minute soak" in bad[0], (figs, bad)
+    # The plant's MCAP chunk index (6.5 KiB/s, bench/soak.py says why) is allowed for, and only
+    # that: the same 7 KiB/s on top of it fails the plant.
+    index = [(float(t), 20_000 + 6 * t, 0.1 * t) for t in range(n + 1)]
+    assert soak.memory({"plant": index}, 0.0, float(n))[1] == []
+    both = [(float(t), 20_000 + 13 * t, 0.1 * t) for t in range(n + 1)]
+    figs, bad = soak.memory({"plant": both}, 0.0, float(n))
+    assert len(bad) == 1 and "30-minute soak" in bad[0], (figs, bad)
 
     def progress(slip, late_per_s):
         out, late = [], 0
