@@ -9,11 +9,12 @@ ros_node_kit (params files), seat_config (textfile, TOML) and seat_physics (floo
 every case in detail; these prove the node shows the same error.
 """
 import os
-import resource
+import subprocess
+import sys
 
 import pytest
 
-from testlib import p, run_plant
+from testlib import PLANT, base_env, p, run_plant
 
 GIB = 1 << 30
 # Generous: a refusal takes milliseconds; a node that reads the file takes far longer.
@@ -91,14 +92,24 @@ def test_hostile_floor_csv_names_the_file_the_line_and_the_rule(launch, tmp_path
     assert f"floor CSV {f}: {want}" in line, line
 
 
-def test_floor_csv_of_1_gib_is_refused_by_its_size(launch, tmp_path):
+def peak_rss_kib(cmd, env):
+    """The peak RSS of `cmd` alone, KiB: run by a fresh Python whose only child it is, so that
+    Python's RUSAGE_CHILDREN is the command's (this process's own counts every node the session
+    ever started: a suite run had seen a 458 MiB one before this test)."""
+    code = ("import resource, subprocess, sys; subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL, "
+            "stderr=subprocess.DEVNULL); print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)")
+    o = subprocess.run([sys.executable, "-c", code, *map(str, cmd)], capture_output=True, text=True, env=env, timeout=30)
+    return int(o.stdout)
+
+
+def test_floor_csv_of_1_gib_is_refused_by_its_size(launch, domain, tmp_path):
     f = sparse(tmp_path / "huge.csv", GIB)
-    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
     line = refused(launch, *p(scenario="floor_csv", floor_csv=f))
     assert f"floor CSV {f}: {GIB} bytes is larger than the limit of {64 << 20} bytes" in line, line
-    # The plant never held the file: its peak RSS is a node's, not a GiB (KiB on Linux).
-    peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-    assert max(peak, before) < 256 << 10, peak
+    # The plant never held the file: its peak RSS is a node's (~10 MiB), not a GiB.
+    peak = peak_rss_kib([PLANT, "--ros-args", *p(scenario="floor_csv", floor_csv=f, exit_after_run=True)], base_env(domain))
+    print(f"peak RSS of the refusing plant: {peak} KiB")
+    assert 1024 < peak < 64 << 10, peak
 
 
 def test_floor_csv_with_bom_and_crlf_is_read(launch, tmp_path):
