@@ -32,49 +32,60 @@ impl BagSummary {
     }
 
     /// `metadata.yaml` for a bag of the one MCAP file `relative_path` (relative to the bag
-    /// directory).
+    /// directory): [`Self::serialized_metadata`] under `rosbag2_bagfile_information:`, as
+    /// rosbag2's `MetadataIo::write_metadata` writes it.
     pub fn metadata_yaml(&self, relative_path: &str) -> String {
+        let mut y = String::from("rosbag2_bagfile_information:\n");
+        for line in self.serialized_metadata(relative_path).lines() {
+            y += "  ";
+            y += line;
+            y.push('\n');
+        }
+        y
+    }
+
+    /// rosbag2's `BagMetadata` (version 9) as Jazzy's yaml-cpp dumps it: what `metadata.yaml`
+    /// holds and what the MCAP storage plugin stores in the file's `rosbag2` metadata record
+    /// (key `serialized_metadata`), so a bag whose metadata.yaml is lost still says what it is.
+    /// `offered_qos_profiles` is a YAML list (version 9; before, a string).
+    pub fn serialized_metadata(&self, relative_path: &str) -> String {
         let duration = self.end_ns.saturating_sub(self.start_ns);
-        let mut y = String::from("rosbag2_bagfile_information:\n  version: 9\n  storage_identifier: mcap\n");
-        y += &format!("  duration:\n    nanoseconds: {duration}\n  starting_time:\n    nanoseconds_since_epoch: {}\n", self.start_ns);
-        y += &format!("  message_count: {}\n  topics_with_message_count:\n", self.message_count());
+        let mut y = String::from("version: 9\nstorage_identifier: mcap\n");
+        y += &format!("duration:\n  nanoseconds: {duration}\nstarting_time:\n  nanoseconds_since_epoch: {}\n", self.start_ns);
+        y += &format!("message_count: {}\ntopics_with_message_count:", self.message_count());
+        // yaml-cpp writes an empty sequence as `[]`; a bare key would be null, which rosbag2's
+        // readers (and rosbags) refuse as a topic list.
+        y += if self.topics.is_empty() { " []\n" } else { "\n" };
         for t in &self.topics {
             y += &format!(
-                "    - topic_metadata:\n        name: {}\n        type: {}\n        serialization_format: cdr\n        offered_qos_profiles: {}\n        type_description_hash: {}\n      message_count: {}\n",
+                "  - topic_metadata:\n      name: {}\n      type: {}\n      serialization_format: cdr\n      offered_qos_profiles:{}\n      type_description_hash: {}\n    message_count: {}\n",
                 t.name,
                 t.type_name,
-                yaml_block(&t.offered_qos_profiles, 10),
+                yaml_list(&t.offered_qos_profiles, 8),
                 t.type_hash,
                 t.message_count
             );
         }
-        y += "  compression_format: \"\"\n  compression_mode: \"\"\n";
-        y += &format!("  relative_file_paths:\n    - {relative_path}\n");
+        y += "compression_format: \"\"\ncompression_mode: \"\"\n";
+        y += &format!("relative_file_paths:\n  - {relative_path}\n");
         y += &format!(
-            "  files:\n    - path: {relative_path}\n      starting_time:\n        nanoseconds_since_epoch: {}\n      duration:\n        nanoseconds: {duration}\n      message_count: {}\n",
+            "files:\n  - path: {relative_path}\n    starting_time:\n      nanoseconds_since_epoch: {}\n    duration:\n      nanoseconds: {duration}\n    message_count: {}\n",
             self.start_ns,
             self.message_count()
         );
-        y += "  custom_data: ~\n  ros_distro: jazzy\n";
+        y += "custom_data: ~\nros_distro: jazzy\n";
         y
     }
 }
 
-/// A YAML string scalar for multi-line text (rosbag2 stores the QoS profiles as a YAML string).
-fn yaml_block(text: &str, indent: usize) -> String {
-    if text.is_empty() {
-        return "\"\"".into();
+/// A block YAML list (`text`, a top-level `- ...` sequence) nested under a key at `indent`
+/// spaces; `[]` when there is none.
+fn yaml_list(text: &str, indent: usize) -> String {
+    if text.trim().is_empty() {
+        return " []".into();
     }
     let pad = " ".repeat(indent);
-    let mut s = String::from("|-\n");
-    for (i, line) in text.lines().enumerate() {
-        if i > 0 {
-            s.push('\n');
-        }
-        s.push_str(&pad);
-        s.push_str(line);
-    }
-    s
+    text.lines().map(|line| format!("\n{pad}{line}")).collect()
 }
 
 /// Why a bag could not be repaired.
@@ -163,11 +174,40 @@ fn rewrite(stream: mcap::MessageStream, to: &std::path::Path) -> Result<(BagSumm
         t.message_count += 1;
         span = Some(span.map_or((m.log_time, m.log_time), |(a, b): (u64, u64)| (a.min(m.log_time), b.max(m.log_time))));
     }
+    let (start_ns, end_ns) = span.unwrap_or((0, 0));
+    let summary = BagSummary { topics: topics.into_values().collect(), start_ns, end_ns };
+    let name = to.with_extension("").file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    w.write_metadata(&crate::mcap_rec::rosbag2_metadata_record(&summary, &name))?;
     w.finish()?;
     use std::io::Write;
     w.into_inner().flush()?;
-    let (start_ns, end_ns) = span.unwrap_or((0, 0));
-    Ok((BagSummary { topics: topics.into_values().collect(), start_ns, end_ns }, cut_off))
+    Ok((summary, cut_off))
+}
+
+#[cfg(test)]
+mod metadata_tests {
+    use super::*;
+
+    #[test]
+    fn an_empty_bag_lists_no_topics_as_an_empty_sequence() {
+        let y = BagSummary::default().metadata_yaml("b_0.mcap");
+        assert!(y.contains("\n  message_count: 0\n  topics_with_message_count: []\n  compression_format"), "{y}");
+    }
+
+    #[test]
+    fn offered_qos_profiles_are_a_version_9_list_under_the_topic() {
+        let t = BagTopic {
+            name: "/seat/state".into(),
+            type_name: "seat_msgs/msg/SeatState".into(),
+            offered_qos_profiles: "- history: keep_last\n  depth: 5".into(),
+            type_hash: "RIHS01_x".into(),
+            message_count: 3,
+        };
+        let y = BagSummary { topics: vec![t], start_ns: 1, end_ns: 4 }.metadata_yaml("b_0.mcap");
+        let want = "        offered_qos_profiles:\n          - history: keep_last\n            depth: 5\n        type_description_hash: RIHS01_x\n      message_count: 3\n";
+        assert!(y.contains(want), "{y}");
+        assert!(y.starts_with("rosbag2_bagfile_information:\n  version: 9\n  storage_identifier: mcap\n  duration:\n    nanoseconds: 3\n"), "{y}");
+    }
 }
 
 #[cfg(test)]

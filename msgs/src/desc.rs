@@ -185,20 +185,22 @@ impl MsgDesc {
         out
     }
 
-    /// The `ros2msg` schema text as rosbag2 stores it in MCAP: this type's .msg text, then for each
-    /// dependency a line of 80 `=`, a line `MSG: pkg/msg/Type` and its .msg text.
+    /// The `ros2msg` schema text exactly as Jazzy's rosbag2 writes it into an MCAP
+    /// (`LocalMessageDefinitionSource::get_full_text` in rosbag2_cpp): this type's .msg file
+    /// verbatim, then for each type its text names (read with rosbag2's own regex, unqualified
+    /// names in the text's package, in sorted order, each once over the whole schema, depth
+    /// first) a newline, a line of 80 `=`, `MSG: ` and the name *as the field wrote it*
+    /// (`std_msgs/Header`, not `std_msgs/msg/Header`: Foxglove's parser looks the field's type up
+    /// by that heading), and that type's schema in turn.
     pub fn ros2msg_schema(&self) -> String {
-        let mut s = self.definition.trim_end_matches('\n').to_string();
-        for d in self.dependencies() {
-            s.push('\n');
-            s.push_str(&"=".repeat(80));
-            s.push_str("\nMSG: ");
-            s.push_str(&d.full_name());
-            s.push('\n');
-            s.push_str(d.definition.trim_end_matches('\n'));
-        }
-        s.push('\n');
-        s
+        let known = self.dependencies();
+        let mut seen = std::collections::HashSet::new();
+        append_definition(self, &known, &mut seen)
+    }
+
+    /// `pkg/Type`: how a .msg field names this type, and how rosbag2 heads its definition.
+    pub fn msg_name(&self) -> String {
+        format!("{}/{}", self.package, self.name)
     }
 
     /// The JSON that REP-2011 hashes: the type description and its referenced types (sorted by
@@ -217,6 +219,50 @@ impl MsgDesc {
         let hex: String = digest.iter().map(|b| format!("{b:02x}")).collect();
         format!("RIHS01_{hex}")
     }
+}
+
+/// rosbag2's `MSG_FIELD_TYPE_REGEX` (Jazzy): the first word of each line that starts with one,
+/// i.e. every field's and constant's type (comment lines start with `#` and do not match).
+const MSG_FIELD_TYPE: &str = r"(?:^|\n)\s*([a-zA-Z0-9_/]+)(?:\[[^\]]*\])?\s+";
+
+/// rosbag2's `PRIMITIVE_TYPES`: field types that are not messages.
+const PRIMITIVES: [&str; 14] =
+    ["bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16", "int32", "uint32", "int64", "uint64", "string"];
+
+/// The message types a .msg `text` of `package` refers to, as rosbag2's `parse_msg_dependencies`
+/// finds them: sorted (a `std::set` there), unqualified names prefixed with the package.
+pub fn text_dependencies(text: &str, package: &str) -> std::collections::BTreeSet<String> {
+    static RE: std::sync::OnceLock<regex::Regex> = std::sync::OnceLock::new();
+    let re = RE.get_or_init(|| regex::Regex::new(MSG_FIELD_TYPE).expect("rosbag2's regex"));
+    re.captures_iter(text)
+        .map(|c| c[1].to_string())
+        .filter(|t| !PRIMITIVES.contains(&t.as_str()))
+        .map(|t| if t.contains('/') { t } else { format!("{package}/{t}") })
+        .collect()
+}
+
+/// `append_recursive` of rosbag2's `get_full_text`: `d`'s text, then each dependency not yet in
+/// `seen` under its heading, followed by its own expansion. `known`: the descriptors of every
+/// type the root nests. A name in a .msg that no nested descriptor has is a defect of this
+/// crate's static tables (`tests/mcap_rec.rs` expands every type), hence the panic.
+fn append_definition(d: &MsgDesc, known: &[&'static MsgDesc], seen: &mut std::collections::HashSet<String>) -> String {
+    let mut out = d.definition.to_string();
+    for dep in text_dependencies(d.definition, d.package) {
+        if !seen.insert(dep.clone()) {
+            continue;
+        }
+        let sub = known
+            .iter()
+            .find(|k| k.msg_name() == dep)
+            .unwrap_or_else(|| panic!("{}: its .msg names {dep}, which its descriptor does not nest", d.full_name()));
+        out.push('\n');
+        out.push_str(&"=".repeat(80));
+        out.push_str("\nMSG: ");
+        out.push_str(&dep);
+        out.push('\n');
+        out.push_str(&append_definition(sub, known, seen));
+    }
+    out
 }
 
 /// One type's entry of the REP-2011 JSON: its name and fields.

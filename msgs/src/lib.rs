@@ -29,14 +29,25 @@ pub mod topics;
 pub use desc::{FieldType, MsgDesc, RosMsg};
 pub use mcap_rec::McapRecorder;
 
+/// The ROS type of a field: its Rust type's, or `byte` where the .msg says `byte` (one octet
+/// on the wire like `uint8`, but its own type id in the REP-2011 hash).
+macro_rules! ros_field_type {
+    ($ty:ty) => {
+        <$ty as $crate::desc::RosFieldType>::TYPE
+    };
+    ($ty:ty, byte) => {
+        $crate::desc::FieldType::Byte
+    };
+}
+
 /// Declares a message struct and its descriptor from one field list (so they cannot disagree).
 macro_rules! ros_message {
   (
     $(#[$meta:meta])*
     pub struct $name:ident in $pkg:literal, definition = $def:expr, {
-      $( $(#[$fmeta:meta])* pub $field:ident : $ty:ty, )*
+      $( $(#[$fmeta:meta])* pub $field:ident : $ty:ty $(as $ros:ident)?, )*
     }
-    $( consts { $( $(#[$cmeta:meta])* $cname:ident : $cty:ty = $cval:expr; )* } )?
+    $( consts { $( $(#[$cmeta:meta])* $cname:ident : $cty:ty $(as $cros:ident)? = $cval:expr; )* } )?
   ) => {
     $(#[$meta])*
     #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -55,11 +66,11 @@ macro_rules! ros_message {
           name: stringify!($name),
           fields: &[ $( $crate::desc::FieldDesc {
             name: stringify!($field),
-            ty: <$ty as $crate::desc::RosFieldType>::TYPE,
+            ty: ros_field_type!($ty $(, $ros)?),
           }, )* ],
           constants: &[ $( $( $crate::desc::ConstDesc {
             name: stringify!($cname),
-            ty: <$cty as $crate::desc::RosFieldType>::TYPE,
+            ty: ros_field_type!($cty $(, $cros)?),
             value: stringify!($cval),
           }, )* )? ],
           definition: $def,
@@ -75,6 +86,14 @@ macro_rules! ros_message {
   };
 }
 
+/// The Jazzy .msg file of a standard ROS type, vendored verbatim under `msgs/ros/` (its README
+/// says from where): the text rosbag2 would read from an installed ROS 2.
+macro_rules! ros_msg_file {
+    ($path:literal) => {
+        include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/ros/", $path))
+    };
+}
+
 macro_rules! seat_msg_file {
     ($file:literal) => {
         include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/msg/", $file))
@@ -87,10 +106,7 @@ pub mod builtin_interfaces {
       /// builtin_interfaces/msg/Time: `{int32 sec, uint32 nanosec}`. Kept raw (no normalisation)
       /// so that every bit pattern round-trips.
       pub struct Time in "builtin_interfaces",
-        definition = "# Time since the epoch (or since the start of simulation for sim time).\n\
-                      # The seconds component, valid over all int32 values.\nint32 sec\n\n\
-                      # The nanoseconds component, valid in the range [0, 1e9), to be added to the seconds component.\n\
-                      uint32 nanosec\n",
+        definition = ros_msg_file!("builtin_interfaces/msg/Time.msg"),
       {
         pub sec: i32,
         pub nanosec: u32,
@@ -139,11 +155,7 @@ pub mod std_msgs {
     ros_message! {
       /// std_msgs/msg/Header: `{builtin_interfaces/Time stamp, string frame_id}`.
       pub struct Header in "std_msgs",
-        definition = "# Standard metadata for higher-level stamped data types.\n\
-                      # Two-integer timestamp that is expressed as seconds and nanoseconds.\n\
-                      builtin_interfaces/Time stamp\n\n\
-                      # Transform frame with which this data is associated.\n\
-                      string frame_id\n",
+        definition = ros_msg_file!("std_msgs/msg/Header.msg"),
       {
         pub stamp: Time,
         pub frame_id: String,
@@ -159,9 +171,7 @@ pub mod rosgraph_msgs {
       /// rosgraph_msgs/msg/Clock, DDS type `rosgraph_msgs::msg::dds_::Clock_` (ros2-client's own
       /// sim-time reader uses a bare Time instead, which ROS 2 /clock publishers do not match).
       pub struct Clock in "rosgraph_msgs",
-        definition = "# This message communicates the current time.\n\
-                      # For more information, see https://design.ros2.org/articles/clock_and_time.html.\n\
-                      builtin_interfaces/Time clock\n",
+        definition = ros_msg_file!("rosgraph_msgs/msg/Clock.msg"),
       {
         pub clock: Time,
       }
@@ -175,11 +185,7 @@ pub mod geometry_msgs {
     ros_message! {
       /// geometry_msgs/msg/Vector3.
       pub struct Vector3 in "geometry_msgs",
-        definition = "# This represents a vector in free space.\n\n\
-                      # This is semantically different than a point.\n\
-                      # A vector is always anchored at the origin.\n\
-                      # When a transform is applied to a vector, only the rotational component is applied.\n\n\
-                      float64 x\nfloat64 y\nfloat64 z\n",
+        definition = ros_msg_file!("geometry_msgs/msg/Vector3.msg"),
       {
         pub x: f64,
         pub y: f64,
@@ -190,8 +196,7 @@ pub mod geometry_msgs {
     ros_message! {
       /// geometry_msgs/msg/Quaternion (the .msg defaults w to 1; Rust's Default gives 0).
       pub struct Quaternion in "geometry_msgs",
-        definition = "# This represents an orientation in free space in quaternion form.\n\n\
-                      float64 x 0\nfloat64 y 0\nfloat64 z 0\nfloat64 w 1\n",
+        definition = ros_msg_file!("geometry_msgs/msg/Quaternion.msg"),
       {
         pub x: f64,
         pub y: f64,
@@ -203,8 +208,7 @@ pub mod geometry_msgs {
     ros_message! {
       /// geometry_msgs/msg/Twist.
       pub struct Twist in "geometry_msgs",
-        definition = "# This expresses velocity in free space broken into its linear and angular parts.\n\n\
-                      Vector3  linear\nVector3  angular\n",
+        definition = ros_msg_file!("geometry_msgs/msg/Twist.msg"),
       {
         pub linear: Vector3,
         pub angular: Vector3,
@@ -214,8 +218,7 @@ pub mod geometry_msgs {
     ros_message! {
       /// geometry_msgs/msg/TwistStamped.
       pub struct TwistStamped in "geometry_msgs",
-        definition = "# A twist with reference coordinate frame and timestamp\n\n\
-                      std_msgs/Header header\nTwist twist\n",
+        definition = ros_msg_file!("geometry_msgs/msg/TwistStamped.msg"),
       {
         pub header: Header,
         pub twist: Twist,
@@ -232,23 +235,7 @@ pub mod sensor_msgs {
       /// sensor_msgs/msg/Imu. An accelerometer alone marks orientation and angular velocity
       /// unknown (element 0 of their covariance = -1, the message's own convention).
       pub struct Imu in "sensor_msgs",
-        definition = "# This is a message to hold data from an IMU (Inertial Measurement Unit)\n#\n\
-                      # Accelerations should be in m/s^2 (not in g's), and rotational velocity should be in rad/sec\n#\n\
-                      # If the covariance of the measurement is known, it should be filled in (if all you know is the\n\
-                      # variance of each measurement, e.g. from the datasheet, just put those along the diagonal)\n\
-                      # A covariance matrix of all zeros will be interpreted as \"covariance unknown\", and to use the\n\
-                      # data a covariance will have to be assumed or gotten from some other source\n#\n\
-                      # If you have no estimate for one of the data elements (e.g. your IMU doesn't produce an\n\
-                      # orientation estimate), please set element 0 of the associated covariance matrix to -1\n\
-                      # If you are interpreting this message, please check for a value of -1 in the first element of each\n\
-                      # covariance matrix, and disregard the associated estimate.\n\n\
-                      std_msgs/Header header\n\n\
-                      geometry_msgs/Quaternion orientation\n\
-                      float64[9] orientation_covariance # Row major about x, y, z axes\n\n\
-                      geometry_msgs/Vector3 angular_velocity\n\
-                      float64[9] angular_velocity_covariance # Row major about x, y, z axes\n\n\
-                      geometry_msgs/Vector3 linear_acceleration\n\
-                      float64[9] linear_acceleration_covariance # Row major x, y z\n",
+        definition = ros_msg_file!("sensor_msgs/msg/Imu.msg"),
       {
         pub header: Header,
         pub orientation: Quaternion,
@@ -263,22 +250,7 @@ pub mod sensor_msgs {
     ros_message! {
       /// sensor_msgs/msg/JointState: the stroke as a prismatic joint (position m, velocity m/s).
       pub struct JointState in "sensor_msgs",
-        definition = "# This is a message that holds data to describe the state of a set of torque controlled joints.\n#\n\
-                      # The state of each joint (revolute or prismatic) is defined by:\n\
-                      #  * the position of the joint (rad or m),\n\
-                      #  * the velocity of the joint (rad/s or m/s) and\n\
-                      #  * the effort that is applied in the joint (Nm or N).\n#\n\
-                      # Each joint is uniquely identified by its name\n\
-                      # The header specifies the time at which the joint states were recorded. All the joint states\n\
-                      # in one message have to be recorded at the same time.\n#\n\
-                      # This message consists of a multiple arrays, one for each part of the joint state.\n\
-                      # The goal is to make each of the fields optional. When e.g. your joints have no\n\
-                      # effort associated with them, you can leave the effort array empty.\n#\n\
-                      # All arrays in this message should have the same size, or be empty.\n\
-                      # This is the only way to uniquely associate the joint name with the correct\n\
-                      # states.\n\n\
-                      std_msgs/Header header\n\n\
-                      string[] name\nfloat64[] position\nfloat64[] velocity\nfloat64[] effort\n",
+        definition = ros_msg_file!("sensor_msgs/msg/JointState.msg"),
       {
         pub header: Header,
         pub name: Vec<String>,
@@ -297,7 +269,7 @@ pub mod diagnostic_msgs {
     ros_message! {
       /// diagnostic_msgs/msg/KeyValue.
       pub struct KeyValue in "diagnostic_msgs",
-        definition = "# What to label this value when viewing.\nstring key\n# A value to track over time.\nstring value\n",
+        definition = ros_msg_file!("diagnostic_msgs/msg/KeyValue.msg"),
       {
         pub key: String,
         pub value: String,
@@ -307,34 +279,26 @@ pub mod diagnostic_msgs {
     ros_message! {
       /// diagnostic_msgs/msg/DiagnosticStatus (`byte level`: one byte on the wire, as u8 here).
       pub struct DiagnosticStatus in "diagnostic_msgs",
-        definition = "# This message holds the status of an individual component of the robot.\n\n\
-                      # Possible levels of operations.\nbyte OK=0\nbyte WARN=1\nbyte ERROR=2\nbyte STALE=3\n\n\
-                      # Level of operation enumerated above.\nbyte level\n\
-                      # A description of the test/component reporting.\nstring name\n\
-                      # A description of the status.\nstring message\n\
-                      # A hardware unique string.\nstring hardware_id\n\
-                      # An array of values associated with the status.\nKeyValue[] values\n",
+        definition = ros_msg_file!("diagnostic_msgs/msg/DiagnosticStatus.msg"),
       {
-        pub level: u8,
+        pub level: u8 as byte,
         pub name: String,
         pub message: String,
         pub hardware_id: String,
         pub values: Vec<KeyValue>,
       }
       consts {
-        OK: u8 = 0;
-        WARN: u8 = 1;
-        ERROR: u8 = 2;
-        STALE: u8 = 3;
+        OK: u8 as byte = 0;
+        WARN: u8 as byte = 1;
+        ERROR: u8 as byte = 2;
+        STALE: u8 as byte = 3;
       }
     }
 
     ros_message! {
       /// diagnostic_msgs/msg/DiagnosticArray.
       pub struct DiagnosticArray in "diagnostic_msgs",
-        definition = "# This message is used to send diagnostic information about the state of the robot.\n\
-                      std_msgs/Header header # for timestamp\n\
-                      DiagnosticStatus[] status # an array of components being reported on\n",
+        definition = ros_msg_file!("diagnostic_msgs/msg/DiagnosticArray.msg"),
       {
         pub header: Header,
         pub status: Vec<DiagnosticStatus>,

@@ -1,7 +1,9 @@
-//! Recording message streams to an MCAP file with the ROS 2 profile, as rosbag2 writes it: profile
-//! `ros2`, one `ros2msg` schema per type (its .msg text followed by its dependencies, each after a
-//! line of 80 `=` and `MSG: pkg/msg/Type`), channels with message encoding `cdr`, and each message
-//! as plain CDR with the 4-byte encapsulation header. Foxglove Studio, PlotJuggler, `ros2 bag`
+//! Recording message streams to an MCAP file with the ROS 2 profile, as Jazzy's rosbag2 writes it:
+//! profile `ros2`, one `ros2msg` schema per type (its .msg text followed by its dependencies, each
+//! after a line of 80 `=` and `MSG: pkg/Type`, in rosbag2's order: [`crate::MsgDesc::ros2msg_schema`]),
+//! channels with message encoding `cdr` and rosbag2's `offered_qos_profiles` and `topic_type_hash`
+//! metadata, each message as plain CDR with the 4-byte encapsulation header, and at the end the
+//! `rosbag2` metadata record. Foxglove Studio, PlotJuggler, `ros2 bag`
 //! and the Python `mcap-ros2-support` reader decode it with no other file.
 
 use std::collections::{BTreeMap, HashMap};
@@ -64,6 +66,8 @@ pub struct McapRecorder {
     schemas: HashMap<String, u16>,
     /// First and last log time written, ns.
     span: Option<(u64, u64)>,
+    /// The file's name, as the bag's metadata lists it.
+    file_name: String,
 }
 
 impl McapRecorder {
@@ -78,7 +82,8 @@ impl McapRecorder {
             .compression(None)
             .chunk_size(Some(CHUNK_BYTES))
             .create(BufWriter::new(file))?;
-        Ok(McapRecorder { writer: Some(writer), channels: HashMap::new(), schemas: HashMap::new(), span: None })
+        let file_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        Ok(McapRecorder { writer: Some(writer), channels: HashMap::new(), schemas: HashMap::new(), span: None, file_name })
     }
 
     /// Records one message on `topic` (made absolute as rosbag2 stores it: `seat/state` ->
@@ -167,10 +172,13 @@ impl McapRecorder {
         Ok(())
     }
 
-    /// Writes the summary and footer and flushes the file. Dropping without `finish` leaves a file
-    /// without summary (readable by streaming readers only).
+    /// Writes the bag's `rosbag2` metadata record (as rosbag2's MCAP plugin does when its writer
+    /// closes), the summary and the footer, and flushes the file. Dropping without `finish`
+    /// leaves a file without summary (readable by streaming readers only).
     pub fn finish(mut self) -> Result<(), RecordError> {
+        let metadata = rosbag2_metadata_record(&self.summary(), &self.file_name);
         if let Some(mut w) = self.writer.take() {
+            w.write_metadata(&metadata)?;
             w.finish()?;
             use std::io::Write;
             w.into_inner().flush().map_err(mcap::McapError::Io)?;
@@ -179,27 +187,48 @@ impl McapRecorder {
     }
 }
 
-/// rosbag2's YAML for one offered QoS profile (rmw enum values: history 1 keep_last / 2 keep_all,
-/// reliability 1 reliable / 2 best_effort, durability 1 transient_local / 2 volatile,
-/// liveliness 1 automatic; infinite durations as rmw's {2147483647, 4294967295}).
+/// The MCAP metadata record rosbag2's storage plugin writes (`MCAPStorage::update_metadata`):
+/// name `rosbag2`, key `serialized_metadata`, the bag's metadata YAML. Readers of a bag without
+/// metadata.yaml (rosbag2's own, `ros2 bag reindex`) take the metadata from it.
+pub fn rosbag2_metadata_record(summary: &crate::bag::BagSummary, file_name: &str) -> mcap::records::Metadata {
+    let metadata = BTreeMap::from([("serialized_metadata".to_string(), summary.serialized_metadata(file_name))]);
+    mcap::records::Metadata { name: "rosbag2".into(), metadata }
+}
+
+/// rosbag2's YAML for one offered QoS profile, as Jazzy (metadata version 9) writes it with
+/// yaml-cpp (`rosbag2_storage/qos.cpp`): a one-element sequence, the policies by rmw's names
+/// (`rmw_qos_*_policy_to_str`), durations as `{sec, nsec}` maps with rmw's infinite
+/// `RMW_DURATION_INFINITE` = 9223372036 s 854775807 ns (what rmw reports for an unset deadline,
+/// lifespan and lease). The same text is the MCAP channel's `offered_qos_profiles` and, indented,
+/// the list under the topic in `metadata.yaml`.
 fn rosbag2_qos_yaml(q: &ros2_client::QosProfile) -> String {
-    use ros2_client::qos::{Durability, History, Reliability};
+    use ros2_client::qos::{Durability, History, Liveliness, Reliability};
     let (history, depth) = match q.history {
-        History::KeepLast { depth } => (1, depth),
-        History::KeepAll => (2, 0),
+        History::KeepLast { depth } => ("keep_last", depth),
+        History::KeepAll => ("keep_all", 0),
     };
     let reliability = match q.reliability {
-        Reliability::Reliable { .. } => 1,
-        Reliability::BestEffort => 2,
+        Reliability::Reliable { .. } => "reliable",
+        Reliability::BestEffort => "best_effort",
     };
     let durability = match q.durability {
-        Durability::TransientLocal => 1,
-        Durability::Volatile => 2,
+        Durability::TransientLocal => "transient_local",
+        Durability::Volatile => "volatile",
     };
-    let inf = "{sec: 2147483647, nsec: 4294967295}";
+    let liveliness = match q.liveliness {
+        Liveliness::Automatic => "automatic",
+        Liveliness::ManualByTopic => "manual_by_topic",
+    };
+    let duration = |d: Option<std::time::Duration>| match d {
+        None => "\n    sec: 9223372036\n    nsec: 854775807".to_string(),
+        Some(d) => format!("\n    sec: {}\n    nsec: {}", d.as_secs(), d.subsec_nanos()),
+    };
     format!(
         "- history: {history}\n  depth: {depth}\n  reliability: {reliability}\n  durability: {durability}\n  \
-     deadline: {inf}\n  lifespan: {inf}\n  liveliness: 1\n  liveliness_lease_duration: {inf}\n  \
-     avoid_ros_namespace_conventions: false"
+     deadline:{}\n  lifespan:{}\n  liveliness: {liveliness}\n  liveliness_lease_duration:{}\n  \
+     avoid_ros_namespace_conventions: false",
+        duration(q.deadline),
+        duration(q.lifespan),
+        duration(q.liveliness_lease),
     )
 }

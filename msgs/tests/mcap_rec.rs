@@ -50,12 +50,79 @@ fn a_topic_keeps_its_type() {
     std::fs::remove_file(&path).ok();
 }
 
+/// rosbag2's schema for InjuryAssessment, spelled out from the files themselves: the root's file
+/// verbatim; its dependencies in sorted order (`seat_msgs/...` < `std_msgs/...`), each headed by
+/// a newline, 80 `=` and `MSG: ` with the name as its field writes it; Header's own dependency
+/// expanded right after Header's text (depth first).
 #[test]
-fn schema_lists_each_dependency_once_after_the_top_level_text() {
-    let s = InjuryAssessment::desc().ros2msg_schema();
-    assert!(s.starts_with(InjuryAssessment::desc().definition.trim_end()));
-    for dep in ["std_msgs/msg/Header", "builtin_interfaces/msg/Time", "seat_msgs/msg/SegmentPeak", "seat_msgs/msg/InjuryMeasure"] {
-        assert_eq!(s.matches(&format!("\nMSG: {dep}\n")).count(), 1, "{dep}");
+fn schema_is_concatenated_as_rosbag2_does() {
+    let sep = format!("\n{}\nMSG: ", "=".repeat(80));
+    let expected = [
+        include_str!("../msg/InjuryAssessment.msg"),
+        &sep,
+        "seat_msgs/InjuryMeasure\n",
+        include_str!("../msg/InjuryMeasure.msg"),
+        &sep,
+        "seat_msgs/SegmentPeak\n",
+        include_str!("../msg/SegmentPeak.msg"),
+        &sep,
+        "std_msgs/Header\n",
+        include_str!("../ros/std_msgs/msg/Header.msg"),
+        &sep,
+        "builtin_interfaces/Time\n",
+        include_str!("../ros/builtin_interfaces/msg/Time.msg"),
+    ]
+    .concat();
+    assert_eq!(InjuryAssessment::desc().ros2msg_schema(), expected);
+    let state = [
+        include_str!("../msg/SeatState.msg"),
+        &sep,
+        "std_msgs/Header\n",
+        include_str!("../ros/std_msgs/msg/Header.msg"),
+        &sep,
+        "builtin_interfaces/Time\n",
+        include_str!("../ros/builtin_interfaces/msg/Time.msg"),
+    ]
+    .concat();
+    assert_eq!(SeatState::desc().ros2msg_schema(), state);
+}
+
+/// DiagnosticArray names `DiagnosticStatus` unqualified and nests KeyValue two levels down:
+/// the heading gets the package prefix, and KeyValue comes inside DiagnosticStatus's expansion,
+/// before the alphabetically later `std_msgs/Header`.
+#[test]
+fn unqualified_and_deep_dependencies_are_headed_as_rosbag2_heads_them() {
+    let s = diagnostic_msgs::DiagnosticArray::desc().ros2msg_schema();
+    let headings: Vec<&str> = s.lines().filter_map(|l| l.strip_prefix("MSG: ")).collect();
+    assert_eq!(headings, ["diagnostic_msgs/DiagnosticStatus", "diagnostic_msgs/KeyValue", "std_msgs/Header", "builtin_interfaces/Time"]);
+    let imu = sensor_msgs::Imu::desc().ros2msg_schema();
+    let headings: Vec<&str> = imu.lines().filter_map(|l| l.strip_prefix("MSG: ")).collect();
+    assert_eq!(headings, ["geometry_msgs/Quaternion", "geometry_msgs/Vector3", "std_msgs/Header", "builtin_interfaces/Time"]);
+}
+
+/// Every type this crate records expands (no name in a .msg that its descriptor lacks), each
+/// nested type exactly once, and every heading is a type the descriptor nests.
+#[test]
+fn every_type_expands_with_each_nested_type_once() {
+    let mut types = all_types();
+    types.extend(sensor_types());
+    types.push(diagnostic_msgs::DiagnosticArray::desc());
+    for d in types {
+        let s = d.ros2msg_schema();
+        let mut headings: Vec<String> = s.lines().filter_map(|l| l.strip_prefix("MSG: ")).map(String::from).collect();
+        headings.sort();
+        let mut nested: Vec<String> = d.dependencies().iter().map(|n| n.msg_name()).collect();
+        nested.sort();
+        assert_eq!(headings, nested, "{}", d.full_name());
+        assert!(s.starts_with(d.definition), "{}", d.full_name());
     }
-    assert_eq!(s.matches(&format!("{}\nMSG: ", "=".repeat(80))).count(), 4);
+}
+
+/// rosbag2's regex on the lines it must and must not take: comments, constants, arrays, bounded
+/// arrays, defaults, indentation.
+#[test]
+fn field_types_are_read_as_rosbag2_reads_them() {
+    let text = "# Header header\nstd_msgs/Header header\n  Point[<=3] pts\nbyte OK=0\nfloat64 x 0\ngeometry_msgs/Vector3[9] v # c\n";
+    let deps: Vec<String> = seat_msgs::desc::text_dependencies(text, "geometry_msgs").into_iter().collect();
+    assert_eq!(deps, ["geometry_msgs/Point", "geometry_msgs/Vector3", "std_msgs/Header"]);
 }

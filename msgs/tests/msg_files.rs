@@ -49,7 +49,9 @@ fn parse_msg(text: &str, pkg: &str) -> Vec<(Line, bool)> {
             let mut it = code.split_whitespace();
             let ty = qualify(it.next().unwrap());
             let name = it.next().unwrap().to_string();
-            assert!(it.next().is_none(), "default values are not used in seat_msgs: {raw}");
+            // A default value (`float64 w 1` in geometry_msgs/Quaternion) is not a field's type
+            // or name; seat_msgs uses none (`every_msg_file_matches_its_rust_type`).
+            assert!(pkg != "seat_msgs" || it.next().is_none(), "default values are not used in seat_msgs: {raw}");
             out.push((Line::Field { ty, name }, documented));
         }
     }
@@ -113,14 +115,41 @@ fn every_msg_file_has_a_rust_type() {
     }
 }
 
+/// The standard types' definitions are ROS's own Jazzy files, vendored verbatim under
+/// `msgs/ros/<pkg>/msg/` (they go into the MCAP schemas as rosbag2 would read them from an
+/// installed ROS 2), and each describes exactly the fields and constants of its Rust struct:
+/// names, order, types (`byte` included: DiagnosticStatus's level).
 #[test]
-fn ros_dependency_definitions_parse_to_their_rust_fields() {
-    // The std types' .msg text is written in lib.rs (ROS ships the files); it goes into MCAP
-    // schemas, so it must describe the same fields as the Rust struct.
-    for d in [seat_msgs::Header::desc_ref(), seat_msgs::Time::desc_ref(), seat_msgs::Clock::desc_ref()] {
-        let lines: Vec<Line> = parse_msg(d.definition, d.package).into_iter().map(|(l, _)| l).collect();
-        assert_eq!(lines, expected(d), "{}", d.name);
+fn ros_dependency_definitions_are_the_vendored_files_and_parse_to_their_rust_fields() {
+    let ros_dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("ros");
+    let mut types = vec![seat_msgs::Header::desc_ref(), seat_msgs::Time::desc_ref(), seat_msgs::Clock::desc_ref()];
+    types.extend(seat_msgs::sensor_types());
+    types.push(seat_msgs::diagnostic_msgs::DiagnosticArray::desc_ref());
+    types.push(seat_msgs::diagnostic_msgs::DiagnosticStatus::desc_ref());
+    types.push(seat_msgs::diagnostic_msgs::KeyValue::desc_ref());
+    let mut files = Vec::new();
+    for d in types {
+        let path = ros_dir.join(d.package).join("msg").join(format!("{}.msg", d.name));
+        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert_eq!(d.definition, text, "{} is not its vendored file", d.full_name());
+        let mut parsed = parse_msg(&text, d.package);
+        parsed.sort_by_key(|(l, _)| !matches!(l, Line::Const { .. }));
+        let lines: Vec<Line> = parsed.into_iter().map(|(l, _)| l).collect();
+        assert_eq!(lines, expected(d), "{}", d.full_name());
+        files.push(format!("{}/msg/{}.msg", d.package, d.name));
     }
+    // Every vendored file is one of those types (no stale copy).
+    let mut on_disk: Vec<String> = Vec::new();
+    for pkg in std::fs::read_dir(&ros_dir).unwrap().map(|e| e.unwrap().path()).filter(|p| p.is_dir()) {
+        for f in std::fs::read_dir(pkg.join("msg")).unwrap() {
+            let f = f.unwrap().path();
+            on_disk.push(format!("{}/msg/{}", pkg.file_name().unwrap().to_string_lossy(), f.file_name().unwrap().to_string_lossy()));
+        }
+    }
+    files.sort();
+    files.dedup();
+    on_disk.sort();
+    assert_eq!(on_disk, files);
 }
 
 #[test]

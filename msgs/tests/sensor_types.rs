@@ -93,7 +93,7 @@ fn definitions_carry_the_ros_field_lines() {
     assert!(JointState::desc().definition.contains("string[] name\nfloat64[] position\nfloat64[] velocity\nfloat64[] effort\n"));
     // The MCAP schema names every nested type once.
     let schema = imu.ros2msg_schema();
-    for dep in ["MSG: std_msgs/msg/Header", "MSG: geometry_msgs/msg/Quaternion", "MSG: geometry_msgs/msg/Vector3"] {
+    for dep in ["MSG: std_msgs/Header\n", "MSG: geometry_msgs/Quaternion\n", "MSG: geometry_msgs/Vector3\n"] {
         assert_eq!(schema.matches(dep).count(), 1, "{dep}");
     }
     // REP 2011 ids: float64[9] = 11 + 48 with capacity 9; string[] = 17 + 144.

@@ -53,22 +53,24 @@ def test_ros2_profile_schemas_and_channels(recorded):
     for type_name in seat_types.TYPES:
         name = ROS_NAMES.get(type_name, f"seat_msgs/msg/{type_name}")
         assert schemas[name].encoding == "ros2msg", name
-    # rosbag2 layout: top-level .msg first, each dependency after 80 '=' and "MSG: pkg/msg/T".
+    # rosbag2 layout (Jazzy's LocalMessageDefinitionSource): the top-level .msg first, then each
+    # dependency after a newline and 80 '=', headed "MSG: pkg/Type" as the field names it, in
+    # sorted order, depth first (Time right after Header, which nests it).
     text = schemas["seat_msgs/msg/InjuryAssessment"].data.decode()
-    sep = "\n" + "=" * 80 + "\n"
+    sep = "\n\n" + "=" * 80 + "\n"
     parts = text.split(sep)
     assert parts[0].startswith("# Injury assessment of one finished crash run")
-    deps = sorted(p.splitlines()[0] for p in parts[1:])
-    assert deps == ["MSG: builtin_interfaces/msg/Time", "MSG: seat_msgs/msg/InjuryMeasure",
-                    "MSG: seat_msgs/msg/SegmentPeak", "MSG: std_msgs/msg/Header"]
+    deps = [p.splitlines()[0] for p in parts[1:]]
+    assert deps == ["MSG: seat_msgs/InjuryMeasure", "MSG: seat_msgs/SegmentPeak",
+                    "MSG: std_msgs/Header", "MSG: builtin_interfaces/Time"]
     chans = {c.topic: c for c in summary.channels.values()}
     for type_name, topic in REAL_TOPICS.items():
         assert chans[topic].message_encoding == "cdr"
         assert "reliability:" in chans[topic].metadata["offered_qos_profiles"]
         assert chans[topic].metadata["topic_type_hash"].startswith("RIHS01_")
-    # The latched injury topic is offered transient-local (rosbag2 durability 1), state best effort.
-    assert "durability: 1" in chans["/seat/injury_assessment"].metadata["offered_qos_profiles"]
-    assert "reliability: 2" in chans["/seat/state"].metadata["offered_qos_profiles"]
+    # The latched injury topic is offered transient-local, state best effort (rosbag2 v9 names).
+    assert "durability: transient_local" in chans["/seat/injury_assessment"].metadata["offered_qos_profiles"]
+    assert "reliability: best_effort" in chans["/seat/state"].metadata["offered_qos_profiles"]
 
 
 def test_every_message_decodes_to_what_was_written(recorded):
