@@ -3,6 +3,7 @@
 # registries are only reachable from the host network; nothing here speaks DDS):
 #   - Debian packages listed in tests/apt.d/*.txt (one name per line, # comments),
 #   - a venv at .venv with the pinned Python packages of tests/requirements.d/*.txt,
+#   - the pinned npm packages of tests/foxglove/package-lock.json (npm ci),
 #   - every Rust crate and test binary (cargo build --workspace --all-targets).
 # Idempotent: a second run only checks.
 set -euo pipefail
@@ -35,6 +36,15 @@ if [ -n "$reqs" ]; then
     .venv/bin/pip install -q $(for r in $reqs; do echo -r "$r"; done)
     echo "$want" > "$stamp"
   fi
+fi
+
+# Foxglove's readers for suite 65-foxglove, exactly as pinned by tests/foxglove/package-lock.json.
+fox=tests/foxglove
+want=$(sha256sum "$fox/package-lock.json" | cut -d' ' -f1)
+if [ "$(cat "$fox/node_modules/.lock.sha" 2>/dev/null)" != "$want" ]; then
+  echo "setup: npm ci (tests/foxglove)"
+  (cd "$fox" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+  echo "$want" > "$fox/node_modules/.lock.sha"
 fi
 
 # The vendored crates' pristine crates.io sources (target/vendored-pristine/), for suite
