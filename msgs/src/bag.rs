@@ -206,7 +206,10 @@ mod metadata_tests {
         let y = BagSummary { topics: vec![t], start_ns: 1, end_ns: 4 }.metadata_yaml("b_0.mcap");
         let want = "        offered_qos_profiles:\n          - history: keep_last\n            depth: 5\n        type_description_hash: RIHS01_x\n      message_count: 3\n";
         assert!(y.contains(want), "{y}");
-        assert!(y.starts_with("rosbag2_bagfile_information:\n  version: 9\n  storage_identifier: mcap\n  duration:\n    nanoseconds: 3\n"), "{y}");
+        assert!(
+            y.starts_with("rosbag2_bagfile_information:\n  version: 9\n  storage_identifier: mcap\n  duration:\n    nanoseconds: 3\n"),
+            "{y}"
+        );
     }
 }
 

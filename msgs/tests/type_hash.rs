@@ -32,6 +32,31 @@ fn standard_types_hash_as_jazzy_does() {
     assert_eq!(FLOAT64.type_hash(), "RIHS01_705ba9c3d1a09df43737eb67095534de36fd426c0587779bda2bc51fe790182a");
 }
 
+/// Every other standard type the nodes publish or nest, against the hash rosidl itself generated
+/// for it: `rosidl_generator_c`'s `<type>__description.c` for ROS 2 Kilted, as micro-ROS ships
+/// them (github.com/hpmicro/hpm_sdk, middleware/microros/kilted, commit a52d08d1). These .msg
+/// files are the same in Jazzy (`msgs/ros/`), and the hash depends on nothing else: the Header
+/// and Time hashes of those files are the Jazzy values above. DiagnosticStatus's matches only
+/// with its level typed `byte` (type id 16), as its .msg says, not `uint8`.
+#[test]
+fn sensor_and_diagnostic_types_hash_as_rosidl_generates() {
+    use seat_msgs::{diagnostic_msgs as diag, geometry_msgs as geo, sensor_msgs as sensor};
+    let want = [
+        (sensor::Imu::desc(), "7d9a00ff131080897a5ec7e26e315954b8eae3353c3f995c55faf71574000b5b"),
+        (sensor::JointState::desc(), "a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e"),
+        (geo::Quaternion::desc(), "8a765f66778c8ff7c8ab94afcc590a2ed5325a1d9a076ffff38fbce36f458684"),
+        (geo::Vector3::desc(), "cc12fe83e4c02719f1ce8070bfd14aecd40f75a96696a67a2a1f37f7dbb0765d"),
+        (geo::Twist::desc(), "9c45bf16fe0983d80e3cfe750d6835843d265a9a6c46bd2e609fcddde6fb8d2a"),
+        (geo::TwistStamped::desc(), "5f0fcd4f81d5d06ad9b4c4c63e3ea51b82d6ae4d0558f1d475229b1121db6f64"),
+        (diag::KeyValue::desc(), "d68081eaa540288c5440753baecef0c4e16e81a5f78ad68902ded5100413bb42"),
+        (diag::DiagnosticStatus::desc(), "b0e3e692ea2d54a8af2f4ef1930e81556a2db55216b771f8a7d2724ed47bf0e4"),
+        (diag::DiagnosticArray::desc(), "5a8a36efb05fb25070fa0fb3810290c0e6cd4862b54a8fb975a1ee8dc55a333e"),
+    ];
+    for (d, hash) in want {
+        assert_eq!(d.type_hash(), format!("RIHS01_{hash}"), "{}", d.full_name());
+    }
+}
+
 #[test]
 fn type_description_json_has_rosidl_layout() {
     assert_eq!(
