@@ -6,7 +6,8 @@ Wire form: the nodes' ROS library (ros2-client 0.12.1) serves them with the RPC-
 "Enhanced" mapping: the bare request/response in the payload, correlation by the
 related-sample-identity inline QoS. That is what rmw_fastrtps_cpp (ROS 2's default RMW) sends,
 and what the Cyclone backend speaks. rmw_cyclonedds_cpp instead puts a 16-byte header (client
-GUID half + sequence number) in the payload; the last test shows the nodes do not answer that.
+GUID half + sequence number) in the payload; each node reads every request in the form it comes
+in and answers in that form (vendored ros2-client fix 8), whatever its own RMW_IMPLEMENTATION.
 """
 
 import pytest
@@ -86,6 +87,46 @@ def test_rmw_cyclonedds_wire_form(procs, domain):
         assert r is not None, "no reply to an rmw_cyclonedds-style request"
         assert (list(r.guid), r.seq_low) == (list(req.guid), 1)
         assert [ros_types.from_parameter_value(v) for v in r.values] == [6.71]
+    finally:
+        d.close()
+
+
+@pytest.mark.skipif(not ros_types_available() or seat_driver.backend_name() != "cyclonedds",
+                    reason="the service calls are in the cyclonedds backend")
+@pytest.mark.parametrize("rmw", ["", "rmw_cyclonedds_cpp"])
+def test_one_node_answers_both_wire_forms(procs, domain, rmw):
+    """`ros2 param` under rmw_fastrtps (the bare request) and under rmw_cyclonedds (a 16-byte
+    header first) against one running node, whatever its own RMW_IMPLEMENTATION says: each
+    request is read in the form its payload is in and answered in that form (vendored
+    ros2-client fix 8). The parameter services and the start_run Trigger alike; the calls go one
+    after the other, as both forms share the reply topic."""
+    from seat_driver.cyclone_backend import CycloneDriver
+    from seat_driver import ros_types
+    # A passive seat: a run needs no controller.
+    plant = procs(launch.plant, domain, "autostart:=false", "suspension:=passive-mr", "run_duration:=0.05",
+                  env={"RMW_IMPLEMENTATION": rmw})
+    d = CycloneDriver(domain)
+    try:
+        for k in range(2):
+            assert d.get_parameters(PLANT, ["sink_rate"]) == [6.71]
+            req = ros_types.CycloneGetParametersRequest(guid=[0, 0, 0x12, 0x34, 0, 0, 0x04, 0x03],
+                                                        seq_high=0, seq_low=1 + k, names=["sink_rate", "suspension"])
+            r = d.call(PLANT, "get_parameters", ros_types.CycloneGetParametersRequest,
+                       ros_types.CycloneGetParametersResponse, req, timeout=3.0)
+            assert r is not None, f"RMW_IMPLEMENTATION={rmw!r}: no reply to an rmw_cyclonedds-style request"
+            assert (list(r.guid), r.seq_low) == (list(req.guid), 1 + k)
+            assert [ros_types.from_parameter_value(v) for v in r.values] == [6.71, "passive-mr"]
+        assert d.set_parameters(PLANT, {"sink_rate": 8.0}) == [(True, "")]
+        trig = ros_types.CycloneTriggerRequest(guid=[0, 0, 0x12, 0x34, 0, 0, 0x05, 0x03], seq_high=0, seq_low=7)
+        r = d.call(PLANT, "start_run", ros_types.CycloneTriggerRequest, ros_types.CycloneTriggerResponse, trig,
+                   timeout=5.0, retries=0)
+        assert r is not None and (r.seq_low, r.success, r.message) == (7, True, "run starting"), r
+        assert plant.wait_event("run", 15)
+        rep = plant.wait_event("report", 30)
+        assert rep["sink_rate"] == 8.0, rep["sink_rate"]
+        r = d.call(PLANT, "start_run", ros_types.TriggerRequest, ros_types.TriggerResponse, ros_types.TriggerRequest(),
+                   timeout=5.0, retries=0)
+        assert r is not None and r.success, r
     finally:
         d.close()
 

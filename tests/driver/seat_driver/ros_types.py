@@ -165,6 +165,23 @@ class CycloneGetParametersResponse(IdlStruct, typename="rcl_interfaces::srv::dds
     values: t.sequence[ParameterValue]
 
 
+@dataclass
+class CycloneTriggerRequest(IdlStruct, typename="std_srvs::srv::dds_::Trigger_Request_"):
+    guid: t.array[t.uint8, 8]
+    seq_high: t.int32
+    seq_low: t.uint32
+    structure_needs_at_least_one_member: t.uint8 = 0
+
+
+@dataclass
+class CycloneTriggerResponse(IdlStruct, typename="std_srvs::srv::dds_::Trigger_Response_"):
+    guid: t.array[t.uint8, 8]
+    seq_high: t.int32
+    seq_low: t.uint32
+    success: bool
+    message: str
+
+
 def to_parameter_value(v):
     return ParameterValue(**params.fields_for(v))
 
