@@ -8,9 +8,19 @@
 //! mr_controller_node with `input:=sensors` answers each tick; the commands are recorded, not
 //! applied (open loop): the way a lab checks a controller on real data before a live drop.
 //!
+//!
+//! With `--bag DIR` it replays a recorded run instead (the plant's rosbag2 directory, as `ros2
+//! bag play` would): its `seat/state`s in order at their recorded pace, or with `--lockstep` each
+//! once the previous one is answered, and sets each answer beside the command the bag recorded
+//! for the same state (a lockstep recording replayed with `--lockstep` into an unchanged
+//! controller gives the same commands to the bit).
+//!
 //! ```text
 //! seat_rig_bridge --drop drop.csv [--impact-velocity 6.71] [--speed 1] --out commands.csv
+//! seat_rig_bridge --bag out/semi-active [--lockstep | --speed 0.1] --out answers.csv
 //! ```
+
+mod bag;
 
 use std::collections::BTreeMap;
 use std::error::Error;
@@ -63,8 +73,15 @@ fn ros_err<E: Into<Box<dyn Error>>>(e: E) -> BridgeError {
 )]
 struct Args {
     /// The drop's raw channels: CSV with columns time_s, floor_g, seat_g, stroke_mm
-    #[arg(long, value_name = "CSV")]
-    drop: PathBuf,
+    #[arg(long, value_name = "CSV", required_unless_present = "bag", conflicts_with = "bag")]
+    drop: Option<PathBuf>,
+    /// A recorded run to replay instead: the plant's rosbag2 directory (<output_dir>/<suspension>)
+    #[arg(long, value_name = "DIR")]
+    bag: Option<PathBuf>,
+    /// With --bag: send each state once the previous one is answered (re-sent every 5 ms until
+    /// it is), as the plant's lockstep mode does, instead of at the recorded pace
+    #[arg(long, requires = "bag")]
+    lockstep: bool,
     /// Light-gate impact velocity, m/s downward [default: impact_velocity_m_s of the JSON beside
     /// the CSV (drop.json for drop.csv)]
     #[arg(long, value_name = "M_S")]
@@ -72,7 +89,8 @@ struct Args {
     /// Replay speed: 1 = the recorded rate, 0.1 = ten times slower, in (0, 1]
     #[arg(long, default_value_t = 1.0)]
     speed: f64,
-    /// Where the answers go: CSV time_s, state_seq, yield_force_n, desired_force_n (empty when unanswered)
+    /// Where the answers go: CSV time_s, state_seq, yield_force_n, desired_force_n (empty when
+    /// unanswered); with --bag also recorded_yield_force_n, difference_n
     #[arg(long, value_name = "CSV")]
     out: PathBuf,
     /// Wait this long for the controller to match, s
@@ -112,11 +130,11 @@ fn read_drop(path: &std::path::Path) -> Result<Vec<DropFrame>, String> {
     Ok(frames)
 }
 
-fn impact_velocity(args: &Args) -> Result<f64, String> {
+fn impact_velocity(args: &Args, drop: &Path) -> Result<f64, String> {
     let v = match args.impact_velocity {
         Some(v) => v,
         None => {
-            let meta = args.drop.with_extension("json");
+            let meta = drop.with_extension("json");
             let text = std::fs::read_to_string(&meta)
                 .map_err(|e| format!("--impact-velocity not given and {} unreadable: {e}", meta.display()))?;
             let j: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", meta.display()))?;
@@ -171,6 +189,35 @@ impl Endpoints {
         }
         tokio::time::sleep(Duration::from_millis(500)).await;
         Ok(())
+    }
+
+    /// Waits (up to `timeout` s) until a controller reads the states and writes commands (a
+    /// bag replay feeds a controller with `input:=state`), then half a second more.
+    async fn wait_for_state_controller(&self, node: &Node, timeout: f64) -> Result<(), BridgeError> {
+        let matched = async {
+            self.ticks.wait_for_subscription(node).await;
+            self.commands.wait_for_publisher(node).await;
+        };
+        if tokio::time::timeout(Duration::from_secs_f64(timeout), matched).await.is_err() {
+            return Err(BridgeError::Controller(format!("no controller matched within {timeout} s (is mr_controller_node running?)")));
+        }
+        tokio::time::sleep(Duration::from_millis(500)).await;
+        Ok(())
+    }
+
+    /// Waits up to `wait` for the answer to state `seq`, keeping every answer that comes.
+    async fn answer_to(&self, seq: u64, wait: Duration, answers: &mut BTreeMap<u64, YieldForceCommand>) -> bool {
+        let deadline = tokio::time::Instant::now() + wait;
+        while !answers.contains_key(&seq) {
+            match tokio::time::timeout_at(deadline, self.commands.async_take()).await {
+                Ok(Ok((c, _))) => {
+                    answers.insert(c.state_seq, c);
+                }
+                Ok(Err(_)) => {}
+                Err(_) => return false,
+            }
+        }
+        true
     }
 
     /// One DAQ sample on its sensor topic. The noise each channel's covariance states is
@@ -278,6 +325,63 @@ async fn replay(ep: &Endpoints, frames: &[DropFrame], v0: f64, args: &Args) -> R
     Ok(Replay { seq_times, answers, start })
 }
 
+/// `--bag`: state 0 re-sent every 5 ms until answered (the controller restarts its lag at seq
+/// 0), then every later state, paced by its recorded log time at `speed` or, with `--lockstep`,
+/// sent once the previous one is answered (re-sent every 5 ms, given up after 1 s), then the
+/// stragglers' answers. Returns the answers and when the replay proper started.
+async fn replay_bag(ep: &Endpoints, r: &bag::Recorded, args: &Args) -> Result<(BTreeMap<u64, YieldForceCommand>, Instant), BridgeError> {
+    let mut answers = BTreeMap::new();
+    let handshake = Instant::now();
+    let (log0, first) = &r.states[0];
+    loop {
+        let _ = ep.ticks.publish(first.clone());
+        if ep.answer_to(0, Duration::from_millis(5), &mut answers).await {
+            break;
+        }
+        if handshake.elapsed().as_secs_f64() > args.startup_timeout {
+            return Err(BridgeError::Controller(format!(
+                "state 0 got no answer within {} s (see the controller's log for why)",
+                args.startup_timeout
+            )));
+        }
+    }
+    let start = Instant::now();
+    for (log_ns, s) in r.states.iter().skip(1) {
+        if args.lockstep {
+            let give_up = Instant::now() + Duration::from_secs(1);
+            loop {
+                let _ = ep.ticks.publish(s.clone());
+                if ep.answer_to(s.seq, Duration::from_millis(5), &mut answers).await || Instant::now() > give_up {
+                    break;
+                }
+            }
+        } else {
+            let due = start + Duration::from_secs_f64(log_ns.saturating_sub(*log0) as f64 * 1e-9 / args.speed);
+            if let Some(wait) = due.checked_duration_since(Instant::now()) {
+                std::thread::sleep(wait);
+            }
+            let _ = ep.ticks.publish(s.clone());
+            ep.take(&mut answers);
+        }
+    }
+    let end = Instant::now() + Duration::from_millis(500);
+    while Instant::now() < end {
+        ep.take(&mut answers);
+        tokio::time::sleep(Duration::from_millis(10)).await;
+    }
+    Ok((answers, start))
+}
+
+/// The answers CSV of a bag replay: one row per recorded state.
+fn write_bag_answers(path: &Path, rows: &[bag::AnswerRow]) -> Result<(), BridgeError> {
+    let mut w = csv::Writer::from_path(path).map_err(|source| BridgeError::CreateAnswers { path: path.to_path_buf(), source })?;
+    for row in rows {
+        w.serialize(row)?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
 /// The answers CSV: one row per tick (time_s, state_seq, yield_force_n, desired_force_n, the
 /// forces empty when unanswered); returns how many were answered.
 fn write_answers(path: &Path, r: &Replay) -> Result<usize, BridgeError> {
@@ -305,22 +409,47 @@ async fn run() -> Result<(), BridgeError> {
         return Err(BridgeError::Input(format!("--speed = {}: allowed (0, 1]", args.speed)));
     }
     ros_node_kit::init_logging(&ros).map_err(ros_err)?;
-    let frames = read_drop(&args.drop).map_err(BridgeError::Input)?;
-    let v0 = impact_velocity(&args).map_err(BridgeError::Input)?;
+    // Everything the run needs is read before DDS starts: a bad file costs no participant.
+    let input = match (&args.drop, &args.bag) {
+        (_, Some(dir)) => Input::Bag(bag::read(dir).map_err(BridgeError::Input)?),
+        (Some(drop), None) => {
+            let frames = read_drop(drop).map_err(BridgeError::Input)?;
+            let v0 = impact_velocity(&args, drop).map_err(BridgeError::Input)?;
+            Input::Drop(frames, v0)
+        }
+        (None, None) => unreachable!("clap requires --drop or --bag"),
+    };
     let dds = ros_node_kit::DdsEnv::from_env().map_err(ros_err)?;
     let id = ros_node_kit::NodeIdentity::new("seat_rig_bridge", "/", &ros).map_err(ros_err)?;
     let context = ros_node_kit::make_context(&dds, &ros).map_err(ros_err)?;
     let mut node = context.new_node(id.node_name().map_err(ros_err)?, ros_node_kit::node_options(&ros, &[])).map_err(ros_err)?;
     let spinner = ros_node_kit::spawn_spinner(node.spinner().map_err(ros_err)?);
     let ep = Endpoints::create(&mut node, &id).map_err(BridgeError::Ros)?;
-    ep.wait_for_controller(&node, args.startup_timeout).await?;
-    let r = replay(&ep, &frames, v0, &args).await?;
-    let answered = write_answers(&args.out, &r)?;
-    let wall = r.start.elapsed().as_secs_f64();
-    println!(
-        "{}",
-        serde_json::json!({"event": "summary", "frames": frames.len(), "ticks": r.seq_times.len(), "commands": answered, "impact_velocity_m_s": v0, "wall_s": wall, "out": args.out})
-    );
+    let summary = match input {
+        Input::Drop(frames, v0) => {
+            ep.wait_for_controller(&node, args.startup_timeout).await?;
+            let r = replay(&ep, &frames, v0, &args).await?;
+            let answered = write_answers(&args.out, &r)?;
+            let wall = r.start.elapsed().as_secs_f64();
+            serde_json::json!({"event": "summary", "frames": frames.len(), "ticks": r.seq_times.len(), "commands": answered, "impact_velocity_m_s": v0, "wall_s": wall, "out": args.out})
+        }
+        Input::Bag(recorded) => {
+            ep.wait_for_state_controller(&node, args.startup_timeout).await?;
+            let (answers, start) = replay_bag(&ep, &recorded, &args).await?;
+            let wall = start.elapsed().as_secs_f64();
+            let (rows, cmp) = bag::compare(&recorded, &answers);
+            write_bag_answers(&args.out, &rows)?;
+            serde_json::json!({"event": "summary", "bag": recorded.mcap, "lockstep": args.lockstep, "recorded_commands": recorded.commands.len(),
+                "comparison": cmp, "wall_s": wall, "out": args.out})
+        }
+    };
+    println!("{summary}");
     ros_node_kit::close_node(ep, node, Some(spinner), context).await;
     Ok(())
+}
+
+/// What the bridge replays: a drop's DAQ frames and its light-gate velocity, or a recorded run.
+enum Input {
+    Drop(Vec<DropFrame>, f64),
+    Bag(bag::Recorded),
 }
