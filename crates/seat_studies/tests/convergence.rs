@@ -33,13 +33,16 @@ fn assert_close(a: &RunMeasures, b: &RunMeasures, tol: f64, what: &str) {
 }
 
 #[test]
-fn halving_the_step_moves_no_peak_by_more_than_0_1_percent() {
+fn halving_the_step_moves_no_peak_by_more_than_0_04_percent() {
+    // The README's figure, asserted as such: 0.04% (measured worst 0.036%, the semi-active seat's
+    // peak at 12.2 m/s; the passive MR seat 0.025%, the hydraulic 0.021%; every other figure
+    // under 0.01%). The README used to say 0.02%, which this bound, then 1e-3, did not check.
     let base = Config::default();
     for v0 in [6.71, 12.2] {
         for s in Suspension::ALL {
             let mut half = base.clone();
             half.numerics.time_step = base.numerics.time_step / 2.0;
-            assert_close(&run(&base, s, v0), &run(&half, s, v0), 1e-3, &format!("{} at {v0} m/s", s.name()));
+            assert_close(&run(&base, s, v0), &run(&half, s, v0), 4e-4, &format!("{} at {v0} m/s", s.name()));
         }
     }
 }

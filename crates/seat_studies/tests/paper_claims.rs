@@ -84,7 +84,8 @@ fn semi_active_is_about_passive_mr_in_shock() {
         ("viscera", p.forces_kn.viscera, s.forces_kn.viscera),
     ];
     for (name, a, b) in pairs {
-        assert!((a - b).abs() / a < 0.06, "{name}: passive MR {a} kN vs semi-active {b} kN");
+        // The README's "forces within 5%".
+        assert!((a - b).abs() / a < 0.05, "{name}: passive MR {a} kN vs semi-active {b} kN");
     }
     // HIC15 is small (~15) in both; within 20%.
     assert!((s.hic15 - p.hic15).abs() / p.hic15 < 0.2, "HIC15 {} vs {}", s.hic15, p.hic15);
@@ -137,12 +138,13 @@ fn no_severe_injury_and_low_hic_over_the_sweep() {
         assert_eq!(c.upper_torso_tension.moderate, None);
         for r in &s.rows {
             assert!(r.forces_kn.upper_torso_tension < th.upper_torso_tension.moderate / 1e3);
-            assert!(r.hic15 < 110.0, "{} at {}: HIC15 {}", s.suspension.name(), r.sink_rate, r.hic15);
+            // The README's "HIC15 <= 102" (its table: 102.0, 99.0, 101.9 at 12.2 m/s).
+            assert!(r.hic15 <= 102.05, "{} at {}: HIC15 {}", s.suspension.name(), r.sink_rate, r.hic15);
             assert!(r.hic15 > 0.0);
         }
         // HIC rises with the sink rate: the highest value is at 12.2 m/s, close to 100.
         let last = s.rows.last().unwrap();
-        assert!((95.0..110.0).contains(&last.hic15), "{}: {}", s.suspension.name(), last.hic15);
+        assert!((95.0..=102.05).contains(&last.hic15), "{}: {}", s.suspension.name(), last.hic15);
     }
 }
 
