@@ -192,6 +192,8 @@ fn realtime_falls_back_within_the_command_timeout_of_the_last_command() {
     let mut s = settings(Mode::Realtime);
     s.command_timeout = 0.01;
     let out = run(&cfg.model, spec, &s, &mut link, &AtomicBool::new(false)).unwrap();
+    // The loop's own clock: how late its ticks started (a loaded machine delays them).
+    let late = out.timing.summary().tick_lateness_s.unwrap().max;
     let (sum, _) = out.finish(&cfg.model);
     let t = &sum.fallback_times;
     let (first, wall) = (t.first_fallback_s.unwrap(), t.wall_latency_s.unwrap());
@@ -200,6 +202,14 @@ fn realtime_falls_back_within_the_command_timeout_of_the_last_command() {
     // period starting at 38 ms on an idle machine, later (never earlier) on a busy one.
     assert_eq!(t.last_valid_before_fallback_s, Some(0.029));
     assert!(wall > 0.01 && first >= 0.038 - 1e-9, "fallback at {first} s after {wall} s quiet");
+    // And never later than the check at the next tick allows: the watchdog is read at every
+    // tick, so it trips at most one period (1 ms) after the 10 ms timeout, plus however late
+    // that tick started by the loop's own measure (its largest tick lateness), plus 0.2 ms for
+    // the work of the tick itself; in sim time, as many periods after 38 ms as that lateness
+    // spans.
+    assert!(wall <= 0.01 + 1e-3 + late + 2e-4, "fallback after {wall} s quiet; ticks at most {late} s late");
+    let periods_late = (late / 1e-3).ceil();
+    assert!(first <= 0.039 + periods_late * 1e-3 + 1e-9, "fallback at {first} s; ticks at most {late} s late");
     assert_eq!(sum.counters.fallback_activations, 1);
     assert!(sum.fallback_active_at_end);
     assert_eq!(sum.counters.commands_missing, 70);
