@@ -122,9 +122,17 @@ def test_realtime_rate(procs, driver, domain):
     check_stream(states, STATE_FIELDS, n, 1e-3, max_lost=n // 2)
     check_stream(bodies, BODY_FIELDS, n, 1e-3, max_lost=n // 2)
     assert len(states) >= ctl_got - 5, f"listener got {len(states)} states, the controller {ctl_got}"
-    # Rate: samples produced per wall second (seq advance over arrival time).
-    rate = (states[-1].seq - states[0].seq) / (arrivals[-1] - arrivals[0])
+    # Rate: samples arriving per wall second, from the least-squares slope of arrival time over
+    # seq, after the start-up handshake (state 0 is re-sent every 5 ms until answered, before
+    # the real-time clock starts) and over all states rather than the first and last, whose
+    # Python arrival times carry this process's scheduling jitter (2 ms polls).
+    pts = [(s.seq, t) for s, t in zip(states, arrivals) if s.seq >= 1]
+    assert len(pts) >= 100, len(pts)
+    ms, mt = sum(q for q, _ in pts) / len(pts), sum(t for _, t in pts) / len(pts)
+    slope = sum((q - ms) * (t - mt) for q, t in pts) / sum((q - ms) ** 2 for q, _ in pts)
+    rate = 1.0 / slope
     print(f"real time: {n - len(states)} states and {n - len(bodies)} body samples of {n} lost (best effort; the controller received {ctl_got}); "
           f"{len(arrivals)} states received at {rate:.0f} Hz (documented 1000 Hz), "
           f"plant overruns {line['counters']['overruns']}, missing commands {line['counters']['commands_missing']}")
-    assert 800 <= rate <= 1250, f"state rate {rate:.0f} Hz, documented 1000 Hz"
+    # The slope sees the pacing itself: 10% either way is a wrong rate, not jitter.
+    assert 900 <= rate <= 1100, f"state rate {rate:.0f} Hz, documented 1000 Hz"

@@ -195,12 +195,14 @@ fn realtime_falls_back_within_the_command_timeout_of_the_last_command() {
     // The loop's own clock: how late its ticks started (a loaded machine delays them).
     let late = out.timing.summary().tick_lateness_s.unwrap().max;
     let (sum, _) = out.finish(&cfg.model);
-    let t = &sum.fallback_times;
-    let (first, wall) = (t.first_fallback_s.unwrap(), t.wall_latency_s.unwrap());
+    // The window the silenced controller opened is the last one (a tick stalled by more than
+    // the 10 ms timeout before 29 ms, on a loaded machine, opens an earlier one: see the end).
+    let ev = sum.fallback_times.events.last().expect("a fallback window");
+    let (first, wall) = (ev.at_s, ev.wall_latency_s.unwrap());
     // Last answer to the state at 29 ms, taken at once (wall clock ~29 ms). Period k is decided
     // at the tick ending it (wall ~k + 1 ms), so the watchdog (> 10 ms quiet) trips for the
     // period starting at 38 ms on an idle machine, later (never earlier) on a busy one.
-    assert_eq!(t.last_valid_before_fallback_s, Some(0.029));
+    assert_eq!(ev.last_valid_s, Some(0.029));
     assert!(wall > 0.01 && first >= 0.038 - 1e-9, "fallback at {first} s after {wall} s quiet");
     // And never later than the check at the next tick allows: the watchdog is read at every
     // tick, so it trips at most one period (1 ms) after the 10 ms timeout, plus however late
@@ -210,9 +212,15 @@ fn realtime_falls_back_within_the_command_timeout_of_the_last_command() {
     assert!(wall <= 0.01 + 1e-3 + late + 2e-4, "fallback after {wall} s quiet; ticks at most {late} s late");
     let periods_late = (late / 1e-3).ceil();
     assert!(first <= 0.039 + periods_late * 1e-3 + 1e-9, "fallback at {first} s; ticks at most {late} s late");
-    assert_eq!(sum.counters.fallback_activations, 1);
     assert!(sum.fallback_active_at_end);
-    assert_eq!(sum.counters.commands_missing, 70);
+    // Only that window, unless the loop's own clock saw a tick later than the timeout (the
+    // only way to an earlier one): then the earlier windows' periods are missing too.
+    if late <= 0.01 {
+        assert_eq!(sum.counters.fallback_activations, 1);
+        assert_eq!(sum.counters.commands_missing, 70);
+    } else {
+        assert!(sum.counters.fallback_activations >= 1 && sum.counters.commands_missing >= 70, "{:?}", sum.counters);
+    }
 }
 
 #[test]
