@@ -42,6 +42,11 @@ fi
 fox=tests/foxglove
 want=$(sha256sum "$fox/package-lock.json" | cut -d' ' -f1)
 if [ "$(cat "$fox/node_modules/.lock.sha" 2>/dev/null)" != "$want" ]; then
+  # NodeSource's nodejs (this machine's) brings npm; Debian's own nodejs needs its npm package.
+  if ! command -v npm >/dev/null; then
+    echo "setup: apt-get install npm"
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends npm >/dev/null
+  fi
   echo "setup: npm ci (tests/foxglove)"
   (cd "$fox" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
   echo "$want" > "$fox/node_modules/.lock.sha"
