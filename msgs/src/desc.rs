@@ -65,7 +65,7 @@ impl FieldType {
             FieldType::Float32 => "float32".into(),
             FieldType::Float64 => "float64".into(),
             FieldType::String => "string".into(),
-            FieldType::Nested(d) => format!("{}/{}", d().package, d().name),
+            FieldType::Nested(d) => d().msg_name(),
             FieldType::Array(t, n) => format!("{}[{n}]", t.msg_name()),
             FieldType::Sequence(t) => format!("{}[]", t.msg_name()),
         }

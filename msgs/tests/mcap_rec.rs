@@ -50,41 +50,29 @@ fn a_topic_keeps_its_type() {
     std::fs::remove_file(&path).ok();
 }
 
+/// One dependency as rosbag2 appends it: a newline, 80 `=`, `MSG: ` and the name as the field
+/// writes it, then its text.
+fn appended(name: &str, text: &str) -> String {
+    format!("\n{}\nMSG: {name}\n{text}", "=".repeat(80))
+}
+
 /// rosbag2's schema for InjuryAssessment, spelled out from the files themselves: the root's file
 /// verbatim; its dependencies in sorted order (`seat_msgs/...` < `std_msgs/...`), each headed by
 /// a newline, 80 `=` and `MSG: ` with the name as its field writes it; Header's own dependency
 /// expanded right after Header's text (depth first).
 #[test]
 fn schema_is_concatenated_as_rosbag2_does() {
-    let sep = format!("\n{}\nMSG: ", "=".repeat(80));
+    let header_and_time = appended("std_msgs/Header", include_str!("../ros/std_msgs/msg/Header.msg"))
+        + &appended("builtin_interfaces/Time", include_str!("../ros/builtin_interfaces/msg/Time.msg"));
     let expected = [
-        include_str!("../msg/InjuryAssessment.msg"),
-        &sep,
-        "seat_msgs/InjuryMeasure\n",
-        include_str!("../msg/InjuryMeasure.msg"),
-        &sep,
-        "seat_msgs/SegmentPeak\n",
-        include_str!("../msg/SegmentPeak.msg"),
-        &sep,
-        "std_msgs/Header\n",
-        include_str!("../ros/std_msgs/msg/Header.msg"),
-        &sep,
-        "builtin_interfaces/Time\n",
-        include_str!("../ros/builtin_interfaces/msg/Time.msg"),
+        include_str!("../msg/InjuryAssessment.msg").to_string(),
+        appended("seat_msgs/InjuryMeasure", include_str!("../msg/InjuryMeasure.msg")),
+        appended("seat_msgs/SegmentPeak", include_str!("../msg/SegmentPeak.msg")),
+        header_and_time.clone(),
     ]
     .concat();
     assert_eq!(InjuryAssessment::desc().ros2msg_schema(), expected);
-    let state = [
-        include_str!("../msg/SeatState.msg"),
-        &sep,
-        "std_msgs/Header\n",
-        include_str!("../ros/std_msgs/msg/Header.msg"),
-        &sep,
-        "builtin_interfaces/Time\n",
-        include_str!("../ros/builtin_interfaces/msg/Time.msg"),
-    ]
-    .concat();
-    assert_eq!(SeatState::desc().ros2msg_schema(), state);
+    assert_eq!(SeatState::desc().ros2msg_schema(), include_str!("../msg/SeatState.msg").to_string() + &header_and_time);
 }
 
 /// DiagnosticArray names `DiagnosticStatus` unqualified and nests KeyValue two levels down:

@@ -4,8 +4,7 @@ import pathlib
 
 import pytest
 
-from testlib import BIN
-from testlib.fixtures import domain, launch, node_binaries  # noqa: F401  (fixtures of this suite)
+from testlib.fixtures import domain, launch, node_binaries, rust_bin  # noqa: F401  (fixtures of this suite)
 
 HERE = pathlib.Path(__file__).parent
 
@@ -16,11 +15,3 @@ def readers_installed(node_binaries):  # noqa: F811
     if not (HERE / "node_modules" / "@foxglove" / "rosmsg2-serialization").is_dir():
         pytest.exit("tests/foxglove/node_modules missing: bash tests/setup.sh (npm ci)", returncode=3)
 
-
-@pytest.fixture(scope="session")
-def rust_bin():
-    def path(name):
-        p = BIN / name
-        assert p.exists(), f"{p} missing: cargo build --release -p seat_msgs --bins"
-        return p
-    return path

@@ -136,7 +136,7 @@ def rosbags_decode(bag):
     return out
 
 
-def same_as_rosbags(fox, rb, topic, path=()):
+def same_as_rosbags(fox, rb, topic):
     """Foxglove's and rosbags' decoding of one topic agree field by field (doubles by bits)."""
     assert len(fox) == len(rb), topic
     for a, b in zip(fox, rb):

@@ -4,17 +4,7 @@ import os
 
 import pytest
 
-from testlib import BIN
-
-
-@pytest.fixture(scope="session")
-def rust_bin():
-    """Path of a Rust binary of the seat_msgs crate (built by the suite script)."""
-    def path(name):
-        p = BIN / name
-        assert p.exists(), f"{p} missing: cargo build -p seat_msgs --release"
-        return p
-    return path
+from testlib.fixtures import rust_bin  # noqa: F401  (a fixture of this suite)
 
 
 @pytest.fixture

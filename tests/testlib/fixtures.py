@@ -1,12 +1,13 @@
-"""The node-pair fixtures, shared by tests/pair and tests/security (their conftest.py files
-import them): a ROS domain per test, and node processes that cannot outlive their test."""
+"""The node-pair fixtures, shared by tests/pair, tests/security and tests/foxglove (their
+conftest.py files import them): a ROS domain per test, node processes that cannot outlive their
+test, and the seat_msgs crate's binaries (also tests/msgs's)."""
 import itertools
 
 import pytest
 
 from .node import Node
 from .pair import base_env
-from .paths import CONTROLLER, PAIR_BINARIES, PAIR_BUILD, PLANT, require_binaries
+from .paths import BIN, CONTROLLER, PAIR_BINARIES, PAIR_BUILD, PLANT, require_binaries
 
 _domains = itertools.count(10)
 
@@ -15,6 +16,16 @@ _domains = itertools.count(10)
 def node_binaries():
     """The release binaries of the pair (and the offline engine it is compared with) are built."""
     require_binaries(PAIR_BINARIES, PAIR_BUILD)
+
+
+@pytest.fixture(scope="session")
+def rust_bin():
+    """Path of a binary of the seat_msgs crate (built by the suite script)."""
+    def path(name):
+        p = BIN / name
+        assert p.exists(), f"{p} missing: cargo build --release -p seat_msgs --bins"
+        return p
+    return path
 
 
 @pytest.fixture

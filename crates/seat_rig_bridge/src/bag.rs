@@ -104,12 +104,12 @@ pub fn compare(r: &Recorded, answers: &BTreeMap<u64, YieldForceCommand>) -> (Vec
             let then = r.commands.get(&s.seq).map(|c| c.yield_force);
             let difference = now.zip(then).map(|(a, b)| a.yield_force - b);
             cmp.answered += now.is_some() as usize;
-            if let (Some(a), Some(b)) = (now, then) {
+            if let (Some(a), Some(b), Some(d)) = (now, then, difference) {
                 cmp.identical += (a.yield_force.to_bits() == b.to_bits()) as usize;
-                cmp.max_abs_difference_n = cmp.max_abs_difference_n.max((a.yield_force - b).abs());
+                cmp.max_abs_difference_n = cmp.max_abs_difference_n.max(d.abs());
             }
             AnswerRow {
-                time_s: sim_time_of(s),
+                time_s: s.header.stamp.as_secs_f64(),
                 state_seq: s.seq,
                 yield_force_n: now.map(|c| c.yield_force),
                 desired_force_n: now.map(|c| c.desired_force),
@@ -119,11 +119,6 @@ pub fn compare(r: &Recorded, answers: &BTreeMap<u64, YieldForceCommand>) -> (Vec
         })
         .collect();
     (rows, cmp)
-}
-
-/// A state's stamp, s.
-pub fn sim_time_of(s: &SeatState) -> f64 {
-    f64::from(s.header.stamp.sec) + f64::from(s.header.stamp.nanosec) * 1e-9
 }
 
 #[cfg(test)]

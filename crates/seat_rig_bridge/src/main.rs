@@ -173,33 +173,23 @@ impl Endpoints {
         })
     }
 
-    /// Waits (up to `timeout` s) until a controller reads the ticks, the stroke and the light
-    /// gate and writes commands, then half a second more for the rest of discovery.
-    async fn wait_for_controller(&self, node: &Node, timeout: f64) -> Result<(), BridgeError> {
+    /// Waits (up to `timeout` s) until a controller reads the ticks and writes commands, and,
+    /// with `sensors` (a drop replay feeds a controller with `input:=sensors`), reads the stroke
+    /// and the light gate too; then half a second more for the rest of discovery.
+    async fn wait_for_controller(&self, node: &Node, timeout: f64, sensors: bool) -> Result<(), BridgeError> {
         let matched = async {
             self.ticks.wait_for_subscription(node).await;
-            self.stroke.wait_for_subscription(node).await;
-            self.gate.wait_for_subscription(node).await;
+            if sensors {
+                self.stroke.wait_for_subscription(node).await;
+                self.gate.wait_for_subscription(node).await;
+            }
             self.commands.wait_for_publisher(node).await;
         };
         if tokio::time::timeout(Duration::from_secs_f64(timeout), matched).await.is_err() {
+            let hint = if sensors { " with input:=sensors" } else { "" };
             return Err(BridgeError::Controller(format!(
-                "no controller matched within {timeout} s (is mr_controller_node running with input:=sensors?)"
+                "no controller matched within {timeout} s (is mr_controller_node running{hint}?)"
             )));
-        }
-        tokio::time::sleep(Duration::from_millis(500)).await;
-        Ok(())
-    }
-
-    /// Waits (up to `timeout` s) until a controller reads the states and writes commands (a
-    /// bag replay feeds a controller with `input:=state`), then half a second more.
-    async fn wait_for_state_controller(&self, node: &Node, timeout: f64) -> Result<(), BridgeError> {
-        let matched = async {
-            self.ticks.wait_for_subscription(node).await;
-            self.commands.wait_for_publisher(node).await;
-        };
-        if tokio::time::timeout(Duration::from_secs_f64(timeout), matched).await.is_err() {
-            return Err(BridgeError::Controller(format!("no controller matched within {timeout} s (is mr_controller_node running?)")));
         }
         tokio::time::sleep(Duration::from_millis(500)).await;
         Ok(())
@@ -427,14 +417,14 @@ async fn run() -> Result<(), BridgeError> {
     let ep = Endpoints::create(&mut node, &id).map_err(BridgeError::Ros)?;
     let summary = match input {
         Input::Drop(frames, v0) => {
-            ep.wait_for_controller(&node, args.startup_timeout).await?;
+            ep.wait_for_controller(&node, args.startup_timeout, true).await?;
             let r = replay(&ep, &frames, v0, &args).await?;
             let answered = write_answers(&args.out, &r)?;
             let wall = r.start.elapsed().as_secs_f64();
             serde_json::json!({"event": "summary", "frames": frames.len(), "ticks": r.seq_times.len(), "commands": answered, "impact_velocity_m_s": v0, "wall_s": wall, "out": args.out})
         }
         Input::Bag(recorded) => {
-            ep.wait_for_state_controller(&node, args.startup_timeout).await?;
+            ep.wait_for_controller(&node, args.startup_timeout, false).await?;
             let (answers, start) = replay_bag(&ep, &recorded, &args).await?;
             let wall = start.elapsed().as_secs_f64();
             let (rows, cmp) = bag::compare(&recorded, &answers);
