@@ -246,13 +246,15 @@ smime_sign "$build/enclaves/governance.xml" "$build/enclaves/governance.p7s"
 # ---- create_enclave, with a least-privilege policy per node --------------------------------
 # DDS topic names (rmw's mangling): rt<topic>, services rq<service>Request / rr<service>Reply.
 # Relative topics (seat/*) and node-private services move with --namespace; /clock, /rosout,
-# /parameter_events and /diagnostics are absolute. Patterns are fnmatch (DDS Security 9.4.1.3).
+# /parameter_events and /diagnostics are absolute. The run action's services are the plant's
+# services (rq/rr .../run/_action/send_goal...); its feedback and status are the plant's topics.
+# Patterns are fnmatch (DDS Security 9.4.1.3).
 node_topics() { # NODE DIRECTION -> DDS topic names, one a line
     case "$1:$2" in
         seat_plant_node:publish) printf '%s\n' \
             "rt$ns/seat/state" "rt$ns/seat/body_accelerations" "rt$ns/seat/injury_assessment" \
             "rt$ns/seat/sensors/*" rt/clock rt/rosout rt/parameter_events rt/diagnostics \
-            "rr$ns/seat_plant_node/*Reply" ;;
+            "rr$ns/seat_plant_node/*Reply" "rt$ns/seat_plant_node/run/_action/*" ;;
         seat_plant_node:subscribe) printf '%s\n' \
             "rt$ns/seat/yield_force_command" rt/parameter_events "rq$ns/seat_plant_node/*Request" ;;
         mr_controller_node:publish) printf '%s\n' \
@@ -267,7 +269,8 @@ node_topics() { # NODE DIRECTION -> DDS topic names, one a line
         # posing as the pair's servers; it may call no service).
         monitor:publish) printf '%s\n' rt/rosout rt/parameter_events "rr/*Reply" ;;
         monitor:subscribe) printf '%s\n' \
-            "rt$ns/seat/*" rt/clock rt/rosout rt/parameter_events rt/diagnostics "rq/*Request" ;;
+            "rt$ns/seat/*" rt/clock rt/rosout rt/parameter_events rt/diagnostics "rq/*Request" \
+            "rt$ns/seat_plant_node/run/_action/*" ;;
         monitor-deny:publish) printf '%s\n' "rr*/seat_plant_node/*" "rr*/mr_controller_node/*" ;;
         monitor-deny:subscribe) printf '%s\n' "rq*/seat_plant_node/*" "rq*/mr_controller_node/*" ;;
     esac | LC_ALL=C sort -u    # sorted and de-duplicated, as sros2's permissions.xsl does

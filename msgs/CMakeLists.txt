@@ -7,6 +7,8 @@ find_package(ament_cmake REQUIRED)
 find_package(rosidl_default_generators REQUIRED)
 find_package(builtin_interfaces REQUIRED)
 find_package(std_msgs REQUIRED)
+# Run.action: an action needs action_msgs (GoalInfo, GoalStatus) and unique_identifier_msgs.
+find_package(action_msgs REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/SeatState.msg"
@@ -15,7 +17,8 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/SegmentPeak.msg"
   "msg/InjuryMeasure.msg"
   "msg/InjuryAssessment.msg"
-  DEPENDENCIES builtin_interfaces std_msgs
+  "action/Run.action"
+  DEPENDENCIES builtin_interfaces std_msgs action_msgs
 )
 
 ament_export_dependencies(rosidl_default_runtime)

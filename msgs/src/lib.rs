@@ -19,6 +19,7 @@
 //! (encode/decode with the 4-byte encapsulation header) and [`mcap_rec::McapRecorder`] (MCAP files
 //! with the ROS 2 profile).
 
+pub mod action;
 pub mod bag;
 pub mod cdr;
 pub mod desc;

@@ -12,6 +12,8 @@
 //! | `seat/estimated_state` | best effort | volatile | keep last 5 | As `seat/state`, which it mirrors (the controller's estimate, for plotting against the truth). |
 //! | `/diagnostics` | reliable | volatile | keep last 10 | What diagnostic_updater publishes with: rqt_robot_monitor and the aggregator read it reliably; 1 Hz. |
 //! | `/clock` | best effort | volatile | keep last 1 | rclcpp's `ClockQoS`, what ROS 2 sim-time subscribers and `ros2 bag play --clock` use. |
+//! | `<plant>/run` action: goal, cancel, result services; feedback | reliable | volatile | keep last 10 | rcl_action's defaults (`rmw_qos_profile_services_default`, and the feedback's `rmw_qos_profile_default`), what `ros2 action` and rclpy's ActionClient use. |
+//! | `<plant>/run` action: status | reliable | transient local | keep last 1 | `rcl_action_qos_profile_status_default`: a client that joins late still sees the goal's state. |
 //!
 //! Deadline, lifespan and liveliness are left at their defaults (infinite, automatic): the
 //! plant's own counters judge timing, and a deadline would only add events nobody handles.
@@ -54,6 +56,13 @@ pub const YIELD_FORCE_COMMAND_READER: QosProfile = BASE.history(History::KeepLas
 
 /// `seat/injury_assessment`: reliable, transient local ("latched"), keep last 1.
 pub const INJURY_ASSESSMENT: QosProfile =
+    BASE.reliability_reliable(WhenFull::Wait(Duration::from_millis(100))).durability(Durability::TransientLocal);
+
+/// The run action's services and feedback: reliable, volatile, keep last 10.
+pub const ACTION_SERVICES: QosProfile =
+    BASE.reliability_reliable(WhenFull::Wait(Duration::from_millis(100))).history(History::KeepLast { depth: 10 });
+/// The run action's status: reliable, transient local, keep last 1.
+pub const ACTION_STATUS: QosProfile =
     BASE.reliability_reliable(WhenFull::Wait(Duration::from_millis(100))).durability(Durability::TransientLocal);
 
 /// The DAQ channels: sensor data, keep last 1000.

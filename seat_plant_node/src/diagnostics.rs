@@ -64,7 +64,8 @@ mod tests {
 
     #[test]
     fn diagnostics_name_the_obeyed_and_the_foreign_command_writers() {
-        let progress = RunProgress { counters: Default::default(), in_fallback: false, sim_time: 0.1 };
+        let progress =
+            RunProgress { counters: Default::default(), in_fallback: false, sim_time: 0.1, stroke: 0.0, peak_seat_deceleration: 0.0 };
         let w = |guid: &str, bound, rejected, node: Option<&str>| WriterSeen {
             guid: guid.into(),
             accepted: if bound { 10 } else { 0 },

@@ -15,6 +15,7 @@
 //! on its own OS thread over [`link::DdsLink`] ([`run::Run`]); this thread keeps the ROS side
 //! (signals, parameters, rosout, the services and /diagnostics of [`tasks`]).
 
+mod action;
 mod commands;
 mod daq;
 mod diagnostics;
@@ -139,7 +140,7 @@ impl Plant {
             commands,
             progress,
         };
-        let tasks = tasks::Tasks::spawn(&mut shell, &id, &flags, &store, endpoints, stop_signal).map_err(StartError::Dds)?;
+        let tasks = tasks::Tasks::spawn(&mut shell, &id, &flags, &store, &base, endpoints, stop_signal).map_err(StartError::Dds)?;
         let start = serde_json::json!({
             "event": "start", "node": id.fully_qualified_name(), "topics": shell.names,
             "domain_id": dds.domain_id, "localhost_only": dds.localhost_only,
@@ -149,14 +150,16 @@ impl Plant {
         Ok(Plant { shell, context, spinner, store, base, flags, tasks })
     }
 
-    /// Runs whenever one is asked for (at start-up with `autostart`, `start_run`, `~/start_run`)
-    /// until a signal or `exit_after_run`; the exit code: 2 for settings refused, 1 for a failed run.
+    /// Runs whenever one is asked for (at start-up with `autostart`, `start_run`, `~/start_run`,
+    /// `~/run`) until a signal or `exit_after_run`; the exit code: 2 for settings refused, 1 for a
+    /// failed run.
     async fn serve(&self) -> ExitCode {
         let mut first_run = true;
         let mut exit = ExitCode::SUCCESS;
         while !self.flags.stop.load(Ordering::SeqCst) {
+            let action = self.flags.action.lock().unwrap().take();
             let p = self.store.snapshot();
-            if !self.start_wanted(&p, first_run) {
+            if action.is_none() && !self.start_wanted(&p, first_run) {
                 // A run starts on `start_run := true`: wait for a parameter change (or a signal).
                 tokio::select! {
                     _ = self.store.notify.notified() => {}
@@ -165,11 +168,16 @@ impl Plant {
                 continue;
             }
             first_run = false;
+            // An action's run: its overrides for this run only (checked when it was accepted).
+            let p = action.as_ref().map_or(p.clone(), |a| action::merged(&p, &a.overrides));
             let s = match settings::run_settings(&self.base, &p) {
                 Ok(s) => s,
                 Err(e) => {
                     rosout(&self.shell.node, LogLevel::Error, &format!("run not started: {e}"));
                     exit = ExitCode::from(2);
+                    if let Some(a) = action {
+                        let _ = a.done.send(action::RunEnd { assessment: None, error: Some(e.to_string()) });
+                    }
                     if seat_node::param_bool(&p, params::EXIT_AFTER_RUN.name).unwrap_or(false) {
                         break;
                     }
@@ -177,12 +185,17 @@ impl Plant {
                 }
             };
             self.flags.running.store(true, Ordering::SeqCst);
-            let result = Run::execute(&self.shell, &s, &self.flags.stop).await;
+            // A signal raised before this point still stops the run.
+            self.flags.run_stop.store(self.flags.stop.load(Ordering::SeqCst), Ordering::SeqCst);
+            let (assessment, result) = Run::execute(&self.shell, &s, &self.flags.run_stop).await;
             self.flags.running.store(false, Ordering::SeqCst);
             *self.flags.last_error.lock().unwrap() = result.as_ref().err().map(ToString::to_string).unwrap_or_default();
             if let Err(e) = &result {
                 rosout(&self.shell.node, LogLevel::Error, &format!("run failed: {e}"));
                 exit = ExitCode::from(1);
+            }
+            if let Some(a) = action {
+                let _ = a.done.send(action::RunEnd { assessment, error: result.as_ref().err().map(ToString::to_string) });
             }
             if s.exit_after_run || result.is_err_and(|e| e.is_fatal()) {
                 break;

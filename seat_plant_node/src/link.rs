@@ -23,6 +23,10 @@ pub struct RunProgress {
     pub counters: Counters,
     pub in_fallback: bool,
     pub sim_time: f64,
+    /// z1 - z0 of the latest state [m] (the run action's feedback).
+    pub stroke: f64,
+    /// The largest -z̈1 of the run so far [m/s²].
+    pub peak_seat_deceleration: f64,
 }
 
 /// The latest period's progress (None between runs), shared with the node thread's /diagnostics.
@@ -61,6 +65,8 @@ pub struct DdsLink {
     /// Sim time of the last /clock sent in this run.
     last_clock: Option<f64>,
     last_state: Option<SeatState>,
+    /// The largest seat deceleration of the run so far, m/s² (-inf before the first state).
+    peak_seat_deceleration: f64,
     /// Sim time of the last state written, s: received commands are recorded at it.
     now: f64,
     /// Real time, once the clock has started: the run's `progress` events.
@@ -78,6 +84,7 @@ impl DdsLink {
             notices: Notices::default(),
             last_clock: None,
             last_state: None,
+            peak_seat_deceleration: f64::NEG_INFINITY,
             now: 0.0,
             events: None,
         }
@@ -90,6 +97,7 @@ impl DdsLink {
         self.run = Some(outputs);
         self.notices = notices.clone();
         (self.last_state, self.last_clock, self.events) = (None, None, None);
+        self.peak_seat_deceleration = f64::NEG_INFINITY;
         self.reader.start(f_max, notices)
     }
 
@@ -191,6 +199,7 @@ impl CommandLink for DdsLink {
         let _ = self.publishers.body.publish(body.clone());
         self.record(|n| &n.state, &state, t);
         self.record(|n| &n.body, &body, t);
+        self.peak_seat_deceleration = self.peak_seat_deceleration.max(-state.seat_acceleration);
         self.last_state = Some(state);
     }
 
@@ -233,7 +242,9 @@ impl CommandLink for DdsLink {
         let mut counters = *counters;
         // Counted by the reader thread as they come (the loop's copy is filled at the end).
         counters.commands_foreign = self.reader.admitter().rejected();
-        *self.progress.lock().unwrap() = Some(RunProgress { counters, in_fallback, sim_time: self.now });
+        let stroke = self.last_state.as_ref().map_or(0.0, |s| s.seat_position - s.floor_position);
+        let peak_seat_deceleration = self.peak_seat_deceleration;
+        *self.progress.lock().unwrap() = Some(RunProgress { counters, in_fallback, sim_time: self.now, stroke, peak_seat_deceleration });
         // Real time, every PROGRESS_EVENT_PERIOD of sim time and after the last period: the
         // counters so far, and the sim time reached against the wall clock since the clock
         // started (the tick grid keeps them within a period; a drifting loop shows here).

@@ -54,14 +54,24 @@ pub struct Run<'a> {
 }
 
 impl<'a> Run<'a> {
-    /// Runs once with settings `s` until it ends or `stop` is raised.
-    pub async fn execute(shell: &'a PlantShell, s: &'a RunSettings, stop: &Arc<AtomicBool>) -> Result<(), RunError> {
+    /// Runs once with settings `s` until it ends or `stop` is raised; the assessment it
+    /// published (None if it ended before one), and whether it failed.
+    pub async fn execute(
+        shell: &'a PlantShell,
+        s: &'a RunSettings,
+        stop: &Arc<AtomicBool>,
+    ) -> (Option<InjuryAssessment>, Result<(), RunError>) {
         let mut run = Run { shell, s, t0: Instant::now(), peers: Peers::default() };
-        let recorder = run.open_outputs()?;
+        let recorder = match run.open_outputs() {
+            Ok(r) => r,
+            Err(e) => return (None, Err(e)),
+        };
         run.await_controller().await;
         run.announce();
-        let end = run.run_loop(recorder, stop).await?;
-        run.finish(end).await
+        match run.run_loop(recorder, stop).await {
+            Ok(end) => run.finish(end).await,
+            Err(e) => (None, Err(e)),
+        }
     }
 
     fn node(&self) -> &Node {
@@ -204,7 +214,7 @@ impl<'a> Run<'a> {
     }
 
     /// The report, the recordings finished, the assessment published; then whether it failed.
-    async fn finish(mut self, end: LoopEnd) -> Result<(), RunError> {
+    async fn finish(mut self, end: LoopEnd) -> (Option<InjuryAssessment>, Result<(), RunError>) {
         let LoopEnd { outcome, scheduling, mut recorder } = end;
         if let Some(sc) = &scheduling {
             rosout(self.node(), LogLevel::Info, &format!("real-time loop ran {}, memory {}", sc.class, sc.memory));
@@ -214,7 +224,7 @@ impl<'a> Run<'a> {
             Err(e) => {
                 // The placeholder report stays: it says the run did not complete.
                 recorder.finish();
-                return Err(RunError::Loop(e));
+                return (None, Err(RunError::Loop(e)));
             }
         };
         let (summary, result) = outcome.finish(&self.s.model);
@@ -226,7 +236,7 @@ impl<'a> Run<'a> {
         recorder.flush(&result.history);
         rep.output_errors = recorder.finish();
         self.write_report(&mut rep);
-        let published = self.shell.injury.async_publish(msg).await.map_err(|e| Failure::Publish(format!("{e:?}")));
+        let published = self.shell.injury.async_publish(msg.clone()).await.map_err(|e| Failure::Publish(format!("{e:?}")));
         match serde_json::to_string(&rep) {
             Ok(line) => println!("{line}"),
             Err(e) => eprintln!("seat_plant_node: report: {e}"),
@@ -241,11 +251,7 @@ impl<'a> Run<'a> {
             failed.push(Failure::Diverged);
         }
         failed.extend(published.err());
-        if failed.is_empty() {
-            Ok(())
-        } else {
-            Err(RunError::Failed(failed))
-        }
+        (Some(msg), if failed.is_empty() { Ok(()) } else { Err(RunError::Failed(failed)) })
     }
 
     /// The run's report: the loop's results, the peers, the judgement.

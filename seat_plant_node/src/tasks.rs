@@ -1,5 +1,6 @@
-//! The plant's tasks beside its runs, each on the node's thread: the `~/start_run` service,
-//! /diagnostics once a second, the incompatible-QoS watch, and the signal that stops it.
+//! The plant's tasks beside its runs, each on the node's thread: the `~/start_run` service, the
+//! `~/run` action, /diagnostics once a second, the incompatible-QoS watch, and the signal that
+//! stops it.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
@@ -21,6 +22,12 @@ pub struct Flags {
     pub start_by_service: Arc<AtomicBool>,
     /// SIGINT/SIGTERM: stop the current run at the next period (it still reports), then exit 0.
     pub stop: Arc<AtomicBool>,
+    /// What the current run's loop watches: raised by a signal or by the run action's cancel.
+    pub run_stop: Arc<AtomicBool>,
+    /// The run action's cancel stopped (or will stop) the current run.
+    pub cancelled: Arc<AtomicBool>,
+    /// A run the `~/run` action accepted, not taken yet.
+    pub action: Arc<Mutex<Option<crate::action::ActionStart>>>,
     pub stopped: Arc<tokio::sync::Notify>,
     /// The last run's failure ("" if it did not fail).
     pub last_error: Arc<Mutex<String>>,
@@ -28,6 +35,7 @@ pub struct Flags {
 
 pub struct Tasks {
     start: JoinHandle<()>,
+    action: JoinHandle<()>,
     diagnostics: JoinHandle<()>,
     qos: JoinHandle<()>,
     signal: JoinHandle<()>,
@@ -39,11 +47,21 @@ impl Tasks {
         id: &ros_node_kit::NodeIdentity,
         flags: &Flags,
         store: &seat_node::ParameterStore,
+        base: &seat_config::Config,
         endpoints: Vec<(seat_node::qos_watch::GUID, String)>,
         signal: ShutdownSignal,
     ) -> Result<Tasks, String> {
+        let log = shell.node.logging_handle();
+        let a = crate::action::ActionNode {
+            flags: flags.clone(),
+            store: store.clone(),
+            base: base.clone(),
+            progress: shell.progress.clone(),
+            log,
+        };
         Ok(Tasks {
             start: start_service(shell, flags, store)?,
+            action: crate::action::spawn(&mut shell.node, a)?,
             diagnostics: diagnostics(shell, id, flags)?,
             qos: qos_watch(shell, endpoints),
             signal: stop_on(signal, flags),
@@ -52,10 +70,11 @@ impl Tasks {
 
     /// Stops every task; the server and the publisher go with theirs, before the node.
     pub async fn close(self) {
-        for t in [&self.signal, &self.qos, &self.start, &self.diagnostics] {
+        for t in [&self.signal, &self.qos, &self.start, &self.action, &self.diagnostics] {
             t.abort();
         }
         let _ = self.start.await;
+        let _ = self.action.await;
         let _ = self.diagnostics.await;
     }
 }
@@ -118,10 +137,11 @@ fn qos_watch(shell: &PlantShell, endpoints: Vec<(seat_node::qos_watch::GUID, Str
 }
 
 fn stop_on(mut signal: ShutdownSignal, flags: &Flags) -> JoinHandle<()> {
-    let (stop, stopped) = (flags.stop.clone(), flags.stopped.clone());
+    let (stop, run_stop, stopped) = (flags.stop.clone(), flags.run_stop.clone(), flags.stopped.clone());
     tokio::spawn(async move {
         let _ = signal.recv().await;
         stop.store(true, Ordering::SeqCst);
+        run_stop.store(true, Ordering::SeqCst);
         stopped.notify_one();
     })
 }

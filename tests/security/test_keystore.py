@@ -301,10 +301,11 @@ def test_plant_permissions(ks: Path):
                    "rt/seat/sensors/impact_velocity", "rt/clock", "rt/rosout", "rt/parameter_events",
                    "rt/diagnostics", "rr/seat_plant_node/get_parametersReply",
                    "rr/seat_plant_node/set_parametersReply", "rr/seat_plant_node/start_runReply",
-                   "ros_discovery_info"]
+                   "rr/seat_plant_node/run/_action/send_goalReply", "rt/seat_plant_node/run/_action/feedback",
+                   "rt/seat_plant_node/run/_action/status", "ros_discovery_info"]
     allowed_sub = ["rt/seat/yield_force_command", "rt/parameter_events", "ros_discovery_info",
                    "rq/seat_plant_node/get_parametersRequest", "rq/seat_plant_node/describe_parametersRequest",
-                   "rq/seat_plant_node/start_runRequest"]
+                   "rq/seat_plant_node/start_runRequest", "rq/seat_plant_node/run/_action/cancel_goalRequest"]
     for t in allowed_pub:
         assert verdict(g, "publish", t) == "ALLOW", t
     for t in allowed_sub:

@@ -201,6 +201,7 @@ pub fn startup(
 /// against the whole candidate set (`check`), unless `refuse` says no first; accepted values
 /// land in the store and raise `changed`. Re-declaring or setting an unchanged value is always
 /// accepted (ros2-client validates the declarations at node creation too).
+#[derive(Clone)]
 pub struct ParameterStore {
     pub values: std::sync::Arc<std::sync::Mutex<Vec<(String, ParameterValue)>>>,
     pub changed: std::sync::Arc<std::sync::atomic::AtomicBool>,

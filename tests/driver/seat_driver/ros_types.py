@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 from cyclonedds.idl import IdlStruct
 import cyclonedds.idl.types as t
 
-from testlib.seat_types import Header  # std_msgs/Header with its Time (tests/testlib/seat_types.py)
+from testlib.seat_types import Header, InjuryAssessment, Time  # std_msgs/Header with its Time (tests/testlib/seat_types.py)
 
 from . import params
 from .params import (NOT_SET, BOOL, INTEGER, DOUBLE, STRING, BYTE_ARRAY, BOOL_ARRAY,  # noqa: F401
@@ -187,3 +187,98 @@ def to_parameter_value(v):
 
 
 from_parameter_value = params.from_parameter_value
+
+
+# --- seat_msgs/action/Run over the wire (rosidl's action mapping: the goal, result and
+# feedback wrapped in the SendGoal / GetResult services and the FeedbackMessage topic; cancel
+# and status are action_msgs' own), as `ros2 action send_goal` and rclpy's ActionClient send.
+@dataclass
+class UUID(IdlStruct, typename="unique_identifier_msgs::msg::dds_::UUID_"):
+    uuid: t.array[t.uint8, 16]
+
+
+@dataclass
+class GoalInfo(IdlStruct, typename="action_msgs::msg::dds_::GoalInfo_"):
+    goal_id: UUID
+    stamp: Time
+
+
+@dataclass
+class GoalStatus(IdlStruct, typename="action_msgs::msg::dds_::GoalStatus_"):
+    goal_info: GoalInfo
+    status: t.int8
+
+
+@dataclass
+class GoalStatusArray(IdlStruct, typename="action_msgs::msg::dds_::GoalStatusArray_"):
+    status_list: t.sequence[GoalStatus]
+
+
+@dataclass
+class CancelGoalRequest(IdlStruct, typename="action_msgs::srv::dds_::CancelGoal_Request_"):
+    goal_info: GoalInfo
+
+
+@dataclass
+class CancelGoalResponse(IdlStruct, typename="action_msgs::srv::dds_::CancelGoal_Response_"):
+    return_code: t.int8
+    goals_canceling: t.sequence[GoalInfo]
+
+
+@dataclass
+class RunGoal(IdlStruct, typename="seat_msgs::action::dds_::Run_Goal_"):
+    suspension: str = ""
+    scenario: str = ""
+    sink_rate: t.float64 = 0.0
+    shock_duration: t.float64 = 0.0
+    pulse_shape: str = ""
+    occupant: str = ""
+    vibration_frequency: t.float64 = 0.0
+    vibration_amplitude: t.float64 = 0.0
+    run_duration: t.float64 = 0.0
+
+
+@dataclass
+class RunResult(IdlStruct, typename="seat_msgs::action::dds_::Run_Result_"):
+    assessment: InjuryAssessment
+    message: str
+
+
+@dataclass
+class RunFeedback(IdlStruct, typename="seat_msgs::action::dds_::Run_Feedback_"):
+    sim_time: t.float64
+    stroke: t.float64
+    peak_seat_deceleration: t.float64
+
+
+@dataclass
+class RunSendGoalRequest(IdlStruct, typename="seat_msgs::action::dds_::Run_SendGoal_Request_"):
+    goal_id: UUID
+    goal: RunGoal
+
+
+@dataclass
+class RunSendGoalResponse(IdlStruct, typename="seat_msgs::action::dds_::Run_SendGoal_Response_"):
+    accepted: bool
+    stamp: Time
+
+
+@dataclass
+class RunGetResultRequest(IdlStruct, typename="seat_msgs::action::dds_::Run_GetResult_Request_"):
+    goal_id: UUID
+
+
+@dataclass
+class RunGetResultResponse(IdlStruct, typename="seat_msgs::action::dds_::Run_GetResult_Response_"):
+    status: t.int8
+    result: RunResult
+
+
+@dataclass
+class RunFeedbackMessage(IdlStruct, typename="seat_msgs::action::dds_::Run_FeedbackMessage_"):
+    goal_id: UUID
+    feedback: RunFeedback
+
+
+# action_msgs/msg/GoalStatus constants.
+STATUS_ACCEPTED, STATUS_EXECUTING, STATUS_CANCELING, STATUS_SUCCEEDED, STATUS_CANCELED, STATUS_ABORTED = 1, 2, 3, 4, 5, 6
