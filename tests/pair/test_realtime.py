@@ -2,12 +2,15 @@
 controller SIGKILLed mid-crash makes the plant fall back within command_timeout."""
 import signal
 import time
+from pathlib import Path
 
 import pytest
 
 from testlib import check_counter_identities, offline_shock, p, run_plant
 
 FORCES = ["pelvis", "upper_torso_compression", "viscera"]
+# The fail-safe seat offline: the passive-MR seat with a zero yield force (fallback_yield_force 0).
+ZERO_YIELD_CONFIG = Path(__file__).with_name("zero_yield_force.toml")
 
 
 def test_realtime_1khz_run(launch):
@@ -40,17 +43,32 @@ def test_realtime_1khz_run(launch):
     assert c["commands_missing"] <= 0.5 * c["states_published"], c
     ctrl = plant.controller["counters"]
     assert ctrl["runs_started"] == 1 and 0 < ctrl["commands_sent"] <= 150, ctrl
-    # The same crash as the lockstep run (0.1 ms control period): within 5% when the loop stayed
-    # closed (no fallback, <= 10% missing). A stall of this shared VM can trip the 20 ms
-    # watchdog mid-crash (F0 = 0 for a while): then within 25% (the all-fallback seat is ~18% off).
+    # The same crash as the lockstep run (0.1 ms control period), told apart from the fail-safe
+    # seat (F0 = fallback_yield_force = 0 throughout: the passive-MR seat at zero yield force,
+    # offline; pelvis +23%, HIC15 +30%, upper torso +11%, viscera +5% against lockstep).
     lock = offline_shock(6.71, "semi-active")
-    closed = c["fallback_activations"] == 0 and c["commands_missing"] <= 0.1 * c["states_published"]
-    rel = 0.05 if closed else 0.25
-    dev = {f: rep["forces_kN"][f] / lock["forces_kN"][f] - 1 for f in FORCES}
-    print(f"realtime vs lockstep force deviation: {dev} (loop closed: {closed})")
-    for f in FORCES:
-        assert rep["forces_kN"][f] == pytest.approx(lock["forces_kN"][f], rel=rel), f
-    assert rep["hic15"] == pytest.approx(lock["hic15"], rel=rel)
+    fallback = offline_shock(6.71, "passive-mr", "--config", str(ZERO_YIELD_CONFIG))
+    measures = {f: (rep["forces_kN"][f], lock["forces_kN"][f], fallback["forces_kN"][f]) for f in FORCES}
+    measures["hic15"] = (rep["hic15"], lock["hic15"], fallback["hic15"])
+    # Closed: the watchdog never tripped. A missing command leaves the previous one held for a
+    # period (zero-order hold): 27% missing on a loaded machine moved the forces by 0.5%.
+    closed = c["fallback_activations"] == 0
+    print(f"realtime / lockstep / fallback: {measures} (loop closed: {closed})")
+    if closed:
+        # The loop stayed closed (no fallback): within 5% of lockstep, and for the
+        # measures the fail-safe moves by more than 10% (pelvis, HIC15), nearer lockstep than
+        # the fail-safe seat (a plant ignoring its controller while counting no fallback fails).
+        for f, (x, lk, fb) in measures.items():
+            assert x == pytest.approx(lk, rel=0.05), f
+            if abs(fb / lk - 1) > 0.10:
+                assert abs(x - lk) < 0.5 * abs(fb - lk), (f, x, lk, fb)
+    else:
+        # A stall of this shared VM tripped the 20 ms watchdog mid-crash (F0 = 0 for a while):
+        # every measure between the closed loop and the fail-safe seat (5% margin), and the
+        # fallback is in the counters.
+        assert c["fallback_periods"] > 0, c
+        for f, (x, lk, fb) in measures.items():
+            assert 0.95 * min(lk, fb) <= x <= 1.05 * max(lk, fb), (f, x, lk, fb)
 
 
 # Scheduling slack of this shared 2-core VM for wall-clock bounds, s.
