@@ -6,6 +6,7 @@
 //! seam): seat_plant_node implements it over DDS, [`MemoryLink`] in memory, so both timing modes
 //! are tested without DDS and the DDS tests only prove the wire.
 
+pub mod clock;
 mod link;
 mod lockstep;
 mod realtime;
@@ -93,11 +94,23 @@ pub fn run(
     link: &mut dyn CommandLink,
     stop: &AtomicBool,
 ) -> Result<Outcome, RunError> {
+    run_on(model, spec, settings, link, stop, &clock::WallClock)
+}
+
+/// [`run`] with a real-time run paced by `clock` (a test's [`clock::ManualClock`]).
+pub fn run_on(
+    model: &ModelConfig,
+    spec: RunSpec,
+    settings: &LoopSettings,
+    link: &mut dyn CommandLink,
+    stop: &AtomicBool,
+    clock: &dyn clock::Clock,
+) -> Result<Outcome, RunError> {
     let sim = Simulation::new(model, spec)?;
     let supervisor = Supervisor::new(model.mr_damper.max_yield_force, settings.fallback_yield_force);
     match settings.mode {
         Mode::Lockstep => lockstep(sim, supervisor, settings, link, stop),
-        Mode::Realtime => realtime(sim, supervisor, settings, link, stop),
+        Mode::Realtime => realtime(sim, supervisor, settings, link, stop, clock),
     }
 }
 

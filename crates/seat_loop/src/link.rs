@@ -62,6 +62,8 @@ pub type Responder = Box<dyn FnMut(&SeatSample) -> Option<Command> + Send>;
 /// controller), every sample, command and notice is kept for the test to inspect.
 pub struct MemoryLink {
     responder: Responder,
+    /// When an answer arrives (the OS clock by default; a test's manual clock plus a latency).
+    stamp: Box<dyn Fn() -> Instant + Send>,
     inbox: VecDeque<(Command, Instant)>,
     last: Option<SeatSample>,
     pub sent: Vec<SeatSample>,
@@ -72,12 +74,29 @@ pub struct MemoryLink {
 
 impl MemoryLink {
     pub fn new(responder: Responder) -> Self {
-        MemoryLink { responder, inbox: VecDeque::new(), last: None, sent: Vec::new(), resent: 0, received: Vec::new(), notices: Vec::new() }
+        MemoryLink {
+            responder,
+            stamp: Box::new(Instant::now),
+            inbox: VecDeque::new(),
+            last: None,
+            sent: Vec::new(),
+            resent: 0,
+            received: Vec::new(),
+            notices: Vec::new(),
+        }
+    }
+
+    /// Answers stamped `latency` after `clock`'s now (the loop on the same clock sees a fixed
+    /// round trip, whatever the machine's load).
+    pub fn on_clock(mut self, clock: crate::clock::ManualClock, latency: std::time::Duration) -> Self {
+        use crate::clock::Clock as _;
+        self.stamp = Box::new(move || clock.now() + latency);
+        self
     }
 
     /// Queues a command as if it had arrived unasked (a late or stray one).
     pub fn inject(&mut self, c: Command) {
-        self.inbox.push_back((c, Instant::now()));
+        self.inbox.push_back((c, (self.stamp)()));
     }
 }
 
@@ -86,7 +105,7 @@ impl CommandLink for MemoryLink {
         self.sent.push(*sample);
         self.last = Some(*sample);
         if let Some(c) = (self.responder)(sample) {
-            self.inbox.push_back((c, Instant::now()));
+            self.inbox.push_back((c, (self.stamp)()));
         }
     }
 

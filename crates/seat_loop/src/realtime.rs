@@ -12,6 +12,7 @@ use std::time::{Duration, Instant};
 
 use seat_sim::{DelayLine, ForceChange, RunError, SeatSample, Simulation};
 
+use crate::clock::Clock;
 use crate::link::{CommandLink, Level};
 use crate::lockstep::{wait_for_answer, Patience};
 use crate::supervisor::{Offer, Supervisor};
@@ -45,12 +46,14 @@ struct Wall {
     next_tick: Instant,
 }
 
+/// The real-time loop on `clock` (the OS's in the nodes: [`crate::clock::WallClock`]).
 pub fn realtime(
     mut sim: Simulation,
     mut sup: Supervisor,
     s: &LoopSettings,
     link: &mut dyn CommandLink,
     stop: &AtomicBool,
+    clock: &dyn Clock,
 ) -> Result<Outcome, RunError> {
     let pace = Pace {
         controlled: sim.spec().suspension.is_controlled(),
@@ -62,15 +65,15 @@ pub fn realtime(
         passive: sim.passive_yield_force(),
     };
     let (mut line, timing) = (DelayLine::default(), TimingLog::default());
-    let mut last_valid_wall = Instant::now();
+    let mut last_valid_wall = clock.now();
     let mut sample = send_sample(&sim, &mut sup, link);
     let mut answered = false;
     if pace.controlled {
-        answered = handshake(&mut sup, s, link, &sample, &mut line);
-        last_valid_wall = Instant::now();
+        answered = handshake(&mut sup, s, link, &sample, &mut line, clock);
+        last_valid_wall = clock.now();
     }
     let mut interrupted = false;
-    let sent = Instant::now();
+    let sent = clock.now();
     let mut wall = Wall { line, timing, last_valid_wall, answered, sent, next_tick: sent + pace.period };
     while !sim.is_finished() {
         if stop.load(Ordering::SeqCst) {
@@ -79,14 +82,14 @@ pub fn realtime(
         }
         let t = sim_time::stamp_seconds(sample.time);
         let first = sim.step_index();
-        wait_for_tick(&mut sup, link, &pace, &mut wall, (sample.seq, t), first);
-        let changes = period_changes(&mut sup, link, &pace, &mut wall, t, first);
+        wait_for_tick(&mut sup, link, &pace, &mut wall, (sample.seq, t), first, clock);
+        let changes = period_changes(&mut sup, link, &pace, &mut wall, t, first, clock);
         sim.advance_with_changes(&changes)?;
         link.after_period(&sim);
         link.progress(&sup.counters, sup.in_fallback());
         if !sim.is_finished() {
             // Taken before the write: the state's round trip starts when it goes out.
-            wall.sent = Instant::now();
+            wall.sent = clock.now();
             sample = send_sample(&sim, &mut sup, link);
         }
         wall.answered = false;
@@ -100,15 +103,22 @@ pub fn realtime(
 /// here (measured), which would trip a 20 ms watchdog at t = 0. Waits for the answer to state 0
 /// as lockstep does (bounded by lockstep_timeout); the answer takes effect at t = 0. True when
 /// it came.
-fn handshake(sup: &mut Supervisor, s: &LoopSettings, link: &mut dyn CommandLink, sample: &SeatSample, line: &mut DelayLine) -> bool {
-    let t0 = Instant::now();
+fn handshake(
+    sup: &mut Supervisor,
+    s: &LoopSettings,
+    link: &mut dyn CommandLink,
+    sample: &SeatSample,
+    line: &mut DelayLine,
+    clock: &dyn Clock,
+) -> bool {
+    let t0 = clock.now();
     let t = sim_time::stamp_seconds(sample.time);
     let handshake = Duration::from_secs_f64(s.lockstep_timeout);
     let patience = Patience { wait: handshake, full: handshake, resend: Duration::from_millis(5) };
     match wait_for_answer(sup, link, (sample.seq, t), &patience) {
         Some(((y, d), _)) => {
             line.push(0, y, d);
-            let answered_in = t0.elapsed();
+            let answered_in = clock.now().saturating_duration_since(t0);
             let ms = answered_in.as_secs_f64() * 1e3;
             link.notice(Level::Info, &format!("real-time clock started: state 0 answered in {ms:.1} ms"));
             link.clock_started(Some(answered_in));
@@ -124,11 +134,19 @@ fn handshake(sup: &mut Supervisor, s: &LoopSettings, link: &mut dyn CommandLink,
 
 /// Waits for the next tick, taking commands as they come; `state` is the current state's
 /// (seq, stamp time), `first` the physics step the period starts at.
-fn wait_for_tick(sup: &mut Supervisor, link: &mut dyn CommandLink, pace: &Pace, wall: &mut Wall, state: (u64, f64), first: u64) {
+fn wait_for_tick(
+    sup: &mut Supervisor,
+    link: &mut dyn CommandLink,
+    pace: &Pace,
+    wall: &mut Wall,
+    state: (u64, f64),
+    first: u64,
+    clock: &dyn Clock,
+) {
     let tick = wall.next_tick;
     loop {
         take_commands(sup, link, pace, wall, state, first);
-        let now = Instant::now();
+        let now = clock.now();
         if now >= tick {
             let late = now - tick;
             wall.timing.tick_lateness(late.as_secs_f64());
@@ -145,7 +163,7 @@ fn wait_for_tick(sup: &mut Supervisor, link: &mut dyn CommandLink, pace: &Pace, 
         // One sleep to the tick, then one more pass over the commands: polling in between
         // only takes CPU from the DDS threads that carry the samples (measured: more lost
         // states with a 50 µs poll).
-        std::thread::sleep(tick - now);
+        clock.sleep_until(tick);
     }
 }
 
@@ -173,14 +191,22 @@ fn take_commands(sup: &mut Supervisor, link: &mut dyn CommandLink, pace: &Pace, 
 /// The yield-force changes of the period starting at step `first`: the delay line's, the
 /// fallback's once no valid command has come for `command_timeout`, or the passive force of an
 /// uncontrolled seat. Counts the state as missing when it went unanswered.
-fn period_changes(sup: &mut Supervisor, link: &mut dyn CommandLink, pace: &Pace, wall: &mut Wall, t: f64, first: u64) -> Vec<ForceChange> {
+fn period_changes(
+    sup: &mut Supervisor,
+    link: &mut dyn CommandLink,
+    pace: &Pace,
+    wall: &mut Wall,
+    t: f64,
+    first: u64,
+    clock: &dyn Clock,
+) -> Vec<ForceChange> {
     if !pace.controlled {
         return vec![ForceChange { step: 0, yield_force: pace.passive, desired_force: pace.passive }];
     }
     if !wall.answered {
         sup.counters.commands_missing += 1;
     }
-    let quiet = wall.last_valid_wall.elapsed();
+    let quiet = clock.now().saturating_duration_since(wall.last_valid_wall);
     if quiet > pace.timeout {
         let f = sup.fall_back(t, Some(quiet.as_secs_f64()), &pace.why, link);
         wall.line.clear();

@@ -1,9 +1,11 @@
 //! Both timing modes against an in-memory link, no DDS: the loop logic alone.
 
 use std::sync::atomic::AtomicBool;
+use std::time::Duration;
 
 use seat_config::Config;
-use seat_loop::{run, Command, Level, LoopSettings, MemoryLink, Mode};
+use seat_loop::clock::ManualClock;
+use seat_loop::{run, run_on, Command, Level, LoopSettings, MemoryLink, Mode};
 use seat_sim::{History, RunSpec, Suspension};
 use seat_studies::{closed_loop_delayed, offline_simulation, RclfController, SeatController};
 
@@ -158,28 +160,52 @@ fn lockstep_with_an_injected_delay_equals_the_offline_engine_with_that_delay() {
 
 #[test]
 fn realtime_in_memory_equals_the_offline_engine_with_one_step_of_delay() {
-    // An in-memory answer arrives within the first physics step of its period, so it takes
-    // effect at step 1 (0.1 ms): the real-time loop must then equal the offline loop at 1 ms
-    // with a one-step transport delay, exactly.
+    // On a manual clock, each answer arrives 30 µs after its state (within the first physics
+    // step of its period), so it takes effect at step 1 (0.1 ms): the real-time loop must then
+    // equal the offline loop at 1 ms with a one-step transport delay, exactly, and tick on time.
     let mut cfg = Config::default();
     cfg.scenario.crash.run_duration = 0.06;
     cfg.numerics.control_period = 1e-3;
     let spec = RunSpec::crash(&cfg, Suspension::SemiActive, 6.71, 0.03);
-    let mut link = controller(&cfg, f64::INFINITY);
-    let mut s = settings(Mode::Realtime);
-    // A loaded CI machine may stall a tick by tens of ms; that is not what this test is about.
-    s.command_timeout = 5.0;
-    let t0 = std::time::Instant::now();
-    let out = run(&cfg.model, spec.clone(), &s, &mut link, &AtomicBool::new(false)).unwrap();
-    let wall = t0.elapsed().as_secs_f64();
-    assert!(wall >= 0.059, "60 periods of 1 ms took {wall} s: not paced by the wall clock");
+    let clock = ManualClock::default();
+    let mut link = controller(&cfg, f64::INFINITY).on_clock(clock.clone(), Duration::from_micros(30));
+    let out = run_on(&cfg.model, spec.clone(), &settings(Mode::Realtime), &mut link, &AtomicBool::new(false), &clock).unwrap();
+    // Paced: 60 periods of 1 ms on the loop's clock, each tick on time.
+    assert_eq!(clock.elapsed(), Duration::from_millis(60));
     let c = out.supervisor.counters;
-    assert_eq!((c.states_published, c.commands_missing, c.fallback_activations), (60, 0, 0));
+    assert_eq!((c.states_published, c.commands_missing, c.fallback_activations, c.overruns), (60, 0, 0, 0));
     let mut ctl = RclfController::from_model(&cfg.model).unwrap();
     assert_same_history(out.sim.history(), closed_loop_delayed(&cfg.model, spec, &mut ctl, 1).unwrap().history());
     let t = out.timing.summary();
     assert_eq!(t.applied_delay_s.unwrap().max, 1e-4);
-    assert!(t.round_trip_s.unwrap().count == 59 && t.tick_lateness_s.unwrap().count == 60, "{t:?}");
+    assert_eq!(t.tick_lateness_s.unwrap().max, 0.0);
+    let rt = t.round_trip_s.unwrap();
+    assert!(rt.count == 59 && (rt.max - 30e-6).abs() < 1e-12, "{t:?}");
+}
+
+#[test]
+fn realtime_on_a_manual_clock_falls_back_exactly_one_timeout_after_the_last_answer() {
+    // The watchdog on the loop's clock: answers stop after the state at 30 ms; with a 10 ms
+    // command_timeout the first fallback period is the first tick more than 10 ms after the last
+    // answer's arrival (30 ms + 30 µs): the tick at 41 ms, ending the period of the state at
+    // 40 ms, which runs on the fail-safe; nothing earlier.
+    let mut cfg = Config::default();
+    cfg.scenario.crash.run_duration = 0.06;
+    cfg.numerics.control_period = 1e-3;
+    let spec = RunSpec::crash(&cfg, Suspension::SemiActive, 6.71, 0.03);
+    let clock = ManualClock::default();
+    let mut link = controller_quiet(&cfg, 0.0305, f64::INFINITY).on_clock(clock.clone(), Duration::from_micros(30));
+    let mut s = settings(Mode::Realtime);
+    s.command_timeout = 0.01;
+    let out = run_on(&cfg.model, spec, &s, &mut link, &AtomicBool::new(false), &clock).unwrap();
+    let (sum, _) = out.finish(&cfg.model);
+    let c = sum.counters;
+    assert_eq!(c.fallback_activations, 1, "{c:?}");
+    let ev = sum.fallback_times.events[0];
+    assert!((ev.at_s - 0.040).abs() < 1e-9 && ev.last_valid_s.is_some_and(|t| (t - 0.030).abs() < 1e-9), "{ev:?}");
+    let latency = ev.wall_latency_s.unwrap();
+    assert!((latency - (0.011 - 30e-6)).abs() < 1e-9, "{latency}");
+    assert_eq!(c.fallback_periods, 20, "{c:?}");
 }
 
 #[test]
