@@ -82,14 +82,15 @@ pub struct AnswerRow {
     pub difference_n: Option<f64>,
 }
 
-/// The comparison of a replay's answers with the recorded commands.
+/// The comparison of a replay's answers with a reference: the recorded commands (`--bag`) or
+/// the offline answers (`--drop`).
 #[derive(Debug, Default, PartialEq, serde::Serialize)]
 pub struct Comparison {
     pub states: usize,
     pub answered: usize,
-    /// Answers equal to the recorded command to the bit.
+    /// Answers equal to the reference to the bit.
     pub identical: usize,
-    /// The largest |answer - recorded| over the states both have, N.
+    /// The largest |answer - reference| over the states both have, N.
     pub max_abs_difference_n: f64,
 }
 

@@ -6,7 +6,10 @@
 //! `seat/sensors/impact_velocity` (geometry_msgs/TwistStamped, latched) and, per frame after
 //! impact, a `seat/state` tick (header and seq; every value NaN: a rig measures none of them).
 //! mr_controller_node with `input:=sensors` answers each tick; the commands are recorded, not
-//! applied (open loop): the way a lab checks a controller on real data before a live drop.
+//! applied (open loop): the way a lab checks a controller on real data before a live drop. Each
+//! answer is set beside the one the default estimator and law give offline on the same frames
+//! (`seat_studies::sensed::replay_drop`): with `--lockstep` (each frame once the previous tick
+//! is answered) an unchanged controller gives the same commands to the bit.
 //!
 //!
 //! With `--bag DIR` it replays a recorded run instead (the plant's rosbag2 directory, as `ros2
@@ -16,7 +19,7 @@
 //! controller gives the same commands to the bit).
 //!
 //! ```text
-//! seat_rig_bridge --drop drop.csv [--impact-velocity 6.71] [--speed 1] --out commands.csv
+//! seat_rig_bridge --drop drop.csv [--impact-velocity 6.71] [--lockstep | --speed 1] --out commands.csv
 //! seat_rig_bridge --bag out/semi-active [--lockstep | --speed 0.1] --out answers.csv
 //! ```
 
@@ -78,9 +81,10 @@ struct Args {
     /// A recorded run to replay instead: the plant's rosbag2 directory (<output_dir>/<suspension>)
     #[arg(long, value_name = "DIR")]
     bag: Option<PathBuf>,
-    /// With --bag: send each state once the previous one is answered (re-sent every 5 ms until
-    /// it is), as the plant's lockstep mode does, instead of at the recorded pace
-    #[arg(long, requires = "bag")]
+    /// Send each state (with --drop: each frame's samples, then its tick) once the previous one
+    /// is answered (re-sent every 5 ms until it is), as the plant's lockstep mode does, instead
+    /// of at the recorded pace
+    #[arg(long)]
     lockstep: bool,
     /// Light-gate impact velocity, m/s downward [default: impact_velocity_m_s of the JSON beside
     /// the CSV (drop.json for drop.csv)]
@@ -90,7 +94,8 @@ struct Args {
     #[arg(long, default_value_t = 1.0)]
     speed: f64,
     /// Where the answers go: CSV time_s, state_seq, yield_force_n, desired_force_n (empty when
-    /// unanswered); with --bag also recorded_yield_force_n, difference_n
+    /// unanswered), then with --bag recorded_yield_force_n, with --drop offline_yield_force_n
+    /// (the same estimator and law run in-process on the same frames), and difference_n
     #[arg(long, value_name = "CSV")]
     out: PathBuf,
     /// Wait this long for the controller to match, s
@@ -295,16 +300,26 @@ async fn replay(ep: &Endpoints, frames: &[DropFrame], v0: f64, args: &Args) -> R
     for (i, f) in frames.iter().enumerate().skip(first_after + 1) {
         // Paced from impact: the frame at t goes out t / speed after the first one.
         let due = start + Duration::from_secs_f64((f.time_s - frames[first_after].time_s).max(0.0) / args.speed);
-        if let Some(wait) = due.checked_duration_since(Instant::now()) {
+        if let Some(wait) = due.checked_duration_since(Instant::now()).filter(|_| !args.lockstep) {
             std::thread::sleep(wait);
         }
         for s in f.samples() {
             ep.publish(s);
         }
         let seq = (i - first_after) as u64;
-        let _ = ep.ticks.publish(tick(f, seq));
         seq_times.push((seq, f.time_s));
-        ep.take(&mut answers);
+        if args.lockstep {
+            let give_up = Instant::now() + Duration::from_secs(1);
+            loop {
+                let _ = ep.ticks.publish(tick(f, seq));
+                if ep.answer_to(seq, Duration::from_millis(5), &mut answers).await || Instant::now() > give_up {
+                    break;
+                }
+            }
+        } else {
+            let _ = ep.ticks.publish(tick(f, seq));
+            ep.take(&mut answers);
+        }
     }
     // Stragglers: answers still on their way.
     let end = Instant::now() + Duration::from_millis(500);
@@ -373,23 +388,40 @@ fn write_bag_answers(path: &Path, rows: &[bag::AnswerRow]) -> Result<(), BridgeE
 }
 
 /// The answers CSV: one row per tick (time_s, state_seq, yield_force_n, desired_force_n, the
-/// forces empty when unanswered); returns how many were answered.
-fn write_answers(path: &Path, r: &Replay) -> Result<usize, BridgeError> {
+/// forces empty when unanswered, then the offline answer and the difference); returns how many
+/// were answered and how they compare with the offline ones.
+fn write_answers(path: &Path, r: &Replay, offline: &[f64]) -> Result<(usize, bag::Comparison), BridgeError> {
     let mut w = csv::Writer::from_path(path).map_err(|source| BridgeError::CreateAnswers { path: path.to_path_buf(), source })?;
-    w.write_record(["time_s", "state_seq", "yield_force_n", "desired_force_n"])?;
-    let mut answered = 0;
+    w.write_record(["time_s", "state_seq", "yield_force_n", "desired_force_n", "offline_yield_force_n", "difference_n"])?;
+    let mut cmp = bag::Comparison { states: r.seq_times.len(), ..Default::default() };
+    let cell = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
     for (seq, t) in &r.seq_times {
-        let (y, d) = match r.answers.get(seq) {
-            Some(c) => {
-                answered += 1;
-                (c.yield_force.to_string(), c.desired_force.to_string())
-            }
-            None => (String::new(), String::new()),
-        };
-        w.write_record([t.to_string(), seq.to_string(), y, d])?;
+        let now = r.answers.get(seq);
+        let then = offline.get(*seq as usize).copied();
+        let difference = now.zip(then).map(|(a, b)| a.yield_force - b);
+        if let (Some(a), Some(b), Some(d)) = (now, then, difference) {
+            cmp.identical += (a.yield_force.to_bits() == b.to_bits()) as usize;
+            cmp.max_abs_difference_n = cmp.max_abs_difference_n.max(d.abs());
+        }
+        cmp.answered += now.is_some() as usize;
+        let (y, d) = (now.map(|c| c.yield_force), now.map(|c| c.desired_force));
+        w.write_record([t.to_string(), seq.to_string(), cell(y), cell(d), cell(then), cell(difference)])?;
     }
     w.flush()?;
-    Ok(answered)
+    Ok((cmp.answered, cmp))
+}
+
+/// The yield force the controller's defaults (estimator and the paper's law) give each tick of
+/// `frames` offline, in tick order. The frames' times as the controller reads them: rounded to
+/// the nanosecond of their stamps (a law at its switching point tells 0.2190000000000002 s from
+/// 0.219 s).
+fn offline_answers(frames: &[DropFrame], v0: f64) -> Result<Vec<f64>, BridgeError> {
+    let cfg = seat_config::Config::default();
+    let frames = frames.iter().map(|f| DropFrame { time_s: sim_time::stamp_seconds(f.time_s), ..*f }).collect();
+    let record = seat_studies::sensed::DropRecord { frames, impact_velocity: v0 };
+    let out = seat_studies::sensed::replay_drop(&cfg.model, &record, &cfg.sensors)
+        .map_err(|e| BridgeError::Input(format!("offline replay: {e}")))?;
+    Ok(out.into_iter().map(|(_, _, f)| f).collect())
 }
 
 async fn run() -> Result<(), BridgeError> {
@@ -419,9 +451,10 @@ async fn run() -> Result<(), BridgeError> {
         Input::Drop(frames, v0) => {
             ep.wait_for_controller(&node, args.startup_timeout, true).await?;
             let r = replay(&ep, &frames, v0, &args).await?;
-            let answered = write_answers(&args.out, &r)?;
             let wall = r.start.elapsed().as_secs_f64();
-            serde_json::json!({"event": "summary", "frames": frames.len(), "ticks": r.seq_times.len(), "commands": answered, "impact_velocity_m_s": v0, "wall_s": wall, "out": args.out})
+            let (answered, cmp) = write_answers(&args.out, &r, &offline_answers(&frames, v0)?)?;
+            serde_json::json!({"event": "summary", "frames": frames.len(), "ticks": r.seq_times.len(), "commands": answered, "impact_velocity_m_s": v0,
+                "lockstep": args.lockstep, "offline": cmp, "wall_s": wall, "out": args.out})
         }
         Input::Bag(recorded) => {
             ep.wait_for_controller(&node, args.startup_timeout, false).await?;
