@@ -228,12 +228,105 @@ mod tests {
         p.iter_mut().find(|(n, _)| n == name).unwrap().1 = v;
     }
 
+    /// The states a plant sends in a crash at `v0` (the semi-active seat under the paper's law,
+    /// offline), 0.1 ms apart, with one state stamped 0.95 ms before the one ahead of it (jitter
+    /// inside the default 1 ms stamp_tolerance).
+    fn crash_states(cfg: &Config, v0: f64) -> Vec<seat_msgs::msg::SeatState> {
+        use seat_sim::{RunSpec, Suspension};
+        let spec = RunSpec::crash(cfg, Suspension::SemiActive, v0, 0.03);
+        let mut law = seat_studies::RclfController::from_model(&cfg.model).unwrap();
+        let sim = seat_studies::closed_loop(&cfg.model, spec, &mut law).unwrap();
+        let h = sim.history();
+        (0..h.time.len())
+            .map(|k| seat_msgs::msg::SeatState {
+                header: seat_node::header(if k == 1000 { h.time[k] - 0.00095 - 1e-4 } else { h.time[k] }),
+                seq: k as u64,
+                floor_position: h.floor_position[k],
+                floor_velocity: h.floor_velocity[k],
+                floor_acceleration: h.floor_acceleration[k],
+                seat_position: h.position[0][k],
+                seat_velocity: h.velocity[0][k],
+                seat_acceleration: h.acceleration[0][k],
+            })
+            .collect()
+    }
+
+    /// The RCLF law's parameters that move no command at the paper's values: its unclipped u_p
+    /// (Eq. 22) is either negative or far above F_max at every state tried (the δ term keeps Ψ
+    /// large and positive), so the clipped command is F_max exactly when Lg V < 0, i.e. when
+    /// (x1 + x2)·tanh{[(x2 - w2) + λ1(x1 - w1)]λ2} > 0, whatever k1, c1, the masses or λ2 (> 0)
+    /// are. The law reads them (asserted); a change that makes any of them matter, or another
+    /// parameter stop mattering, fails this list. In alphabetical order, as declared.
+    const SATURATED_LAW_KEYS: [&str; 8] = [
+        "model.head.mass",
+        "model.mr_damper.c1",
+        "model.mr_damper.lambda2",
+        "model.pelvis.mass",
+        "model.seat.mass",
+        "model.spring.k1",
+        "model.upper_torso.mass",
+        "model.viscera.mass",
+    ];
+
+    /// The law's unclipped u_p over [`state_cloud`] (the RCLF law's; empty for the others).
+    fn unclipped(s: &Settings) -> Vec<f64> {
+        let mr_control::ControlLaw::Rclf(p) = s.law.law else { return Vec::new() };
+        let m = |st: &seat_msgs::msg::SeatState| mr_control::Measured {
+            seat_position: st.seat_position,
+            seat_velocity: st.seat_velocity,
+            floor_position: st.floor_position,
+            floor_velocity: st.floor_velocity,
+        };
+        state_cloud().iter().map(|st| mr_control::rclf_force(&p, &m(st))).collect()
+    }
+
+    /// 20,000 states spread over what a crash reaches (positions ±0.1 m, velocities ±8 m/s),
+    /// from a fixed-seed generator: where the clipped law is bang-bang along a trajectory, some of
+    /// these lie where a parameter moves its switch.
+    fn state_cloud() -> Vec<seat_msgs::msg::SeatState> {
+        let mut x = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = |scale: f64| {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            scale * ((x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0)
+        };
+        (0..20_000u64)
+            .map(|k| seat_msgs::msg::SeatState {
+                header: seat_node::header(k as f64 * 1e-4),
+                seq: k,
+                floor_position: next(0.1),
+                floor_velocity: next(8.0),
+                floor_acceleration: 0.0,
+                seat_position: next(0.1),
+                seat_velocity: next(8.0),
+                seat_acceleration: 0.0,
+            })
+            .collect()
+    }
+
+    /// What the node does with settings `s`: its responses to the paper's crash, to a 1 m/s one
+    /// and to [`state_cloud`] (at 6.71 and 1 m/s the paper's law is bang-bang, 0 or F_max at every
+    /// state), and whether the sensed input has an estimate at impact with no light-gate message.
+    fn behaviour(cfg: &Config, s: &Settings) -> (Vec<crate::responder::Response>, bool) {
+        let mut answers = Vec::new();
+        for states in [crash_states(cfg, 6.71), crash_states(cfg, 1.0), state_cloud()] {
+            let mut r = crate::responder::Responder::new(s.law, s.stamp_tolerance).unwrap();
+            answers.extend(states.iter().map(|st| r.on_state(st)));
+        }
+        let mut input = crate::sensors::SensorInput::new(&cfg.sensors.estimator, s.impact_velocity);
+        for t in [-0.001, 0.0] {
+            input.on_sample(t, seat_estimator::Reading::FloorAcceleration(seat_config::G));
+        }
+        (answers, input.estimate(0.0).is_ok())
+    }
+
     #[test]
     fn every_parameter_changes_the_law_or_is_refused_with_a_reason() {
         let cfg = Config::default();
         let defaults = defaults(&cfg, "");
         assert_eq!(defaults.iter().filter(|(n, _)| n.starts_with("model.")).count(), LAW_KEYS.len());
-        let mut refused = Vec::new();
+        let (mut refused, mut saturated) = (Vec::new(), Vec::new());
         for (name, value) in &defaults {
             if let Some(why) = refusal(name) {
                 assert!(why.contains(name.as_str()) && why.contains("start-up"), "{why}");
@@ -259,6 +352,9 @@ mod tests {
                     ParameterValue::Double(f * 0.9)
                 }
                 ("model.mr_damper.max_yield_force", ParameterValue::Double(f)) => ParameterValue::Double(f * 1.1),
+                // The law's answers in both crashes are the same for every δ from 2.7 to 300 (its
+                // robustness term moves no switching instant by a sample there): 0 removes it.
+                ("model.controller.delta_gain", _) => ParameterValue::Double(0.0),
                 (_, ParameterValue::Double(f)) => ParameterValue::Double(f * 0.9),
                 (n, v) => panic!("{n}: no other value for {v:?}"),
             };
@@ -267,8 +363,21 @@ mod tests {
             let a = settings(&cfg.model, &before).unwrap();
             let b = settings(&cfg.model, &after).unwrap_or_else(|e| panic!("{name} = {other:?} refused: {e}"));
             assert_ne!(a, b, "{name}: setting it changes nothing");
+            // ... and what the node does with it: its answers to a crash, or (impact_velocity)
+            // whether the sensed law can start without a light gate.
+            if behaviour(&cfg, &a) == behaviour(&cfg, &b) {
+                // Read by the law (its unclipped u_p moves), yet no command changes: see
+                // SATURATED_LAW_KEYS.
+                assert_ne!(unclipped(&a), unclipped(&b), "{name} = {other:?}: stored, but not even the unclipped law reads it");
+                saturated.push(name.as_str());
+            }
         }
         assert_eq!(refused, ["model_config_file", "use_sim_time", "input", "plant_writer"]);
+        assert_eq!(saturated, SATURATED_LAW_KEYS, "the parameters that change no command");
+        // Why: at the paper's values the unclipped law never lands inside (0, F_max).
+        let d = settings(&cfg.model, &defaults).unwrap();
+        let inside = unclipped(&d).iter().filter(|&&u| u > 0.0 && u < d.law.f_max).count();
+        assert_eq!(inside, 0, "states where u_p is inside (0, F_max)");
     }
 
     #[test]
