@@ -199,11 +199,11 @@ mod tests {
             ("control_period", _) => (ParameterValue::Double(2e-4), none),
             ("realtime_period", _) => (ParameterValue::Double(2e-3), vec![("mode", s("realtime"))]),
             ("physics_step", _) => (ParameterValue::Double(5e-5), none),
-            ("fallback_yield_force", _) => (ParameterValue::Double(100.0), none),
+            ("fallback_yield_force", _) => (ParameterValue::Double(100.0), vec![("mode", s("realtime"))]),
             ("command_timeout", _) => (ParameterValue::Double(0.05), vec![("mode", s("realtime"))]),
             ("realtime_scheduling", _) => (ParameterValue::Boolean(false), vec![("mode", s("realtime"))]),
             ("command_delay", _) => (ParameterValue::Double(0.002), none),
-            ("max_fallback_share", _) => (ParameterValue::Double(0.5), none),
+            ("max_fallback_share", _) => (ParameterValue::Double(0.5), vec![("mode", s("realtime"))]),
             ("clock_period", _) => (ParameterValue::Double(0.01), none),
             ("record_period", _) => (ParameterValue::Double(0.001), none),
             ("vibration_frequency" | "vibration_amplitude", ParameterValue::Double(x)) => {
@@ -224,6 +224,34 @@ mod tests {
             (_, ParameterValue::Boolean(b)) => (ParameterValue::Boolean(!b), none),
             (_, other) => panic!("{name}: no other value for {other:?}"),
         }
+    }
+
+    /// The loop's parameters that act when the controller goes quiet: changing one must change
+    /// what [`loop_behaviour`] shows. (`lockstep_timeout` is how long lockstep waits on the wall
+    /// clock, which only the pair's tests see: tests/pair/test_faults.py.)
+    const LOOP_LEVEL: [&str; 3] = ["command_timeout", "fallback_yield_force", "max_fallback_share"];
+
+    /// What the plant's loop does with `s` (in memory, real time on a manual clock) when the
+    /// paper's controller goes quiet from 20 to 60 ms: the counters, the fallback's timing, the
+    /// yield force applied, and the judgement of the run.
+    fn loop_behaviour(s: &RunSettings) -> String {
+        use seat_studies::SeatController as _;
+        assert_eq!(s.pacing.mode, seat_loop::Mode::Realtime, "the loop-level probes run in real time");
+        let mut law = RclfController::from_model(&ModelConfig::default()).unwrap();
+        let clock = seat_loop::clock::ManualClock::default();
+        let mut link = seat_loop::MemoryLink::new(Box::new(move |x| {
+            let (yield_force, desired_force) = law.command(x).ok()?;
+            let quiet = x.time >= 0.02 - 1e-9 && x.time < 0.06 - 1e-9;
+            (!quiet).then_some(seat_loop::Command { state_seq: x.seq, yield_force, desired_force })
+        }))
+        .on_clock(clock.clone(), std::time::Duration::from_micros(30));
+        let stop = std::sync::atomic::AtomicBool::new(false);
+        let out = seat_loop::run_on(&s.model, s.spec.clone(), &s.pacing, &mut link, &stop, &clock).unwrap();
+        let (summary, result) = out.finish(&s.model);
+        let info = seat_loop::RunInfo { mode: s.pacing.mode, scenario: "crash", wall_time_s: 0.0 };
+        let rep = seat_loop::RunReport::new(&info, &summary, &result);
+        let problems = crate::judge::problems(&rep, s);
+        format!("{:?} {:?} {:?} {problems:?}", rep.counters, rep.fallback_times, result.history.yield_force_command)
     }
 
     /// Parameters that feed the simulated physics: changing one must change the time history.
@@ -303,6 +331,9 @@ mod tests {
                     Suspension::ALL.iter().any(|&s| history_of(&a, s) != history_of(&b, s))
                 };
                 assert!(changed, "{name}: accepted, but no suspension's time history changes");
+            }
+            if LOOP_LEVEL.contains(&name.as_str()) {
+                assert_ne!(loop_behaviour(&a), loop_behaviour(&b), "{name}: accepted, but the loop does the same");
             }
         }
         assert_eq!(refused, ["autostart", "model_config_file"]);
