@@ -1,0 +1,55 @@
+"""The plant's parameters that shape what the node does rather than the physics, each proven by
+what it changes: the /clock schedule (publish_clock, clock_period), the CSV's rows
+(record_period), the files (output_dir) and the loop thread's scheduling (realtime_scheduling).
+(The physics parameters: seat_plant_node/src/settings.rs; the fail-safe ones over the loop in
+memory there too, and over DDS in test_faults.py / test_stall.py.) A passive-MR seat needs no
+controller, so each run is 0.05 s of sim time."""
+from rosbags.rosbag2 import Reader
+
+from testlib import p, run_plant
+
+SHORT = dict(suspension="passive-mr", run_duration=0.05)
+
+
+def counts(bag):
+    with Reader(bag) as r:
+        return {c.topic: c.msgcount for c in r.connections}
+
+
+def run(launch, out, **kw):
+    _, rep = run_plant(launch, *p(**SHORT, output_dir=out, **kw))
+    return rep
+
+
+def test_the_clock_schedule_follows_publish_clock_and_clock_period(launch, tmp_path):
+    run(launch, tmp_path / "every")
+    run(launch, tmp_path / "decimated", clock_period=0.01)
+    run(launch, tmp_path / "none", publish_clock=False)
+    # 500 periods of 0.1 ms: a /clock with every state, then one per 10 ms of sim time, then none.
+    every, decimated, none = (counts(tmp_path / d / "passive-mr") for d in ("every", "decimated", "none"))
+    assert (every["/clock"], decimated["/clock"]) == (500, 5), (every, decimated)
+    assert "/clock" not in none and none["/seat/state"] == 500, none
+
+
+def test_record_period_decimates_the_csv_and_output_dir_places_the_files(launch, tmp_path):
+    run(launch, tmp_path / "all")
+    run(launch, tmp_path / "ms", record_period=0.001)
+    rows = {d: len((tmp_path / d / "passive-mr.csv").read_text().splitlines()) - 1 for d in ("all", "ms")}
+    # Every physics step (0..0.05 s at 0.1 ms, both ends) against one row per ms of sim time.
+    assert rows == {"all": 501, "ms": 51}, rows
+    # The bag keeps every message whatever the CSV's period; each run's files are in its own
+    # output_dir and nowhere else under the test's directory.
+    assert counts(tmp_path / "ms" / "passive-mr")["/seat/state"] == 500
+    assert sorted(f.name for f in tmp_path.glob("*/passive-mr.csv")) == ["passive-mr.csv"] * 2
+    assert not list(tmp_path.glob("*.csv")) and not list(tmp_path.glob("*.mcap"))
+
+
+def test_realtime_scheduling_is_asked_for_or_not(launch, tmp_path):
+    modes = {}
+    for flag in (True, False):
+        _, rep = run_plant(launch, *p(**SHORT, mode="realtime", realtime_scheduling=flag))
+        modes[flag] = rep["timing"]["scheduling"]
+    print(f"scheduling: {modes}")
+    asked, not_asked = modes[True]["class"], modes[False]["class"]
+    assert asked == "SCHED_FIFO 50" or asked.startswith("SCHED_OTHER (SCHED_FIFO 50 refused: "), modes
+    assert not_asked.startswith("SCHED_OTHER") and "refused" not in not_asked, modes
