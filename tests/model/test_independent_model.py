@@ -2,7 +2,7 @@
 writes Eqs. 1-13 (and the semi-active law with its lag as an ODE state) plainly with scipy's
 solve_ivp (LSODA), sharing no code with the Rust engine, only the configuration `seat-testbed
 config` prints. This suite runs it as a test: every figure `seat-testbed shock --v0 6.71` reports
-for each suspension (five segment peaks, three segment forces, HIC15, max stroke) and the
+for each suspension (five segment peaks, four segment forces, HIC15, max stroke) and the
 transmissibility of every segment at three frequencies, each within the tolerance the README
 states, with the worst difference printed.
 
@@ -56,12 +56,13 @@ def test_the_crash_agrees_with_an_independent_scipy_model(scipy_model, cfg, susp
     ref = scipy_model.crash(cfg, suspension, 6.71, cfg["crash"]["duration"], OPTS)
     diffs = {f"peaks.{s}": scipy_model.rel(rust["peaks"][s]["decel_g"], ref["peaks"][s]["decel_g"]) for s in scipy_model.SEGMENTS}
     diffs.update({f"forces_kN.{k}": scipy_model.rel(rust["forces_kN"][k], ref["forces_kN"][k])
-                  for k in ("pelvis", "upper_torso_compression", "viscera")})
+                  for k in ("pelvis", "upper_torso_compression", "upper_torso_tension", "viscera")})
     diffs["hic15"] = scipy_model.rel(rust["hic15"], ref["hic15"])
     diffs["max_stroke_m"] = scipy_model.rel(rust["max_stroke_m"], ref["max_stroke_m"])
     worst = max(diffs, key=diffs.get)
-    print(f"\n{suspension}: {len(diffs)} figures, worst {100 * diffs[worst]:.3f}% ({worst})")
-    assert len(diffs) == 10
+    print(f"\n{suspension}: {len(diffs)} figures, worst {100 * diffs[worst]:.3f}% ({worst}); "
+          f"tension {rust['forces_kN']['upper_torso_tension']:.4f} / {ref['forces_kN']['upper_torso_tension']:.4f} kN")
+    assert len(diffs) == 11
     assert diffs[worst] <= CRASH_TOLERANCE, {k: f"{100 * v:.3f}%" for k, v in diffs.items()}
 
 

@@ -10,9 +10,11 @@ fn the_default_window_measures_the_rebound_and_longer_windows_change_nothing() {
     let cfg = Config::default();
     assert_eq!(cfg.scenario.crash.run_duration, 0.3);
     let runs = studies::shock(&cfg, 6.71, 0.030, &Suspension::ALL).unwrap();
-    // An independent integration of the same equations (the reference): 0.80 / 0.78 /
-    // 0.78 kN of cervical tension once the window reaches 0.2 s. Tolerance 0.01 kN: the
-    // reference is quoted to two digits.
+    // An independent integration of the same equations: bench/scipy_model.py (solve_ivp,
+    // LSODA, no code shared with the engine) gives 0.7969 / 0.7755 / 0.7849 kN of cervical
+    // tension (hydraulic, passive MR, semi-active) once the window reaches 0.2 s; suite
+    // 15-model asserts the engine within 0.16% of it (tests/model/test_independent_model.py).
+    // Here to two digits, tolerance 0.01 kN.
     for (r, want) in runs.iter().zip([0.80, 0.78, 0.78]) {
         let t = r.measures.forces_kn.upper_torso_tension;
         assert!((t - want).abs() < 0.01, "{}: tension {t} kN", r.suspension.name());
