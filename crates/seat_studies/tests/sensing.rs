@@ -38,11 +38,15 @@ fn degradation_table() {
 }
 
 #[test]
-fn a_recorded_drop_replays_to_the_closed_loop_commands() {
+fn a_recorded_drop_replays_through_the_estimator_and_the_law() {
     use seat_sim::{RunSpec, Suspension};
     use seat_studies::sensed::{record_drop, replay_drop};
-    // A semi-active drop recorded with ideal timing: replaying it gives the estimate of the
-    // truth, and commands in [0, F_max] that follow the closed loop's.
+    // A passive-MR drop as the default DAQ records it: the channels read what the instruments
+    // would, and replaying them through the estimator and the paper's law (open loop) gives
+    // commands in [0, F_max] that act. (Not the closed loop's commands: an open-loop replay of a
+    // semi-active drop differs from the commands that flew by 243 N on average, p95 623 N, since
+    // the law switches on the estimate. The replay's own determinism over DDS is asserted in
+    // tests/pair/test_sensors.py: the bridge in lockstep gives replay_drop's commands to the bit.)
     let cfg = Config::default();
     let spec = RunSpec::crash(&cfg, Suspension::PassiveMr, 6.71, 0.03);
     let rec = record_drop(&cfg, spec, &cfg.sensors).unwrap();
