@@ -53,3 +53,37 @@ def test_realtime_scheduling_is_asked_for_or_not(launch, tmp_path):
     asked, not_asked = modes[True]["class"], modes[False]["class"]
     assert asked == "SCHED_FIFO 50" or asked.startswith("SCHED_OTHER (SCHED_FIFO 50 refused: "), modes
     assert not_asked.startswith("SCHED_OTHER") and "refused" not in not_asked, modes
+
+
+def log_gap(plant, first, then):
+    """Seconds between the plant's log lines containing `first` and `then` (their rcl stamps)."""
+    stamp = {}
+    for line in plant.stderr().splitlines():
+        for key in (first, then):
+            if key in line and key not in stamp:
+                stamp[key] = float(line.split("] [", 2)[1])
+    return stamp[then] - stamp[first]
+
+
+def test_startup_timeout_is_how_long_a_run_waits_for_its_controller(launch, tmp_path):
+    # No controller: the run starts once startup_timeout has passed since the node came up
+    # (with a warning), whatever the timeout; 0.5 s of slack for this shared machine.
+    gaps = {}
+    for timeout in (0.3, 2.0):
+        plant, _ = run_plant(launch, *p(run_duration=0.05, lockstep_timeout=0.0005, startup_timeout=timeout), expect_rc=1)
+        gaps[timeout] = log_gap(plant, "seat_plant_node up", "no controller matched within startup_timeout")
+    print(f"up -> run without a controller: {gaps}")
+    for timeout, gap in gaps.items():
+        assert timeout <= gap < timeout + 0.5, gaps
+
+
+def test_discovery_settle_delays_the_first_state_after_the_controller_matched(launch, tmp_path):
+    # With a controller: the run starts discovery_settle after both directions matched.
+    gaps = {}
+    for settle in (0.0, 1.5):
+        plant, rep = run_plant(launch, *p(run_duration=0.05, discovery_settle=settle), controller=[])
+        assert rep["counters"]["commands_missing"] == 0, rep["counters"]
+        gaps[settle] = log_gap(plant, "seat_plant_node up", "run: semi-active")
+    print(f"up -> run with a controller: {gaps}")
+    # Matching takes 0.1-0.5 s here, the same for both: the difference is the settle.
+    assert gaps[1.5] >= 1.5 and 1.0 <= gaps[1.5] - gaps[0.0] < 2.0, gaps
