@@ -87,3 +87,17 @@ def test_discovery_settle_delays_the_first_state_after_the_controller_matched(la
     print(f"up -> run with a controller: {gaps}")
     # Matching takes 0.1-0.5 s here, the same for both: the difference is the settle.
     assert gaps[1.5] >= 1.5 and 1.0 <= gaps[1.5] - gaps[0.0] < 2.0, gaps
+
+
+def test_lockstep_timeout_is_how_long_a_state_waits_before_the_fail_safe(launch, tmp_path):
+    # No controller: state 0 waits lockstep_timeout for its answer, then the run is on the
+    # fail-safe and each later state waits FALLBACK_WAIT (1 ms, seat_loop's lockstep.rs) for a
+    # returning controller. So the run's wall time grows by the timeout's difference: 1 ms
+    # against 1 s here, 0.999 s apart (±0.25 s for this shared machine).
+    walls = {}
+    for timeout in (0.001, 1.0):
+        _, rep = run_plant(launch, *p(run_duration=0.05, lockstep_timeout=timeout, startup_timeout=0.1), expect_rc=1)
+        assert rep["counters"]["fallback_periods"] == 500 and rep["counters"]["fallback_activations"] == 1, rep["counters"]
+        walls[timeout] = rep["wall_time_s"]
+    print(f"lockstep wall time without a controller: {walls}")
+    assert 0.75 <= walls[1.0] - walls[0.001] < 1.25, walls
