@@ -1,9 +1,15 @@
 """The plant's parameters that shape what the node does rather than the physics, each proven by
 what it changes: the /clock schedule (publish_clock, clock_period), the CSV's rows
-(record_period), the files (output_dir) and the loop thread's scheduling (realtime_scheduling).
-(The physics parameters: seat_plant_node/src/settings.rs; the fail-safe ones over the loop in
-memory there too, and over DDS in test_faults.py / test_stall.py.) A passive-MR seat needs no
-controller, so each run is 0.05 s of sim time."""
+(record_period), the files (output_dir), the loop thread's scheduling (realtime_scheduling), when
+a run starts (startup_timeout, discovery_settle), how long lockstep waits (lockstep_timeout) and
+how long a new controller is held off (controller_rebind_after). The physics parameters:
+seat_plant_node/src/settings.rs; the fail-safe ones (command_timeout, fallback_yield_force,
+max_fallback_share) over the loop in memory there too; publish_sensors in test_sensors.py,
+controller_writer in tests/driver/test_rogue_writers.py, exit_after_run in every run here.
+A passive-MR seat needs no controller, so most runs are 0.05 s of sim time."""
+import signal
+import time
+
 from rosbags.rosbag2 import Reader
 
 from testlib import p, run_plant
@@ -101,3 +107,29 @@ def test_lockstep_timeout_is_how_long_a_state_waits_before_the_fail_safe(launch,
         walls[timeout] = rep["wall_time_s"]
     print(f"lockstep wall time without a controller: {walls}")
     assert 0.75 <= walls[1.0] - walls[0.001] < 1.25, walls
+
+
+def test_controller_rebind_after_holds_a_new_controller_off_that_long(launch, tmp_path):
+    # Real time: the controller is killed 20 ms into a 4 s run and a new one started at once. The
+    # plant obeys the new writer only once the bound one has been silent controller_rebind_after,
+    # so the run stays on the fail-safe at least that long (from ~20 ms), and a short rebind lets
+    # the new controller close the loop well before a long one does.
+    periods = {}
+    for rebind in (0.3, 2.5):
+        ctrl = launch("controller")
+        ctrl.wait_event("start", 15)
+        plant = launch("plant", *p(mode="realtime", run_duration=4.0, realtime_period=0.001, exit_after_run=True,
+                                   max_fallback_share=1.0, controller_rebind_after=rebind))
+        assert plant.wait_event("clock_started", 15)["state_0_answered"], plant.stderr_tail()
+        time.sleep(0.02)
+        ctrl.signal(signal.SIGKILL)
+        assert ctrl.wait(5) == -signal.SIGKILL
+        again = launch("controller", name=f"controller-after-{rebind}")
+        again.wait_event("start", 15)
+        assert plant.wait(30) == 0, plant.stderr_tail()
+        rep = plant.wait_event("report", 1)
+        again.stop()
+        assert rep["fallback_active_at_end"] is False, rep["counters"]
+        periods[rebind] = rep["counters"]["fallback_periods"]
+    print(f"fallback periods (1 ms each) by controller_rebind_after: {periods}")
+    assert periods[2.5] >= 2450 and periods[0.3] <= periods[2.5] - 1000, periods
