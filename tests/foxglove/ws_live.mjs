@@ -30,9 +30,13 @@ const doc = { url, server: null, channels: {}, messages: {}, decode_errors: [], 
 const bySubscription = new Map();
 let written = false;
 
-/** JSON for decoded values: 64-bit integers as strings, typed arrays as plain lists. */
+/** JSON for decoded values as read_mcap.mjs writes them: 64-bit integers as strings, typed arrays
+ * as plain lists, and the doubles JSON cannot spell (-0, NaN, ±Infinity) as {"f64": "-0" | ...}. */
 function plain(_key, value) {
   if (typeof value === "bigint") return value.toString();
+  if (typeof value === "number" && (Object.is(value, -0) || !Number.isFinite(value))) {
+    return { f64: Object.is(value, -0) ? "-0" : String(value) };
+  }
   if (ArrayBuffer.isView(value) && !(value instanceof DataView)) return Array.from(value, (v) => plain(_key, v));
   return value;
 }
