@@ -8,9 +8,9 @@
 //
 // Prints {"event": "subscribed", "topics": [...]} on stdout once every channel is subscribed;
 // on SIGTERM (or when the server closes) writes OUT.json: the server info, every channel
-// (topic, schema name, encodings, parse error) and every message received per topic (log time
-// in ns as a string, receive time in ms since the client started, the decoded message with
-// 64-bit integers as decimal strings), then exits 0.
+// (topic, schema name, encodings, the parsed definitions or the parse error) and every message
+// received per topic (log time in ns as a string, receive time in ms since the client started,
+// the decoded message with 64-bit integers as decimal strings), then exits 0.
 import { writeFileSync } from "node:fs";
 import { performance } from "node:perf_hooks";
 import wsProtocol from "@foxglove/ws-protocol"; // CommonJS: no named exports under node
@@ -58,7 +58,9 @@ client.on("advertise", (channels) => {
     const entry = { schema: ch.schemaName, schema_encoding: ch.schemaEncoding, message_encoding: ch.encoding, error: null };
     let reader = null;
     try {
-      reader = new MessageReader(parse(ch.schema, { ros2: true }));
+      const definitions = parse(ch.schema, { ros2: true });
+      entry.definitions = definitions;
+      reader = new MessageReader(definitions);
     } catch (e) {
       entry.error = String(e?.message ?? e);
     }
