@@ -6,7 +6,8 @@
   <description>
     The MR crew-seat testbed (helicopter crew seat with a magnetorheological damper, Choi and
     Wereley 2005) as ROS 2 nodes: seat_plant_node (the simulated seat, occupant and floor
-    excitation) and mr_controller_node (the semi-active yield-force law), the launch file
+    excitation) and mr_controller_node (the semi-active yield-force law), seat_foxglove_bridge
+    (the seat topics live in Foxglove over its WebSocket protocol), the launch file
     seat_testbed.launch.py and its per-suspension parameter files, and the seat-testbed
     command-line tool (the paper's studies offline, and the comparison beyond them).
   </description>

@@ -10,6 +10,9 @@ from testlib.paths import REPO, VENV_BIN
 PKG = "seat_testbed"
 PKG_DIR = REPO / "crates" / PKG
 EXECUTABLES = ("seat_plant_node", "mr_controller_node")
+# Installed beside the pair, not started by the launch file: the live view (a node of its own).
+LIVE_VIEW = "seat_foxglove_bridge"
+INSTALLED = (*EXECUTABLES, LIVE_VIEW)
 # seat_msgs (msgs/, ament_cmake + rosidl) needs ROS 2's rosidl_default_generators, builtin_interfaces
 # and std_msgs, which no registry here has: colcon lists it, the build ignores it (--packages-ignore;
 # --packages-skip would still want its install for seat_testbed's environment).

@@ -16,7 +16,7 @@ import tomllib
 
 import pytest
 
-from colconlib import EXECUTABLES, PKG, PKG_DIR, REPO, colcon, which_system_python
+from colconlib import EXECUTABLES, INSTALLED, LIVE_VIEW, PKG, PKG_DIR, REPO, colcon, which_system_python
 from testlib import base_env, compare_measures, offline_shock
 from testlib.launch_file import command_line
 from testlib.launch_file import evaluate as evaluate_launch_file
@@ -38,9 +38,9 @@ def test_the_package_is_the_workspace_crate_with_the_node_shells():
     assert "crates/seat_testbed" in root["workspace"]["members"]
     pkg = load_toml(PKG_DIR / "Cargo.toml")
     assert pkg["package"]["name"] == PKG
-    assert {b["name"] for b in pkg["bin"]} == {"seat-testbed", *EXECUTABLES}
-    for crate in NODE_CRATES:
-        assert not (REPO / crate / "src" / "main.rs").exists() and not load_toml(REPO / crate / "Cargo.toml").get("bin"), crate
+    assert {b["name"] for b in pkg["bin"]} == {"seat-testbed", *INSTALLED}
+    for crate, path in [(c, REPO / c) for c in NODE_CRATES] + [(LIVE_VIEW, REPO / "crates" / LIVE_VIEW)]:
+        assert not (path / "src" / "main.rs").exists() and not load_toml(path / "Cargo.toml").get("bin"), crate
         shell = (PKG_DIR / "src" / "bin" / f"{crate}.rs").read_text()
         assert f"{crate}::main()" in shell and shell.count("\n") < 8, shell
     assert pkg["package"]["metadata"]["ros"]["install_to_share"] == ["launch", "params"]
@@ -65,7 +65,7 @@ def test_ament_index_marker(prefix):
     assert (prefix / "share" / "ament_index" / "resource_index" / "packages" / PKG).is_file()
 
 
-@pytest.mark.parametrize("exe", (*EXECUTABLES, "seat-testbed"))
+@pytest.mark.parametrize("exe", (*INSTALLED, "seat-testbed"))
 def test_executable_installed_and_runs(prefix, exe):
     path = prefix / "lib" / PKG / exe
     assert path.is_file() and not path.is_symlink() and os.access(path, os.X_OK), path
@@ -99,7 +99,7 @@ def lookup(verb, name, env):
     return r.stdout.strip()
 
 
-@pytest.mark.parametrize("exe", EXECUTABLES)
+@pytest.mark.parametrize("exe", INSTALLED)
 def test_ros2_run_finds_the_executable(sourced_env, prefix, exe):
     assert str(prefix) in sourced_env.get("AMENT_PREFIX_PATH", "").split(os.pathsep), sourced_env.get("AMENT_PREFIX_PATH")
     assert lookup("run", exe, sourced_env) == str(prefix / "lib" / PKG / exe)

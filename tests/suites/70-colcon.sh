@@ -8,8 +8,8 @@
 #      into a new install tree, the build base kept in target/colcon/ (incremental after the
 #      first run; a first build compiles the nodes' dependency tree once more);
 #   d) the install: share/ament_index/resource_index/packages/seat_testbed, lib/seat_testbed/
-#      {seat_plant_node,mr_controller_node} (--help exits 0), share/seat_testbed/{package.xml,
-#      launch/seat_testbed.launch.py, params/*.yaml};
+#      {seat_plant_node,mr_controller_node,seat_foxglove_bridge} (--help exits 0),
+#      share/seat_testbed/{package.xml, launch/seat_testbed.launch.py, params/*.yaml};
 #   e) `ros2 run` / `ros2 launch` lookups (ros2cli's rules over Debian's ament_index_python)
 #      after sourcing install/setup.sh find those executables and the launch file;
 #   f) the installed launch file (against tests/pair/launch_stub) starts the installed pair with

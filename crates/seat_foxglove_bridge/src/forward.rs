@@ -77,20 +77,28 @@ pub fn channel<M: RosMsg>(ctx: &Arc<Context>, resolved: &str) -> Result<Arc<RawC
 /// gate), handed to a Foxglove client when it subscribes, as a late-joining ROS reader gets it.
 #[derive(Default)]
 pub struct Latched {
-    last: Mutex<HashMap<ChannelId, (Arc<RawChannel>, Vec<u8>, u64)>>,
+    last: Mutex<HashMap<ChannelId, LastMessage>>,
+}
+
+/// A latched topic's newest message, as logged.
+struct LastMessage {
+    channel: Arc<RawChannel>,
+    bytes: Vec<u8>,
+    log_time: u64,
 }
 
 impl Latched {
-    fn keep(&self, ch: &Arc<RawChannel>, bytes: &[u8], log_time: u64) {
-        self.last.lock().unwrap().insert(ch.id(), (ch.clone(), bytes.to_vec(), log_time));
+    fn keep(&self, channel: &Arc<RawChannel>, bytes: &[u8], log_time: u64) {
+        let last = LastMessage { channel: channel.clone(), bytes: bytes.to_vec(), log_time };
+        self.last.lock().unwrap().insert(channel.id(), last);
     }
 }
 
 impl ServerListener for Latched {
     fn on_subscribe(&self, client: Client, channel: ChannelView) {
         let Some(sink) = client.sink_id() else { return };
-        if let Some((ch, bytes, t)) = self.last.lock().unwrap().get(&channel.id()) {
-            ch.log_with_meta_to_sink(bytes, PartialMetadata { log_time: Some(*t) }, Some(sink));
+        if let Some(m) = self.last.lock().unwrap().get(&channel.id()) {
+            m.channel.log_with_meta_to_sink(&m.bytes, PartialMetadata { log_time: Some(m.log_time) }, Some(sink));
         }
     }
 }

@@ -141,6 +141,8 @@ fn serve(fox: &Arc<Context>, s: &params::Settings, latched: Arc<Latched>) -> Res
 }
 
 type Task = Pin<Box<dyn Future<Output = ()>>>;
+/// Each topic's counts, by its resolved name.
+type TopicCounts = Vec<(String, Arc<Counts>)>;
 
 /// What the forwarders are made from.
 struct Bridge<'a> {
@@ -153,7 +155,7 @@ struct Bridge<'a> {
 
 impl Bridge<'_> {
     /// A forwarder for every topic of the seat_msgs table, and each one's counts by name.
-    fn every_topic(mut self) -> Result<(Vec<Task>, Vec<(String, Arc<Counts>)>), StartError> {
+    fn every_topic(mut self) -> Result<(Vec<Task>, TopicCounts), StartError> {
         let mut tasks = Vec::new();
         let mut counts = Vec::new();
         self.add(&typed::SEAT_STATE, &mut tasks, &mut counts)?;
@@ -170,12 +172,7 @@ impl Bridge<'_> {
         Ok((tasks, counts))
     }
 
-    fn add<M: Stamped>(
-        &mut self,
-        topic: &Topic<M>,
-        tasks: &mut Vec<Task>,
-        counts: &mut Vec<(String, Arc<Counts>)>,
-    ) -> Result<(), StartError> {
+    fn add<M: Stamped>(&mut self, topic: &Topic<M>, tasks: &mut Vec<Task>, counts: &mut TopicCounts) -> Result<(), StartError> {
         let (dds_topic, resolved) = seat_node::create_topic(self.node, self.id, topic).map_err(|e| StartError::Dds(e.to_string()))?;
         let sub = self.node.create_subscription::<M>(&dds_topic, Some(reader_qos(topic.qos.clone()))).map_err(dds_err)?;
         let channel = forward::channel::<M>(self.fox, &resolved).map_err(|e| StartError::Dds(format!("channel {resolved}: {e}")))?;
