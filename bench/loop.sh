@@ -3,6 +3,7 @@
 # inside a private network namespace. Not part of the tests (figures, not assertions).
 #   bash bench/loop.sh [SECONDS]   (default 20; needs cyclonedds-tools for the ddsperf column)
 #   bash bench/loop.sh --secure[=SIGN] [SECONDS]   (what DDS Security costs: unsecured vs secured pair)
+#   bash bench/loop.sh --bridge [SECONDS] [RUNS]   (what the live view costs: bench/bridge.py)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 cd "$top"
@@ -14,4 +15,5 @@ if [ "${SEAT_BENCH_IN_NETNS:-}" != 1 ]; then
   exec $un -- sh -c 'ip link set lo up && ip link set lo multicast on &&
     ip route add 224.0.0.0/4 dev lo && exec bash "$0" "$@"' "$0" "$@"
 fi
+if [ "${1:-}" = --bridge ]; then shift; exec python3 bench/bridge.py "$@"; fi
 exec python3 bench/loop.py "$@"

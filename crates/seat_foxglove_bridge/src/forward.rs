@@ -1,6 +1,6 @@
 //! One topic from DDS to the Foxglove server: its channel (the topic's resolved name, its type's
 //! `ros2msg` schema from seat_msgs, message encoding `cdr`), and the forwarder that takes every
-//! sample, decimates ([`crate::decimate`]) and logs the chosen ones with log time = their stamp.
+//! sample, decimates ([`Forwarder::run`]) and logs the chosen ones with log time = their stamp.
 //!
 //! The bytes forwarded are the sample re-encoded with seat_msgs' CDR (ros2-client hands out
 //! deserialised messages only); that encoding is the wire's byte for byte (seat_msgs' golden
@@ -9,14 +9,12 @@
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
-use std::time::Instant;
+use std::time::Duration;
 
 use foxglove::websocket::{ChannelView, Client, ServerListener};
 use foxglove::{ChannelId, Context, PartialMetadata, RawChannel, Schema};
 use ros2_client::Subscription;
 use seat_msgs::RosMsg;
-
-use crate::decimate::{Decimator, Offer};
 
 /// A message's time for Foxglove: its header stamp (sim time on the seat topics, as in the
 /// plant's bag; the wall clock on /diagnostics), ns.
@@ -110,33 +108,49 @@ pub struct Forwarder<M: Stamped> {
     pub counts: Arc<Counts>,
     /// Set for a latched topic.
     pub latched: Option<Arc<Latched>>,
-    pub max_rate: f64,
+    /// 1 / max_rate.
+    pub interval: Duration,
 }
 
 impl<M: Stamped> Forwarder<M> {
-    /// Runs until the subscription fails for good (never, in practice: the caller drops it at
-    /// shutdown).
+    /// Decimation by turns: idle, it waits for a message and forwards it at once; then it sleeps
+    /// one interval (1 / max_rate) and takes everything that came meanwhile, forwarding only the
+    /// newest, until a turn finds nothing. So two messages of a topic go out at least an interval
+    /// apart (at most max_rate a second), the newest is never held back longer than an interval,
+    /// and a fast topic costs one wake-up a turn instead of one a message (the reader's history,
+    /// keep-last of the table's depth, holds the newest meanwhile). Runs until dropped.
     pub async fn run(self) {
-        let mut d = Decimator::new(self.max_rate);
         loop {
-            let taken = match d.due() {
-                Some(due) => tokio::time::timeout_at(due.into(), self.sub.async_take()).await.ok(),
-                None => Some(self.sub.async_take().await),
-            };
-            match taken {
-                Some(Ok((m, _))) => {
-                    self.counts.received.fetch_add(1, Ordering::Relaxed);
-                    if let Offer::Send(m) = d.offer(m, Instant::now()) {
-                        self.log(&m);
-                    }
+            let first = match self.sub.async_take().await {
+                Ok((m, _)) => m,
+                Err(_) => {
+                    self.counts.undecodable.fetch_add(1, Ordering::Relaxed);
+                    continue;
                 }
-                Some(Err(_)) => {
+            };
+            self.counts.received.fetch_add(1, Ordering::Relaxed);
+            let mut newest = Some(first);
+            while let Some(m) = newest {
+                self.log(&m);
+                tokio::time::sleep(self.interval).await;
+                newest = self.drain();
+            }
+        }
+    }
+
+    /// Every message waiting, counted; the newest.
+    fn drain(&self) -> Option<M> {
+        let mut newest = None;
+        loop {
+            match self.sub.take() {
+                Ok(Some((m, _))) => {
+                    self.counts.received.fetch_add(1, Ordering::Relaxed);
+                    newest = Some(m);
+                }
+                Ok(None) => return newest,
+                Err(_) => {
                     self.counts.undecodable.fetch_add(1, Ordering::Relaxed);
                 }
-                None => {}
-            }
-            if let Some(m) = d.take_due(Instant::now()) {
-                self.log(&m);
             }
         }
     }

@@ -14,7 +14,6 @@
 //! Stdout: `{"event": "start", ...}` once serving, `{"event": "exit", ...}` with each topic's
 //! counts at SIGINT/SIGTERM.
 
-pub mod decimate;
 pub mod forward;
 pub mod params;
 
@@ -98,6 +97,10 @@ async fn run() -> Result<(), StartError> {
     let mut stop = ShutdownSignal::install().map_err(startup_err)?;
     let (ros, dds, id, p) = startup()?;
     let settings = params::settings(&p).map_err(StartError::Parameters)?;
+    // Before any other thread exists: each one (the SDK's runtime, RustDDS's) inherits it.
+    if settings.background_scheduling {
+        background_scheduling();
+    }
     // The server first: a port in use costs no DDS participant.
     let fox = Context::new();
     let latched = Arc::new(Latched::default());
@@ -113,7 +116,7 @@ async fn run() -> Result<(), StartError> {
     println!(
         "{}",
         serde_json::json!({"event": "start", "node": id.fully_qualified_name(), "address": settings.address,
-            "port": server.port(), "max_rate_hz": settings.max_rate, "topics": topics})
+            "port": server.port(), "max_rate_hz": settings.max_rate, "nice": nice(), "topics": topics})
     );
     tracing::info!("serving {} topics on ws://{}:{} at most {} Hz each", counts.len(), settings.address, server.port(), settings.max_rate);
     let signal = tokio::select! {
@@ -127,6 +130,23 @@ async fn run() -> Result<(), StartError> {
     Ok(())
 }
 
+/// The nice value of a bridge in the background: CFS then gives it about a tenth of a core's
+/// share against the pair's threads (nice 0) when they compete, and wakes theirs first, yet it
+/// still runs on a machine that is busy with other work (SCHED_IDLE starved it for seconds on
+/// the loaded 2-core test machine, and a late client waited).
+pub const BACKGROUND_NICE: i32 = 10;
+
+/// Lowers the calling thread to [`BACKGROUND_NICE`] (on Linux nice is per thread, and threads
+/// it creates inherit it). Lowering one's own priority needs no privilege; a refusal is logged
+/// and the bridge runs as it is.
+fn background_scheduling() {
+    // SAFETY: plain syscalls on the calling thread (who = 0).
+    let r = unsafe { libc::setpriority(libc::PRIO_PROCESS, 0, BACKGROUND_NICE) };
+    if r != 0 {
+        tracing::warn!("background_scheduling: nice {BACKGROUND_NICE} refused ({}); running as started", std::io::Error::last_os_error());
+    }
+}
+
 /// The Foxglove WebSocket server on `address:port`, read-only (no capabilities), on its own
 /// runtime: the SDK's multi-threaded one, so serving a browser never waits on the DDS side.
 fn serve(fox: &Arc<Context>, s: &params::Settings, latched: Arc<Latched>) -> Result<WebSocketServerHandle, StartError> {
@@ -138,6 +158,12 @@ fn serve(fox: &Arc<Context>, s: &params::Settings, latched: Arc<Latched>) -> Res
     .join()
     .map_err(|_| StartError::Serve { addr: format!("{}:{}", s.address, s.port), why: "server thread panicked".into() })?;
     started.map_err(|e| StartError::Serve { addr: format!("{}:{}", s.address, s.port), why: e.to_string() })
+}
+
+/// The calling thread's nice value, as the start line reports it.
+fn nice() -> i32 {
+    // SAFETY: a plain syscall on the calling thread (who = 0).
+    unsafe { libc::getpriority(libc::PRIO_PROCESS, 0) }
 }
 
 type Task = Pin<Box<dyn Future<Output = ()>>>;
@@ -179,7 +205,8 @@ impl Bridge<'_> {
         let latched = (topic.qos.durability == Durability::TransientLocal).then(|| self.latched.clone());
         let c = Arc::new(Counts::default());
         counts.push((resolved, c.clone()));
-        tasks.push(Box::pin(Forwarder { sub, channel, counts: c, latched, max_rate: self.max_rate }.run()));
+        let interval = std::time::Duration::from_secs_f64(1.0 / self.max_rate);
+        tasks.push(Box::pin(Forwarder { sub, channel, counts: c, latched, interval }.run()));
         Ok(())
     }
 }

@@ -54,8 +54,16 @@ pub const ADDRESS: Param = Param {
     start_up_only: RESTART,
 };
 
+pub const BACKGROUND_SCHEDULING: Param = Param {
+    name: "background_scheduling",
+    kind: Kind::Flag,
+    default: |_| ParameterValue::Boolean(true),
+    description: "run every thread of the bridge at nice 10, so the view yields the CPU to the loop's threads",
+    start_up_only: RESTART,
+};
+
 /// Every parameter of the bridge, in declaration order.
-pub const PARAMETERS: [&Param; 3] = [&PORT, &MAX_RATE, &ADDRESS];
+pub const PARAMETERS: [&Param; 4] = [&PORT, &MAX_RATE, &ADDRESS, &BACKGROUND_SCHEDULING];
 
 /// The bridge reads no model parameter.
 const NO_MODEL: ModelKeys = ModelKeys::Only(&[]);
@@ -79,6 +87,7 @@ pub struct Settings {
     pub port: u16,
     /// Per topic, Hz.
     pub max_rate: f64,
+    pub background_scheduling: bool,
 }
 
 /// The settings, or the first bad parameter named with its allowed range.
@@ -93,7 +102,8 @@ pub fn settings(p: &Params) -> Result<Settings, String> {
     if address.parse::<std::net::IpAddr>().is_err() {
         return Err(format!("parameter `address`: `{address}`: allowed an IPv4 or IPv6 address (0.0.0.0, 127.0.0.1, ::)"));
     }
-    Ok(Settings { address, port: port as u16, max_rate })
+    let background_scheduling = v.flag(&BACKGROUND_SCHEDULING).map_err(|e| e.to_string())?;
+    Ok(Settings { address, port: port as u16, max_rate, background_scheduling })
 }
 
 #[cfg(test)]
