@@ -118,6 +118,10 @@ def test_the_layout_parses_and_its_panels_agree():
     for what in ("deceleration", "stroke", "yield force"):
         assert what in titles, what
     assert layout["configById"]["Table!assessment"]["topicPath"] == "/seat/injury_assessment"
+    # Plots on log time: the bridge and the recordings both log each message at its header stamp
+    # (test_live_bridge, test_foxglove), so no panel depends on how an app reads a ROS 2 stamp.
+    methods = {s["timestampMethod"] for c in layout["configById"].values() for s in c.get("paths", [])}
+    assert methods == {"receiveTime"}, methods
 
 
 def test_every_path_of_the_layout_exists_in_the_served_schemas(served):
