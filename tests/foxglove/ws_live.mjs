@@ -6,7 +6,8 @@
 //
 //   node tests/foxglove/ws_live.mjs ws://127.0.0.1:8765 OUT.json
 //
-// Prints {"event": "subscribed", "topics": [...]} on stdout once every channel is subscribed;
+// Prints {"event": "subscribed", "topics": [...]} on stdout once every channel is subscribed and
+// {"event": "first", "topic": T} when T's first message is decoded;
 // on SIGTERM (or when the server closes) writes OUT.json: the server info, every channel
 // (topic, schema name, encodings, the parsed definitions or the parse error) and every message
 // received per topic (log time in ns as a string, receive time in ms since the client started,
@@ -76,6 +77,9 @@ client.on("message", ({ subscriptionId, timestamp, data }) => {
   try {
     const bytes = new Uint8Array(data.buffer, data.byteOffset, data.byteLength);
     const msg = sub.reader.readMessage(bytes);
+    if (!doc.messages[sub.topic]) {
+      process.stdout.write(JSON.stringify({ event: "first", topic: sub.topic }) + "\n");
+    }
     (doc.messages[sub.topic] ??= []).push({ log_time: timestamp.toString(), received_ms, msg });
   } catch (e) {
     doc.decode_errors.push(`${sub.topic}: ${e?.message ?? e}`);
