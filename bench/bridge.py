@@ -21,6 +21,8 @@ CLIENT_DIR = loop.REPO / "tests" / "foxglove"
 PORT = 8765
 # A command to start the bridge under (e.g. `chrt --idle 0`), from SEAT_BENCH_BRIDGE_PREFIX.
 PREFIX = os.environ.get("SEAT_BENCH_BRIDGE_PREFIX", "").split()
+# SEAT_BENCH_NO_CLIENT=1: the bridge alone, no WebSocket client (what serving costs, apart).
+NO_CLIENT = os.environ.get("SEAT_BENCH_NO_CLIENT") == "1"
 
 
 def line_of(proc, timeout):
@@ -37,6 +39,14 @@ def with_bridge(seconds, domain, out_dir):
     bridge = subprocess.Popen([*PREFIX, loop.BIN / "seat_foxglove_bridge", "--ros-args", "-p", f"port:={PORT}"],
                               env=loop.env(domain), stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
     line_of(bridge, 15)
+    if NO_CLIENT:
+        t0, b0 = time.monotonic(), loop.cpu_s(bridge.pid)
+        rep, cpu = loop.pair_realtime(seconds, domain)[:2]
+        t1, b1 = time.monotonic(), loop.cpu_s(bridge.pid)
+        bridge.send_signal(signal.SIGTERM)
+        bridge.wait(15)
+        cpu["bridge"] = round(100 * (b1 - b0) / (t1 - t0), 1)
+        return rep, cpu, 0
     out = out_dir / f"client-{time.monotonic_ns()}.json"
     client = subprocess.Popen(["node", "ws_live.mjs", f"ws://127.0.0.1:{PORT}", str(out)], cwd=CLIENT_DIR,
                               stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
