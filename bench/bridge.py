@@ -13,6 +13,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 
 import loop
@@ -23,6 +24,7 @@ PORT = 8765
 PREFIX = os.environ.get("SEAT_BENCH_BRIDGE_PREFIX", "").split()
 # SEAT_BENCH_NO_CLIENT=1: the bridge alone, no WebSocket client (what serving costs, apart).
 NO_CLIENT = os.environ.get("SEAT_BENCH_NO_CLIENT") == "1"
+STOP_BRIDGE = NO_CLIENT and os.environ.get("SEAT_BENCH_STOP_BRIDGE") == "1"
 
 
 def line_of(proc, timeout):
@@ -40,9 +42,15 @@ def with_bridge(seconds, domain, out_dir):
                               env=loop.env(domain), stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
     line_of(bridge, 15)
     if NO_CLIENT:
+        # SEAT_BENCH_STOP_BRIDGE=1: SIGSTOP the bridge once the plant has matched it (2 s in):
+        # its readers stay matched, the writers still send to it, it takes no CPU.
+        stopper = threading.Timer(2.0, bridge.send_signal, (signal.SIGSTOP,)) if STOP_BRIDGE else None
+        if stopper:
+            stopper.start()
         t0, b0 = time.monotonic(), loop.cpu_s(bridge.pid)
         rep, cpu = loop.pair_realtime(seconds, domain)[:2]
         t1, b1 = time.monotonic(), loop.cpu_s(bridge.pid)
+        bridge.send_signal(signal.SIGCONT)
         bridge.send_signal(signal.SIGTERM)
         bridge.wait(15)
         cpu["bridge"] = round(100 * (b1 - b0) / (t1 - t0), 1)
