@@ -298,24 +298,248 @@ mod tests {
     }
 }
 
-/// [`hic`] computed as the samples come, in memory bounded by one window: for each new sample
-/// the windows ending at it are bounded first (I <= Ī over the window, average <= the largest
-/// |a| in it, so HIC <= Ī·Â^1.5) and evaluated only when that bound beats the best so far. The
-/// prefix integral and every window's value are computed exactly as [`hic`] computes them, so
-/// the result is the same (to the few ulps [`hic`]'s own pruning allows). For a run streamed to
-/// disk: no head-acceleration history is kept.
+/// Ends per block of the stream ([`HicStream`]): windows are searched once a block of this many
+/// ends has arrived, against aligned blocks of as many starts.
+const STREAM_BLOCK: usize = 32;
+
+/// Relative error allowed for a floating-point orientation test before it counts as undecided
+/// (a point then stays a hull candidate, an edge order then tries both ways). Every operand is a
+/// difference of two stored values, exact to half an ulp of itself, so a product-sum of them is
+/// within a few ulps of its true value: 1e-12 is orders of magnitude on the safe side.
+const ORIENT_TOL: f64 = 1e-12;
+
+/// Relative slack on the bounds before they prune (they are computed in floating point).
+const BOUND_SLACK: f64 = 1e-12;
+
+/// [`hic`] computed as the samples come, in memory bounded by one window plus two blocks of
+/// [`STREAM_BLOCK`] samples, and in bounded work per sample.
+///
+/// **Method.** h(i, j) = (P_j - P_i)^2.5 / (t_j - t_i)^1.5 is the perspective of the convex
+/// I ↦ I^2.5, so it is jointly convex in the window's (D, I) = (t_j - t_i, P_j - P_i), and it
+/// grows with I. Over a *tile* of windows, starts S × ends E all admissible (0 < D <= w), the
+/// points (D, I) fill the Minkowski difference E - S of the points (t, P), a convex function
+/// takes its maximum over the hull of a point set at a vertex, and one that grows with I at a
+/// vertex of its upper boundary; the upper boundary of E - S is the slope-ordered merge of the
+/// upper hull of E and the reversed lower hull of S. So a tile of |S|·|E| windows needs only
+/// the |hull S| + |hull E| - 1 windows of that merge (`merge`), exactly. Ends are taken in
+/// blocks of [`STREAM_BLOCK`]; each block is tiled against aligned blocks of starts; a tile
+/// partly outside the window (the diagonal, the 15 ms edge) is halved until its parts are
+/// wholly in or out. A tile whose bound (the module's min(Ī^2.5/D̲^1.5, Ī·Â^1.5)) cannot beat
+/// the best so far is skipped.
+///
+/// **Work.** With W samples per window and block B, an end block costs at most about
+/// 2W + 5·B·log2 B window evaluations before any pruning (full tiles 2B each, the two partial
+/// tiles O(B log B)): for HIC15 at 0.1 ms (W = 150, B = 32) at most ~35 per sample whatever the
+/// signal, against W = 150 for a plain scan; the bounds prune most of it (counted by
+/// [`HicStream::evaluations`], bounded per sample in the tests).
+///
+/// **Exactness.** Every window evaluated is computed as [`hic`] and a brute-force scan compute
+/// it (same prefix integral, same expression), and the candidate set contains a maximiser in
+/// exact arithmetic on the stored values: orientation tests that floating point cannot decide
+/// ([`ORIENT_TOL`]) keep the point or try both orders, and bounds prune only with slack. The
+/// value therefore equals the brute-force maximum within a few ulps (it is tested to 1e-12
+/// relative, and is bit-identical on every series in the tests and in the studies' runs).
 #[derive(Debug, Clone)]
 pub struct HicStream {
     w: f64,
-    /// (t, P) of the samples within a window of the newest, oldest first.
-    window: VecDeque<(f64, f64)>,
-    /// (t, |a|) with decreasing |a|: the front is the window's largest.
-    maxima: VecDeque<(f64, f64)>,
+    /// Samples from absolute index `base`: time, prefix integral, |a|.
+    t: Vec<f64>,
+    p: Vec<f64>,
+    a: Vec<f64>,
+    base: usize,
+    /// Ends before this absolute index have been searched.
+    done: usize,
     last: Option<(f64, f64)>,
     acc: f64,
     first_t: Option<f64>,
-    best: (f64, f64, f64),
+    best: StreamBest,
     non_finite: bool,
+    scratch: Scratch,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct StreamBest {
+    h: f64,
+    t1: f64,
+    t2: f64,
+    evaluations: u64,
+}
+
+/// Hull buffers reused from tile to tile (no allocation per sample once warm).
+#[derive(Debug, Clone, Default)]
+struct Scratch {
+    lower: Vec<usize>,
+    upper: Vec<usize>,
+}
+
+/// A borrowed view of the stream's samples with the search's state: the search itself.
+struct Search<'a> {
+    w: f64,
+    t: &'a [f64],
+    p: &'a [f64],
+    a: &'a [f64],
+    base: usize,
+    best: &'a mut StreamBest,
+    scratch: &'a mut Scratch,
+}
+
+/// (q - o) × (r - o) and the magnitude its rounding error is relative to.
+#[inline]
+fn orient(t: &[f64], p: &[f64], o: usize, q: usize, r: usize) -> (f64, f64) {
+    let (x1, y1) = (t[q] - t[o], p[q] - p[o]);
+    let (x2, y2) = (t[r] - t[o], p[r] - p[o]);
+    let (l, rr) = (x1 * y2, y1 * x2);
+    (l - rr, l.abs() + rr.abs())
+}
+
+impl Search<'_> {
+    #[inline]
+    fn eval(&mut self, i: usize, j: usize) {
+        let d = self.t[j] - self.t[i];
+        if d > 0.0 {
+            self.best.evaluations += 1;
+            let h = pow25_over_pow15(self.p[j] - self.p[i], d);
+            if h > self.best.h {
+                (self.best.h, self.best.t1, self.best.t2) = (h, self.t[i], self.t[j]);
+            }
+        }
+    }
+
+    /// Every window with start in [s0, s1) and end in [e0, e1) (local indices), i < j,
+    /// 0 < t_j - t_i <= w.
+    fn solve(&mut self, s0: usize, s1: usize, e0: usize, e1: usize) {
+        if s0 >= s1 || e0 >= e1 || e1 - 1 <= s0 {
+            return; // no end after a start
+        }
+        let (t, p) = (self.t, self.p);
+        let ordered = e0 >= s1; // every end after every start
+        if ordered && t[e0] - t[s1 - 1] > self.w {
+            return; // every window too long
+        }
+        let ib = p[e1 - 1] - p[s0];
+        if ib <= 0.0 {
+            return; // no acceleration anywhere in the tile's span: every window is 0
+        }
+        let dl = if ordered { t[e0] - t[s1 - 1] } else { 0.0 };
+        let mut ub = if dl > 0.0 { pow25_over_pow15(ib, dl) } else { f64::INFINITY };
+        let span = e1 - s0;
+        if ub * (1.0 + BOUND_SLACK) > self.best.h && span <= 4 * (s1 - s0).max(e1 - e0) {
+            let am = self.a[s0..e1].iter().fold(0.0f64, |m, &v| m.max(v));
+            ub = ub.min(ib * am * am.sqrt());
+        }
+        if ub * (1.0 + BOUND_SLACK) <= self.best.h {
+            return;
+        }
+        if ordered && t[e1 - 1] - t[s0] <= self.w {
+            self.merge(s0, s1, e0, e1);
+            return;
+        }
+        if s1 - s0 >= e1 - e0 {
+            let m = s0 + (s1 - s0) / 2;
+            // The later starts first: their windows are the shorter, wholly admissible ones.
+            self.solve(m, s1, e0, e1);
+            self.solve(s0, m, e0, e1);
+        } else {
+            let m = e0 + (e1 - e0) / 2;
+            self.solve(s0, s1, e0, m);
+            self.solve(s0, s1, m, e1);
+        }
+    }
+
+    /// The maximum over a tile of admissible windows (every start before every end, every
+    /// window <= w): the windows of the merge of the starts' lower hull and the ends' upper hull.
+    fn merge(&mut self, s0: usize, s1: usize, e0: usize, e1: usize) {
+        let (t, p) = (self.t, self.p);
+        let mut lower = std::mem::take(&mut self.scratch.lower);
+        let mut upper = std::mem::take(&mut self.scratch.upper);
+        // Monotone chains over points sorted by t; a point leaves only when it is certainly not
+        // a vertex (a repeated time repeats P too: the later copy is dropped).
+        lower.clear();
+        for i in s0..s1 {
+            if lower.last().is_some_and(|&k| t[k] == t[i]) {
+                continue;
+            }
+            while lower.len() >= 2 {
+                let (c, m) = orient(t, p, lower[lower.len() - 2], lower[lower.len() - 1], i);
+                if c < -ORIENT_TOL * m {
+                    lower.pop();
+                } else {
+                    break;
+                }
+            }
+            lower.push(i);
+        }
+        upper.clear();
+        for j in e0..e1 {
+            if upper.last().is_some_and(|&k| t[k] == t[j]) {
+                continue;
+            }
+            while upper.len() >= 2 {
+                let (c, m) = orient(t, p, upper[upper.len() - 2], upper[upper.len() - 1], j);
+                if c > ORIENT_TOL * m {
+                    upper.pop();
+                } else {
+                    break;
+                }
+            }
+            upper.push(j);
+        }
+        // Walk the upper hull of E forward and the lower hull of S backward, taking the edge
+        // of larger slope first (both chains' slopes decrease along the walk).
+        let (mut a, mut b) = (0usize, lower.len() - 1);
+        self.eval(lower[b], upper[a]);
+        while a + 1 < upper.len() || b > 0 {
+            let step = if a + 1 == upper.len() {
+                -1
+            } else if b == 0 {
+                1
+            } else {
+                let (dx1, dy1) = (t[upper[a + 1]] - t[upper[a]], p[upper[a + 1]] - p[upper[a]]);
+                let (dx2, dy2) = (t[lower[b]] - t[lower[b - 1]], p[lower[b]] - p[lower[b - 1]]);
+                let (l, r) = (dy1 * dx2, dy2 * dx1);
+                if l - r > ORIENT_TOL * (l.abs() + r.abs()) {
+                    1
+                } else if r - l > ORIENT_TOL * (l.abs() + r.abs()) {
+                    -1
+                } else {
+                    0
+                }
+            };
+            match step {
+                1 => a += 1,
+                -1 => b -= 1,
+                _ => {
+                    // Undecided order: both corners, then the far one.
+                    self.eval(lower[b], upper[a + 1]);
+                    self.eval(lower[b - 1], upper[a]);
+                    a += 1;
+                    b -= 1;
+                }
+            }
+            self.eval(lower[b], upper[a]);
+        }
+        self.scratch.lower = lower;
+        self.scratch.upper = upper;
+    }
+
+    /// Every window whose end is in [e0, e1) (absolute indices; all starts still held).
+    fn ends(&mut self, e0: usize, e1: usize) {
+        let (le0, le1) = (e0 - self.base, e1 - self.base);
+        // Starts that can reach the first end, in aligned blocks (the oldest first: on a pulse
+        // the long windows hold the maximum, and a good best early prunes the rest).
+        let lo = first_reaching(self.t, le0, self.w);
+        let mut s = ((lo + self.base) / STREAM_BLOCK * STREAM_BLOCK).max(self.base) - self.base;
+        while s < le1 {
+            let s_end = (s + self.base) / STREAM_BLOCK * STREAM_BLOCK + STREAM_BLOCK - self.base;
+            self.solve(s, s_end.min(le1), le0, le1);
+            s = s_end;
+        }
+    }
+}
+
+/// The first local index whose sample is within `w` of sample `e` (times non-decreasing).
+fn first_reaching(t: &[f64], e: usize, w: f64) -> usize {
+    t[..=e].partition_point(|&ti| t[e] - ti > w)
 }
 
 impl HicStream {
@@ -324,13 +548,17 @@ impl HicStream {
         assert!(max_window.is_finite() && max_window > 0.0, "HicStream: max_window must be finite and > 0, got {max_window}");
         HicStream {
             w: max_window * (1.0 + WINDOW_REL_TOL),
-            window: VecDeque::new(),
-            maxima: VecDeque::new(),
+            t: Vec::new(),
+            p: Vec::new(),
+            a: Vec::new(),
+            base: 0,
+            done: 0,
             last: None,
             acc: 0.0,
             first_t: None,
-            best: (0.0, 0.0, 0.0),
+            best: StreamBest { h: 0.0, t1: 0.0, t2: 0.0, evaluations: 0 },
             non_finite: false,
+            scratch: Scratch::default(),
         }
     }
 
@@ -354,32 +582,51 @@ impl HicStream {
             self.acc += 0.5 * (ap + a) * (t - tp);
         }
         self.last = Some((t, a));
-        let p = self.acc;
-        while self.window.front().is_some_and(|&(ti, _)| t - ti > self.w) {
-            self.window.pop_front();
+        self.t.push(t);
+        self.p.push(self.acc);
+        self.a.push(a);
+        let n = self.base + self.t.len();
+        if n - self.done == STREAM_BLOCK {
+            let (w, base, done) = (self.w, self.base, self.done);
+            let mut s = Search { w, t: &self.t, p: &self.p, a: &self.a, base, best: &mut self.best, scratch: &mut self.scratch };
+            s.ends(done, n);
+            self.done = n;
+            self.forget();
         }
-        while self.maxima.front().is_some_and(|&(ti, _)| t - ti > self.w) {
-            self.maxima.pop_front();
+    }
+
+    /// Drops the samples no later end can reach (kept from an aligned block start).
+    fn forget(&mut self) {
+        let lo = first_reaching(&self.t, self.t.len() - 1, self.w) + self.base;
+        let keep = lo / STREAM_BLOCK * STREAM_BLOCK;
+        if keep >= self.base + 4 * STREAM_BLOCK {
+            let k = keep - self.base;
+            self.t.drain(..k);
+            self.p.drain(..k);
+            self.a.drain(..k);
+            self.base = keep;
         }
-        while self.maxima.back().is_some_and(|&(_, m)| m <= a) {
-            self.maxima.pop_back();
+    }
+
+    /// (best, evaluations) including the ends not yet searched (a partial last block).
+    fn settled(&self) -> StreamBest {
+        let mut best = self.best;
+        let n = self.base + self.t.len();
+        if n > self.done {
+            let mut scratch = Scratch::default();
+            let mut s = Search { w: self.w, t: &self.t, p: &self.p, a: &self.a, base: self.base, best: &mut best, scratch: &mut scratch };
+            s.ends(self.done, n);
         }
-        self.maxima.push_back((t, a));
-        if let Some(&(_, p0)) = self.window.front() {
-            let am = self.maxima.front().map_or(0.0, |&(_, m)| m);
-            if (p - p0) * (am * am.sqrt()) > self.best.0 {
-                for &(ti, pi) in &self.window {
-                    let d = t - ti;
-                    if d > 0.0 {
-                        let h = pow25_over_pow15(p - pi, d);
-                        if h > self.best.0 {
-                            self.best = (h, ti, t);
-                        }
-                    }
-                }
-            }
+        best
+    }
+
+    /// Windows evaluated so far (each one I^2.5/D^1.5), the pending partial block included: the
+    /// search's work, for tests and benchmarks.
+    pub fn evaluations(&self) -> u64 {
+        if self.non_finite {
+            return self.best.evaluations;
         }
-        self.window.push_back((t, p));
+        self.settled().evaluations
     }
 
     /// The HIC of the samples so far, as [`hic`] reports it.
@@ -387,10 +634,11 @@ impl HicStream {
         if self.non_finite {
             return Hic { value: f64::NAN, t1: f64::NAN, t2: f64::NAN };
         }
+        let best = self.settled();
         match self.first_t {
             None => Hic { value: 0.0, t1: f64::NAN, t2: f64::NAN },
-            Some(t0) if self.best.0 <= 0.0 => Hic { value: 0.0, t1: t0, t2: t0 },
-            Some(_) => Hic { value: self.best.0, t1: self.best.1, t2: self.best.2 },
+            Some(t0) if best.h <= 0.0 => Hic { value: 0.0, t1: t0, t2: t0 },
+            Some(_) => Hic { value: best.h, t1: best.t1, t2: best.t2 },
         }
     }
 }
@@ -428,5 +676,147 @@ mod stream_tests {
         }
         assert!(streamed(&[], &[], HIC15_WINDOW).t1.is_nan());
         assert!(streamed(&[0.0, 1e-4], &[1.0, f64::NAN], HIC15_WINDOW).value.is_nan());
+    }
+
+    /// max over all admissible windows, every one evaluated (O(n·w)), as `hic` defines them.
+    fn brute(t: &[f64], a: &[f64], w: f64) -> f64 {
+        let w = w * (1.0 + WINDOW_REL_TOL);
+        let p = prefix_integral(t, a);
+        let mut best = 0.0f64;
+        for j in 0..t.len() {
+            for i in (0..j).rev() {
+                let d = t[j] - t[i];
+                if d > w {
+                    break;
+                }
+                if d > 0.0 {
+                    best = best.max(pow25_over_pow15(p[j] - p[i], d));
+                }
+            }
+        }
+        best
+    }
+
+    /// A deterministic generator (xorshift) for the noise cases.
+    fn noise(n: usize, seed: u64) -> impl Iterator<Item = f64> {
+        let mut x = seed;
+        (0..n).map(move |_| {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        })
+    }
+
+    /// The adversarial series: crash pulses (half-sine, triangle, the head's ringing pulse),
+    /// noise (uniform, spiky, on a pulse), constant, ramps up and down, a step, a comb, zeros.
+    fn cases(n: usize, dt: f64) -> Vec<(&'static str, Vec<f64>)> {
+        let t: Vec<f64> = (0..n).map(|k| k as f64 * dt).collect();
+        let pi = std::f64::consts::PI;
+        vec![
+            ("half-sine", t.iter().map(|&x| if x < 0.03 { 40.0 * (pi * x / 0.03).sin() } else { 0.0 }).collect()),
+            ("triangle", t.iter().map(|&x| 48.0 * (1.0 - (x - 0.032).abs() / 0.032).max(0.0)).collect()),
+            (
+                "ringing head",
+                t.iter()
+                    .map(|&x| 60.0 * (-((x - 0.06) / 0.01).powi(2)).exp() * (1.0 + 0.5 * (900.0 * x).sin()) - 8.0 * (300.0 * x).cos())
+                    .collect(),
+            ),
+            (
+                "two bumps",
+                t.iter().map(|&x| 20.0 * (-((x - 0.1) / 0.004).powi(2)).exp() + 5.0 * (-((x - 0.16) / 0.02).powi(2)).exp()).collect(),
+            ),
+            ("uniform noise", noise(n, 7).map(|u| 100.0 * u).collect()),
+            ("signed noise", noise(n, 11).map(|u| 200.0 * u - 100.0).collect()),
+            ("spiky noise", noise(n, 13).map(|u| if u > 0.99 { 500.0 * u } else { u }).collect()),
+            ("pulse and noise", t.iter().zip(noise(n, 17)).map(|(&x, u)| 50.0 * (pi * x / 0.1).sin().max(0.0) + 20.0 * u).collect()),
+            ("constant", vec![40.0; n]),
+            ("ramp up", t.iter().map(|&x| 1000.0 * x).collect()),
+            ("ramp down", t.iter().map(|&x| 1000.0 * (t[n - 1] - x)).collect()),
+            ("step", t.iter().map(|&x| if x < 0.05 { 1.0 } else { 80.0 }).collect()),
+            ("comb", (0..n).map(|k| if k % 37 == 0 { 300.0 } else { 0.0 }).collect()),
+            ("quadratic", t.iter().map(|&x| 1e4 * (x - 0.05).powi(2)).collect()),
+            ("zeros", vec![0.0; n]),
+        ]
+    }
+
+    #[test]
+    fn equals_brute_force_and_the_batch_on_adversarial_series() {
+        for (n, dt, w) in [(3000, 1e-4, HIC15_WINDOW), (700, 1e-4, 0.036), (997, 3e-5, HIC15_WINDOW), (400, 1e-3, 0.015)] {
+            let t: Vec<f64> = (0..n).map(|k| k as f64 * dt).collect();
+            for (name, a) in cases(n, dt) {
+                let want = brute(&t, &a, w);
+                let (b, s) = (hic(&t, &a, w), streamed(&t, &a, w));
+                let tol = 1e-12 * want;
+                assert!((s.value - want).abs() <= tol, "{name} n={n} dt={dt}: stream {} vs brute {want}", s.value);
+                assert!((b.value - want).abs() <= tol, "{name}: batch {} vs brute {want}", b.value);
+                // Observed bit-identical; the promise is the 1e-12 above.
+                assert_eq!(s.value.to_bits(), want.to_bits(), "{name} n={n} dt={dt}: {} vs {want}", s.value);
+                if want > 0.0 {
+                    let p = prefix_integral(&t, &a);
+                    let (i, j) = (t.partition_point(|&x| x < s.t1), t.partition_point(|&x| x < s.t2));
+                    assert!(s.t2 - s.t1 <= w * (1.0 + 2e-9) && s.t2 > s.t1, "{name}: window {s:?}");
+                    assert_eq!(pow25_over_pow15(p[j] - p[i], t[j] - t[i]), s.value, "{name}: the window reported gives the value");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn non_uniform_times_and_repeats() {
+        // Jittered steps with repeated instants (zero-length windows ignored).
+        let mut t = vec![0.0f64];
+        for (k, u) in noise(2500, 5).enumerate() {
+            let last = *t.last().unwrap();
+            t.push(if k % 97 == 0 { last } else { last + 2e-5 + 2e-4 * u });
+        }
+        for (name, a) in cases(t.len(), 1e-4) {
+            let want = brute(&t, &a, HIC15_WINDOW);
+            let s = streamed(&t, &a, HIC15_WINDOW);
+            assert!((s.value - want).abs() <= 1e-12 * want, "{name}: {} vs {want}", s.value);
+        }
+    }
+
+    #[test]
+    fn bounded_work_per_sample() {
+        // HIC15 at the engine's 0.1 ms over the 0.3 s crash window (W = 150 samples per window: a
+        // plain scan evaluates ~150 windows per sample). The worst case of the method is ~35 per
+        // sample whatever the series; the bounds prune most of it.
+        let (n, dt) = (3001, 1e-4);
+        let t: Vec<f64> = (0..n).map(|k| k as f64 * dt).collect();
+        let mut worst = (0.0, "");
+        for (name, a) in cases(n, dt) {
+            let mut s = HicStream::hic15();
+            let mut peak_block = 0u64;
+            let mut before = 0u64;
+            for (k, (&ti, &ai)) in t.iter().zip(&a).enumerate() {
+                s.push(ti, ai);
+                if (k + 1) % STREAM_BLOCK == 0 {
+                    let e = s.best.evaluations;
+                    peak_block = peak_block.max(e - before);
+                    before = e;
+                }
+            }
+            let per_sample = s.evaluations() as f64 / n as f64;
+            eprintln!(
+                "{name:>16}: {per_sample:6.2} evaluations per sample, worst block {:6.2} per sample",
+                peak_block as f64 / STREAM_BLOCK as f64
+            );
+            assert!(per_sample <= 12.0, "{name}: {per_sample} window evaluations per sample");
+            assert!(peak_block as f64 <= 40.0 * STREAM_BLOCK as f64, "{name}: a block took {peak_block} evaluations");
+            if per_sample > worst.0 {
+                worst = (per_sample, name);
+            }
+        }
+        eprintln!("worst: {worst:?}");
+        // A longer run does not cost more per sample: the work is per sample, not per run.
+        let long: Vec<f64> = (0..30_000).map(|k| k as f64 * dt).collect();
+        let mut s = HicStream::hic15();
+        for ((&ti, u), k) in long.iter().zip(noise(30_000, 3)).zip(0..) {
+            s.push(ti, 30.0 * u + if k % 5000 < 300 { 40.0 } else { 0.0 });
+        }
+        assert!(s.evaluations() <= 12 * 30_000, "{}", s.evaluations());
+        // Memory: one window plus a few blocks, not the run.
+        assert!(s.t.len() <= 150 + 6 * STREAM_BLOCK, "{} samples held", s.t.len());
     }
 }
