@@ -187,9 +187,15 @@ pub struct DriStream {
     last: Option<(f64, f64, State)>,
     /// (time, δ) of the largest compression so far.
     best: Option<(f64, f64)>,
-    cache: Option<StepCache>,
+    /// The transition matrices of the last [`STEP_CACHES`] step sizes met (a k·dt grid has a
+    /// handful of distinct steps in its last bits); replaced round-robin.
+    cache: Vec<StepCache>,
+    next_slot: usize,
     samples: usize,
 }
+
+/// Step sizes whose transition matrices a [`DriStream`] keeps.
+const STEP_CACHES: usize = 8;
 
 impl DriStream {
     /// A spine at rest, no sample yet.
@@ -225,10 +231,21 @@ impl DriStream {
 
     /// Integrates one interval of length `h` from `t0`, updating the peak; returns the end state.
     fn advance(&mut self, t0: f64, h: f64, iv: Interval) -> State {
-        if self.cache.as_ref().is_none_or(|c| c.h != h) {
-            self.cache = Some(StepCache::new(h));
-        }
-        let cache = self.cache.as_ref().expect("cache was just set");
+        // The same matrices for the same step in every bit: the cache changes no result.
+        let slot = match self.cache.iter().position(|c| c.h.to_bits() == h.to_bits()) {
+            Some(k) => k,
+            None if self.cache.len() < STEP_CACHES => {
+                self.cache.push(StepCache::new(h));
+                self.cache.len() - 1
+            }
+            None => {
+                let k = self.next_slot;
+                self.next_slot = (k + 1) % STEP_CACHES;
+                self.cache[k] = StepCache::new(h);
+                k
+            }
+        };
+        let cache = &self.cache[slot];
         let m = cache.sub.len();
         let (mut tau_prev, mut x_prev) = (0.0, iv.x0);
         let mut best = self.best.expect("a first sample precedes any interval");

@@ -39,6 +39,10 @@ pub enum Recording {
     /// measures computed as they come ([`crate::MeasureStream`]), so memory stays flat however
     /// long the run (the node's real-time runs, streamed to their CSV).
     Stream,
+    /// Only the measures, computed as the steps come: no history, no rows handed out (the
+    /// studies that return measures alone: the sweep, the comparison, the bound). The same
+    /// measures as `Full` and `Stream`, bit for bit.
+    Measures,
 }
 
 impl RunSpec {
@@ -177,7 +181,7 @@ impl Simulation {
         let recorded = ((spec.duration - record_from.max(0.0)) / spec.time_step).max(0.0);
         let n = (recorded as usize).min((periods * steps_per_period) as usize) + 1;
         let floor_now = spec.excitation.at(0.0);
-        let streamed = spec.recording == Recording::Stream;
+        let streamed = matches!(spec.recording, Recording::Stream | Recording::Measures);
         let stream = streamed.then(|| crate::MeasureStream::new(cfg, &plant));
         Ok(Simulation {
             spec,
@@ -291,7 +295,9 @@ impl Simulation {
                 lumbar_load_n: f.spine,
             };
             m.push(&row);
-            self.stream_rows.push(row);
+            if self.spec.recording == Recording::Stream {
+                self.stream_rows.push(row);
+            }
             return;
         }
         let h = &mut self.history;
@@ -416,7 +422,8 @@ impl Simulation {
         kept.chain(streamed)
     }
 
-    /// Ends the run and computes its measures (needs [`Recording::Full`]).
+    /// Ends the run and computes its measures (needs [`Recording::Full`], `Stream` or
+    /// `Measures`).
     pub fn finish(self, cfg: &ModelConfig) -> RunResult {
         let measures = match (&self.stream, self.spec.recording) {
             (Some(m), _) => m.measures(),
@@ -457,6 +464,14 @@ impl DelayLine {
     /// `first` and `steps` long, as steps of that period (an overdue one at step 0).
     pub fn take_period(&mut self, first: u64, steps: u64) -> Vec<ForceChange> {
         let mut out = Vec::new();
+        self.take_period_into(first, steps, &mut out);
+        out
+    }
+
+    /// [`DelayLine::take_period`] into `out` (cleared first): a loop that reuses one buffer
+    /// allocates nothing per period.
+    pub fn take_period_into(&mut self, first: u64, steps: u64, out: &mut Vec<ForceChange>) {
+        out.clear();
         while let Some(&(at, yield_force, desired_force)) = self.pending.front() {
             if at >= first + steps {
                 break;
@@ -464,7 +479,6 @@ impl DelayLine {
             self.pending.pop_front();
             out.push(ForceChange { step: at.saturating_sub(first), yield_force, desired_force });
         }
-        out
     }
 
     /// Forgets every command in flight (the fail-safe took over).

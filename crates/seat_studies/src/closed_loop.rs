@@ -60,16 +60,19 @@ pub fn closed_loop_delayed(
     let mut sim = Simulation::new(model, spec)?;
     let controlled = sim.spec().suspension.is_controlled();
     let mut line = DelayLine::default();
+    // One buffer for every period's changes: nothing is allocated per step.
+    let mut changes = Vec::with_capacity(4);
     while !sim.is_finished() {
         let first = sim.step_index();
-        let changes = if controlled {
+        if controlled {
             let (f0, desired) = controller.command(&sim.sample_now())?;
             line.push(first + delay_steps, f0, desired);
-            line.take_period(first, sim.steps_per_period())
+            line.take_period_into(first, sim.steps_per_period(), &mut changes);
         } else {
             let f0 = sim.passive_yield_force();
-            vec![ForceChange { step: 0, yield_force: f0, desired_force: f0 }]
-        };
+            changes.clear();
+            changes.push(ForceChange { step: 0, yield_force: f0, desired_force: f0 });
+        }
         sim.advance_with_changes(&changes)?;
     }
     Ok(sim)

@@ -82,7 +82,7 @@ pub fn run_case(
 ) -> Result<CaseResult, RunError> {
     let cfg = case_config(base, occupant, pulse, sink_rate);
     let told_model = told.map_or_else(|| cfg.model.clone(), |o| o.apply(&base.model));
-    let measures = simulate(&cfg, law_name, &told_model, Recording::Stream)?.finish(&cfg.model).measures;
+    let measures = simulate(&cfg, law_name, &told_model, Recording::Measures)?.finish(&cfg.model).measures;
     let c = &cfg.scenario.crash;
     Ok(CaseResult {
         case: Case {
@@ -205,7 +205,7 @@ pub struct Bound {
 pub fn run_history(cfg: &Config, forces: &[f64], segment: f64) -> Result<RunMeasures, RunError> {
     let c = &cfg.scenario.crash;
     let mut spec = RunSpec::crash(cfg, Suspension::SemiActive, c.sink_rate, c.duration);
-    spec.recording = Recording::Stream;
+    spec.recording = Recording::Measures;
     let mut sim = Simulation::new(&cfg.model, spec)?;
     while !sim.is_finished() {
         let i = ((sim.time() / segment + 1e-9).floor() as usize).min(forces.len() - 1);

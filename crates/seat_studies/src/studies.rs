@@ -5,7 +5,7 @@
 use injury::{first_crossing, rms_over, Thresholds};
 use rayon::prelude::*;
 use seat_config::Config;
-use seat_sim::{ForcesKn, RunError, RunMeasures, RunResult, RunSpec, Suspension};
+use seat_sim::{ForcesKn, Recording, RunError, RunMeasures, RunResult, RunSpec, Suspension};
 use serde::Serialize;
 
 use crate::closed_loop::{offline_run, offline_simulation};
@@ -87,7 +87,10 @@ pub fn sweep(
     let rows: Vec<(Suspension, SweepRow)> = jobs
         .par_iter()
         .map(|&(s, v0)| {
-            let r = offline_run(cfg, RunSpec::crash(cfg, s, v0, duration))?;
+            // Only the measures are returned: no history recorded (the same numbers bit for bit).
+            let mut spec = RunSpec::crash(cfg, s, v0, duration);
+            spec.recording = Recording::Measures;
+            let r = offline_run(cfg, spec)?;
             progress();
             let m: RunMeasures = r.measures;
             Ok((

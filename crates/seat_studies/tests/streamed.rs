@@ -44,6 +44,11 @@ fn streamed_equals_full() {
         let mut ms2 = ms;
         ms2.hic15 = mf.hic15;
         assert_eq!(mf, ms2, "{s:?}: measures differ");
+        // Measures only (the sweep's and the comparison's mode): no rows, the same measures bit
+        // for bit.
+        let (rm, mm) = run(&cfg, s, Recording::Measures);
+        assert!(rm.is_empty(), "{s:?}: a measures-only run hands out no rows");
+        assert_eq!(format!("{mf:?}"), format!("{mm:?}"), "{s:?}: measures-only differs");
     }
     // And the offline loop helper agrees with it (the same engine).
     let full = closed_loop(
