@@ -187,15 +187,15 @@ pub struct DriStream {
     last: Option<(f64, f64, State)>,
     /// (time, δ) of the largest compression so far.
     best: Option<(f64, f64)>,
-    /// The transition matrices of the last [`STEP_CACHES`] step sizes met (a k·dt grid has a
-    /// handful of distinct steps in its last bits); replaced round-robin.
+    /// The transition matrices of the last [`STEP_CACHES`] step sizes met (a k·dt grid has
+    /// 14 distinct steps over 0.3 s at 0.1 ms, in their last bits); replaced round-robin.
     cache: Vec<StepCache>,
     next_slot: usize,
     samples: usize,
 }
 
 /// Step sizes whose transition matrices a [`DriStream`] keeps.
-const STEP_CACHES: usize = 8;
+const STEP_CACHES: usize = 16;
 
 impl DriStream {
     /// A spine at rest, no sample yet.

@@ -388,6 +388,11 @@ impl Simulation {
         &self.history
     }
 
+    /// [`Recording::Stream`] / [`Recording::Measures`]: the measures so far (None otherwise).
+    pub fn measure_stream(&self) -> Option<&crate::MeasureStream> {
+        self.stream.as_ref()
+    }
+
     /// [`Recording::Stream`]: the rows the last `advance` recorded (empty otherwise).
     pub fn streamed_rows(&self) -> &[HistoryRow] {
         &self.stream_rows

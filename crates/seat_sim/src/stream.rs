@@ -77,6 +77,16 @@ impl MeasureStream {
         self.lumbar = if r.lumbar_load_n.is_nan() || self.lumbar.is_nan() { f64::NAN } else { self.lumbar.max(r.lumbar_load_n) };
     }
 
+    /// Peak lumbar load so far, kN (as [`RunMeasures::lumbar_load_kn`]: a running maximum).
+    pub fn lumbar_load_kn(&self) -> f64 {
+        self.lumbar / 1e3
+    }
+
+    /// Peak seat deceleration so far, g (as the seat's [`crate::DecelPeak::decel_g`]).
+    pub fn seat_decel_g(&self) -> f64 {
+        self.peaks[0].peak().value / G
+    }
+
     /// The measures of every step pushed.
     pub fn measures(&self) -> RunMeasures {
         let m = self.masses;

@@ -220,7 +220,159 @@ pub fn run_history(cfg: &Config, forces: &[f64], segment: f64) -> Result<RunMeas
 /// keep what lowers the objective, halve the step when nothing does, down to F_max/256. A
 /// local method: what it returns is an upper estimate of the true bound, which is why the
 /// laws' histories are among its starts.
+///
+/// The search is [`bound_by_full_runs`]'s, trial for trial, with two exact shortcuts that change
+/// no decision: a trial that changes segment i resumes from the current history's simulation at
+/// the start of segment i (the run is deterministic and identical until then), and a trial stops
+/// as soon as its objective so far (a running maximum) reaches the value it would have to beat,
+/// so it cannot be kept. Same history, value, measures and evaluation count (tested on every
+/// pulse and occupant of the default grid).
 pub fn bound(cfg: &Config, objective: Objective, segments: usize, horizon: f64, starts: &[Vec<f64>]) -> Result<Bound, RunError> {
+    let f_max = cfg.model.mr_damper.max_yield_force;
+    let segment = horizon / segments as f64;
+    let runner = Runner::new(cfg, objective, segment, segments)?;
+    let mut evaluations = 0;
+    let mut candidates: Vec<Vec<f64>> = (0..=4).map(|k| vec![f_max * k as f64 / 4.0; segments]).collect();
+    candidates.extend(starts.iter().filter(|s| s.len() == segments).cloned());
+    // The best start: a candidate is kept only if strictly lower than the best so far.
+    let mut best = None::<(f64, Vec<f64>)>;
+    for c in candidates {
+        evaluations += 1;
+        let give_up = best.as_ref().map_or(f64::INFINITY, |b| b.0);
+        if let Some((v, _)) = runner.run(&runner.fresh, &c, give_up, None)? {
+            if best.as_ref().is_none_or(|b| v < b.0) {
+                best = Some((v, c));
+            }
+        }
+    }
+    let (mut value, mut x) = best.expect("at least the constant starts");
+    // The current history's simulation at the start of every segment.
+    let mut snaps: Vec<Simulation> = Vec::with_capacity(segments);
+    snaps.push(runner.fresh.clone());
+    let mut scratch: Vec<Simulation> = Vec::with_capacity(segments);
+    let (_, mut measures) = runner.run(&runner.fresh, &x, f64::INFINITY, Some((0, &mut scratch)))?.expect("never given up");
+    snaps.append(&mut scratch);
+    let mut step = f_max / 4.0;
+    while step >= f_max / 256.0 {
+        let mut improved = false;
+        for i in 0..segments {
+            for dir in [1.0, -1.0] {
+                let trial = (x[i] + dir * step).clamp(0.0, f_max);
+                if trial == x[i] {
+                    continue;
+                }
+                let old = std::mem::replace(&mut x[i], trial);
+                evaluations += 1;
+                scratch.clear();
+                // Kept only if v < value - 1e-12: reaching that so far rules it out.
+                let r = runner.run(&snaps[i], &x, value - 1e-12, Some((i, &mut scratch)))?;
+                if let Some((v, m)) = r.filter(|(v, _)| *v < value - 1e-12) {
+                    (value, measures, improved) = (v, m, true);
+                    snaps.truncate(i + 1);
+                    snaps.append(&mut scratch);
+                    break;
+                }
+                x[i] = old;
+            }
+        }
+        if !improved {
+            step /= 2.0;
+        }
+    }
+    let c = &cfg.scenario.crash;
+    Ok(Bound {
+        objective,
+        value,
+        yield_force: x,
+        segment,
+        measures,
+        evaluations,
+        physical_floor_g: physical_floor_g(&cfg.model, c.sink_rate, c.duration),
+    })
+}
+
+/// The bound's runs: the MR seat driven by a piecewise-constant history, measures only.
+struct Runner<'a> {
+    cfg: &'a Config,
+    objective: Objective,
+    segment: f64,
+    segments: usize,
+    /// The run at t = 0.
+    fresh: Simulation,
+}
+
+impl<'a> Runner<'a> {
+    fn new(cfg: &'a Config, objective: Objective, segment: f64, segments: usize) -> Result<Self, RunError> {
+        let c = &cfg.scenario.crash;
+        let mut spec = RunSpec::crash(cfg, Suspension::SemiActive, c.sink_rate, c.duration);
+        spec.recording = Recording::Measures;
+        Ok(Runner { cfg, objective, segment, segments, fresh: Simulation::new(&cfg.model, spec)? })
+    }
+
+    /// The segment whose force is held over the period starting at `t` ([`run_history`]'s rule).
+    fn segment_at(&self, t: f64) -> usize {
+        ((t / self.segment + 1e-9).floor() as usize).min(self.segments - 1)
+    }
+
+    /// Runs `forces` on from `from` (a simulation of the same history so far) to the end, as
+    /// [`run_history`] does; None as soon as the objective so far is >= `give_up`. With
+    /// `snaps = (k, buf)`, the simulation at the start of each segment after k is pushed to buf.
+    fn run(
+        &self,
+        from: &Simulation,
+        forces: &[f64],
+        give_up: f64,
+        mut snaps: Option<(usize, &mut Vec<Simulation>)>,
+    ) -> Result<Option<(f64, RunMeasures)>, RunError> {
+        let mut sim = from.clone();
+        let so_far = |sim: &Simulation| {
+            let m = sim.measure_stream().expect("a measures-only run");
+            match self.objective {
+                Objective::LumbarLoad => m.lumbar_load_kn(),
+                Objective::SeatDeceleration => m.seat_decel_g(),
+            }
+        };
+        while !sim.is_finished() {
+            if so_far(&sim) >= give_up {
+                return Ok(None);
+            }
+            let i = self.segment_at(sim.time());
+            if let Some((k, buf)) = snaps.as_mut() {
+                while *k < i {
+                    *k += 1;
+                    buf.push(sim.clone());
+                }
+            }
+            sim.advance(forces[i], forces[i])?;
+        }
+        if let Some((k, buf)) = snaps.as_mut() {
+            // Segments no period starts in (past the run's end) start where the run ends.
+            while *k + 1 < self.segments {
+                *k += 1;
+                buf.push(sim.clone());
+            }
+        }
+        let m = sim.finish(&self.cfg.model).measures;
+        Ok(Some((self.objective.of(&m), m)))
+    }
+}
+
+/// [`bound`] as it was first written, every trial a whole run from t = 0: the reference the
+/// resumed search is tested against (same history, value and evaluation count).
+///
+/// Minimises `objective` over piecewise-constant F0 histories in [0, F_max] (`segments` equal
+/// segments over `horizon` s) by a compass (pattern) search: from the best of the constant
+/// histories and the `starts` given (e.g. each law's own history), try ± a step on each segment,
+/// keep what lowers the objective, halve the step when nothing does, down to F_max/256. A
+/// local method: what it returns is an upper estimate of the true bound, which is why the
+/// laws' histories are among its starts.
+pub fn bound_by_full_runs(
+    cfg: &Config,
+    objective: Objective,
+    segments: usize,
+    horizon: f64,
+    starts: &[Vec<f64>],
+) -> Result<Bound, RunError> {
     let f_max = cfg.model.mr_damper.max_yield_force;
     let segment = horizon / segments as f64;
     let mut evaluations = 0;

@@ -27,3 +27,42 @@ fn the_bound_is_never_beaten_by_a_law_nor_the_physical_floor_by_the_bound() {
         assert!(b.measures.peaks.seat.decel_g >= b.physical_floor_g, "{} g < {} g", b.measures.peaks.seat.decel_g, b.physical_floor_g);
     }
 }
+
+/// The resumed search is the plain compass search, trial for trial: on every pulse and occupant
+/// of the default grid (the nine cases of `compare --bound`), for both objectives, the same
+/// history, value, measures and evaluation count as every trial run whole from t = 0.
+#[test]
+fn the_resumed_bound_equals_the_plain_compass_search_on_all_nine_cases() {
+    let base = Config::default();
+    let (segments, horizon) = (50, 0.15);
+    let mut jobs = Vec::new();
+    for pulse in PulsePreset::ALL {
+        for occupant in Occupant::PRESETS {
+            jobs.push((pulse, occupant, Objective::LumbarLoad));
+        }
+    }
+    // The other objective on one case (the CLI's --objective seat-deceleration).
+    jobs.push((PulsePreset::Paper, Occupant::Hybrid3Male50th, Objective::SeatDeceleration));
+    let check = |&(pulse, occupant, objective): &(PulsePreset, Occupant, Objective)| {
+        let cfg = compare::case_config(&base, occupant, pulse, pulse.pulse().1);
+        let starts: Vec<Vec<f64>> = LAWS[1..].iter().map(|l| compare::law_history(&cfg, l, segments, horizon).unwrap()).collect();
+        let (t0, fast) = (std::time::Instant::now(), compare::bound(&cfg, objective, segments, horizon, &starts).unwrap());
+        let (t1, plain) = (std::time::Instant::now(), compare::bound_by_full_runs(&cfg, objective, segments, horizon, &starts).unwrap());
+        eprintln!(
+            "{} {} {objective:?}: {:.4} in {} evaluations; resumed {:.2} s, plain {:.2} s",
+            pulse.name(),
+            occupant.name(),
+            fast.value,
+            fast.evaluations,
+            t1.duration_since(t0).as_secs_f64(),
+            t1.elapsed().as_secs_f64()
+        );
+        assert_eq!(format!("{fast:?}"), format!("{plain:?}"), "{} {}", pulse.name(), occupant.name());
+    };
+    std::thread::scope(|s| {
+        let (a, b) = jobs.split_at(jobs.len() / 2);
+        let h = s.spawn(|| a.iter().for_each(check));
+        b.iter().for_each(check);
+        h.join().unwrap();
+    });
+}
