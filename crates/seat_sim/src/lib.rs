@@ -14,4 +14,4 @@ pub use history::{History, HistoryRow};
 pub use measures::{DecelPeak, EndStopHit, ForcesKn, RunMeasures, SegmentPeaks, SEGMENTS};
 pub use run::{vibration_window, DelayLine, ForceChange, Recording, RunError, RunResult, RunSpec, SeatSample, Simulation, StepSample};
 pub use seat_physics::Suspension;
-pub use stream::MeasureStream;
+pub use stream::{MeasureStream, RmsStream};

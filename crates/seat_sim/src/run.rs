@@ -43,6 +43,11 @@ pub enum Recording {
     /// studies that return measures alone: the sweep, the comparison, the bound). The same
     /// measures as `Full` and `Stream`, bit for bit.
     Measures,
+    /// Only the steady-state figures of a vibration run ([`crate::RmsStream`]: the
+    /// acceleration rms of the floor and every body, the stroke's extremes), computed as the
+    /// steps come: the numbers `injury::rms_over` gives on an `Accelerations` history, bit for
+    /// bit, without the history.
+    Rms,
 }
 
 impl RunSpec {
@@ -146,6 +151,8 @@ pub struct Simulation {
     /// [`Recording::Stream`]: the last `advance`'s rows and the running measures.
     stream_rows: Vec<HistoryRow>,
     stream: Option<crate::MeasureStream>,
+    /// [`Recording::Rms`]: the running steady-state figures.
+    rms: Option<crate::RmsStream>,
 }
 
 /// The plant at one recorded physics step, as instruments on it would see it (paper signs).
@@ -183,6 +190,8 @@ impl Simulation {
         let floor_now = spec.excitation.at(0.0);
         let streamed = matches!(spec.recording, Recording::Stream | Recording::Measures);
         let stream = streamed.then(|| crate::MeasureStream::new(cfg, &plant));
+        let rms = (spec.recording == Recording::Rms).then(|| crate::RmsStream::with_rest_stroke(plant.rest_stroke()));
+        let streamed = streamed || rms.is_some();
         Ok(Simulation {
             spec,
             plant,
@@ -199,6 +208,7 @@ impl Simulation {
             period_first_row: 0,
             stream_rows: Vec::new(),
             stream,
+            rms,
         })
     }
 
@@ -264,6 +274,10 @@ impl Simulation {
     }
 
     fn record(&mut self, t: f64, floor: &FloorMotion, f: &Forces, a: &[f64; 5]) {
+        if let Some(r) = self.rms.as_mut() {
+            r.push(t, floor.acceleration, a, self.y[0] - floor.position);
+            return;
+        }
         if let Some(m) = self.stream.as_mut() {
             let (y, s) = (&self.y, &self.start);
             let row = HistoryRow {
@@ -386,6 +400,11 @@ impl Simulation {
 
     pub fn history(&self) -> &History {
         &self.history
+    }
+
+    /// [`Recording::Rms`]: the steady-state figures so far (None otherwise).
+    pub fn rms_stream(&self) -> Option<&crate::RmsStream> {
+        self.rms.as_ref()
     }
 
     /// [`Recording::Stream`] / [`Recording::Measures`]: the measures so far (None otherwise).

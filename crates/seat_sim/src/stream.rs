@@ -116,3 +116,64 @@ impl MeasureStream {
         }
     }
 }
+
+/// A vibration run's steady-state figures as its steps come ([`crate::Recording::Rms`]), in
+/// O(1) memory: per channel (floor, then z̈1..z̈5) the trapezoid integral of the square summed
+/// in the order and with the expression of `injury::rms_over`, so [`RmsStream::rms`] equals
+/// `rms_over` on the same samples bit for bit; and the stroke's extremes.
+#[derive(Debug, Clone, Default)]
+pub struct RmsStream {
+    first_t: Option<f64>,
+    /// (t, floor acceleration, z̈1..z̈5) of the previous sample.
+    last: Option<(f64, [f64; 6])>,
+    integral: [f64; 6],
+    samples: usize,
+    /// max |stroke|, the rest stroke, max |stroke - rest|.
+    max_abs_stroke: f64,
+    rest: f64,
+    max_dev: f64,
+}
+
+impl RmsStream {
+    /// A stream measuring the stroke's deviation from `rest` (the rest stroke, m).
+    pub fn with_rest_stroke(rest: f64) -> Self {
+        RmsStream { rest, ..Default::default() }
+    }
+
+    /// One recorded step: time (s), floor acceleration, z̈1..z̈5 (m/s²) and stroke z1 - z0 (m).
+    pub fn push(&mut self, t: f64, floor_acc: f64, acc: &[f64; 5], stroke: f64) {
+        let x = [floor_acc, acc[0], acc[1], acc[2], acc[3], acc[4]];
+        if let Some((tp, xp)) = self.last {
+            let dt = t - tp;
+            for ((s, &a), &b) in self.integral.iter_mut().zip(&xp).zip(&x) {
+                *s += 0.5 * (a * a + b * b) * dt;
+            }
+        }
+        self.first_t.get_or_insert(t);
+        self.last = Some((t, x));
+        self.samples += 1;
+        self.max_abs_stroke = self.max_abs_stroke.max(stroke.abs());
+        self.max_dev = self.max_dev.max((stroke - self.rest).abs());
+    }
+
+    /// rms over the samples of channel `k` (0 floor, 1..=5 z̈1..z̈5), as `injury::rms_over` from
+    /// the first sample: NaN with fewer than two samples or a span that is not positive.
+    pub fn rms(&self, k: usize) -> f64 {
+        let (Some(t0), Some((t1, _))) = (self.first_t, self.last) else { return f64::NAN };
+        let span = t1 - t0;
+        if self.samples < 2 || !span.is_finite() || span <= 0.0 {
+            return f64::NAN;
+        }
+        (self.integral[k] / span).sqrt()
+    }
+
+    /// max |stroke - rest stroke| over the samples, m (0 before any).
+    pub fn stroke_amplitude(&self) -> f64 {
+        self.max_dev
+    }
+
+    /// max |stroke| over the samples, m (0 before any).
+    pub fn max_abs_stroke(&self) -> f64 {
+        self.max_abs_stroke
+    }
+}

@@ -64,7 +64,13 @@ pub fn closed_loop_delayed(
     let mut changes = Vec::with_capacity(4);
     while !sim.is_finished() {
         let first = sim.step_index();
-        if controlled {
+        if controlled && delay_steps == 0 {
+            // No delay: the command takes effect at the period's first step (what the line
+            // would return, without its queue).
+            let (f0, desired) = controller.command(&sim.sample_now())?;
+            changes.clear();
+            changes.push(ForceChange { step: 0, yield_force: f0, desired_force: desired });
+        } else if controlled {
             let (f0, desired) = controller.command(&sim.sample_now())?;
             line.push(first + delay_steps, f0, desired);
             line.take_period_into(first, sim.steps_per_period(), &mut changes);

@@ -178,6 +178,26 @@ pub fn log_frequencies(from: f64, to: f64, points: usize) -> Vec<f64> {
 
 /// One vibration run's steady-state transmissibilities.
 pub fn vibration_point(cfg: &Config, s: Suspension, f: f64) -> Result<VibrationRow, RunError> {
+    // The steady state measured as it comes (Recording::Rms: the same sums rms_over makes on the
+    // recorded steady state, bit for bit), no history kept.
+    let mut spec = RunSpec::vibration(cfg, s, f);
+    spec.recording = Recording::Rms;
+    let sim = offline_simulation(cfg, spec)?;
+    let r = sim.rms_stream().expect("an rms run");
+    let floor = r.rms(0);
+    let tr = |i: usize| r.rms(i + 1) / floor;
+    let z_st = cfg.model.end_stop.free_travel;
+    Ok(VibrationRow {
+        frequency_hz: f,
+        transmissibility: Transmissibility { seat: tr(0), pelvis: tr(1), upper_torso: tr(2), viscera: tr(3), head: tr(4) },
+        stroke_amplitude_m: r.stroke_amplitude(),
+        end_stop_hit: r.max_abs_stroke() > z_st,
+    })
+}
+
+/// [`vibration_point`] from a recorded history (`Recording::Accelerations`, the steady state
+/// only): the reference the streamed figures are tested against.
+pub fn vibration_point_from_history(cfg: &Config, s: Suspension, f: f64) -> Result<VibrationRow, RunError> {
     let sim = offline_simulation(cfg, RunSpec::vibration(cfg, s, f))?;
     let rest = sim.plant().rest_stroke();
     let h = sim.history();

@@ -59,3 +59,17 @@ fn streamed_equals_full() {
     .unwrap();
     assert_eq!(full.history().len(), 3001);
 }
+
+/// The vibration study's streamed steady state (Recording::Rms) gives the transmissibilities and
+/// stroke figures of the recorded history bit for bit.
+#[test]
+fn streamed_vibration_equals_the_recorded_history() {
+    let cfg = Config::default();
+    for s in Suspension::ALL {
+        for f in [0.5, 1.9, 4.7, 17.0] {
+            let a = seat_studies::studies::vibration_point(&cfg, s, f).unwrap();
+            let b = seat_studies::studies::vibration_point_from_history(&cfg, s, f).unwrap();
+            assert_eq!(format!("{a:?}"), format!("{b:?}"), "{s:?} at {f} Hz");
+        }
+    }
+}
