@@ -20,8 +20,16 @@ pub fn rk4_step(plant: &Plant, floor: &Excitation, t: f64, y: &State, dt: f64, f
 #[inline]
 #[allow(clippy::too_many_arguments)]
 pub fn rk4_step_with(plant: &Plant, floor: &Excitation, t: f64, y: &State, dt: f64, f0: f64, k1: &State, floor_end: &FloorMotion) -> State {
+    rk4_step_floors(plant, y, dt, f0, k1, &floor.at(t + 0.5 * dt), floor_end)
+}
+
+/// The same step when the caller also has the floor motion at the half step t + dt/2 (runs
+/// sharing one excitation and time grid compute the floor once for all of them): identical
+/// arithmetic.
+#[inline]
+pub fn rk4_step_floors(plant: &Plant, y: &State, dt: f64, f0: f64, k1: &State, floor_mid: &FloorMotion, floor_end: &FloorMotion) -> State {
     let h2 = 0.5 * dt;
-    let fm = floor.at(t + h2);
+    let fm = *floor_mid;
     let k2 = plant.derivative(&fm, &(y + k1 * h2), f0);
     let k3 = plant.derivative(&fm, &(y + k2 * h2), f0);
     let k4 = plant.derivative(floor_end, &(y + k3 * dt), f0);

@@ -14,5 +14,5 @@ pub mod integrator;
 pub mod plant;
 
 pub use excitation::{Excitation, ExcitationError, FloorMotion, FloorTable};
-pub use integrator::{rk4_step, rk4_step_with};
+pub use integrator::{rk4_step, rk4_step_floors, rk4_step_with};
 pub use plant::{Forces, Plant, State, Suspension};

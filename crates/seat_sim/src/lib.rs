@@ -12,6 +12,8 @@ mod stream;
 pub use certification::{certification, history_from_channels_csv, Certification, CertificationError, ChannelsCsvError, UNIFORM_REL_TOL};
 pub use history::{History, HistoryRow};
 pub use measures::{DecelPeak, EndStopHit, ForcesKn, RunMeasures, SegmentPeaks, SEGMENTS};
-pub use run::{vibration_window, DelayLine, ForceChange, Recording, RunError, RunResult, RunSpec, SeatSample, Simulation, StepSample};
+pub use run::{
+    vibration_window, DelayLine, FloorSteps, ForceChange, Recording, RunError, RunResult, RunSpec, SeatSample, Simulation, StepSample,
+};
 pub use seat_physics::Suspension;
 pub use stream::{MeasureStream, RmsStream};

@@ -2,7 +2,7 @@
 //! in-process law, a controller across DDS, a fixed current) is not this module's business.
 
 use seat_config::{check_window, Config, ConfigError, Gravity, ModelConfig, PulseShape};
-use seat_physics::{rk4_step_with, Excitation, FloorMotion, Forces, Plant, State, Suspension};
+use seat_physics::{rk4_step_floors, rk4_step_with, Excitation, FloorMotion, Forces, Plant, State, Suspension};
 
 use crate::history::{History, HistoryRow};
 use crate::measures::RunMeasures;
@@ -153,6 +153,27 @@ pub struct Simulation {
     stream: Option<crate::MeasureStream>,
     /// [`Recording::Rms`]: the running steady-state figures.
     rms: Option<crate::RmsStream>,
+    /// The floor at every step and half step, computed once for runs sharing it.
+    floor_steps: Option<std::sync::Arc<FloorSteps>>,
+}
+
+/// The floor motion of a run at every physics step and half step (what each RK4 step
+/// evaluates), computed once for runs that share the excitation and the time grid (a vibration
+/// study's suspensions at one frequency): the same values, bit for bit, as evaluating the
+/// excitation at those instants.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FloorSteps {
+    excitation: Excitation,
+    time_step: f64,
+    /// [at(k·dt), at(k·dt + dt/2)] for k = 0..=steps.
+    motion: Vec<[FloorMotion; 2]>,
+}
+
+impl FloorSteps {
+    /// Whether these are the floor steps of `spec`'s runs.
+    fn fits(&self, spec: &RunSpec) -> bool {
+        self.excitation == spec.excitation && self.time_step == spec.time_step
+    }
 }
 
 /// The plant at one recorded physics step, as instruments on it would see it (paper signs).
@@ -209,11 +230,34 @@ impl Simulation {
             stream_rows: Vec::new(),
             stream,
             rms,
+            floor_steps: None,
         })
     }
 
     pub fn spec(&self) -> &RunSpec {
         &self.spec
+    }
+
+    /// The floor motion at every step and half step of this run, for [`Self::use_floor_steps`]
+    /// of the runs that share its excitation and time grid.
+    pub fn floor_steps(&self) -> FloorSteps {
+        let steps = self.periods * self.steps_per_period;
+        let (ex, dt) = (&self.spec.excitation, self.spec.time_step);
+        let motion = (0..=steps)
+            .map(|k| {
+                let t = self.time_at(k);
+                [ex.at(t), ex.at(t + 0.5 * dt)]
+            })
+            .collect();
+        FloorSteps { excitation: ex.clone(), time_step: dt, motion }
+    }
+
+    /// Reads the floor from `steps` instead of evaluating the excitation (the same values);
+    /// ignored unless they were made for this run's excitation and time step.
+    pub fn use_floor_steps(&mut self, steps: std::sync::Arc<FloorSteps>) {
+        if steps.fits(&self.spec) {
+            self.floor_steps = Some(steps);
+        }
     }
 
     pub fn plant(&self) -> &Plant {
@@ -385,8 +429,19 @@ impl Simulation {
             let t = self.time_at(first + j);
             let a = self.sample(t, &floor);
             let k1 = Plant::derivative_from(&self.y, &a);
-            let next = self.spec.excitation.at(self.time_at(first + j + 1));
-            self.y = rk4_step_with(&self.plant, &self.spec.excitation, t, &self.y, dt, self.f0, &k1, &next);
+            let k = (first + j) as usize;
+            let shared = self.floor_steps.as_ref().and_then(|s| Some((s.motion.get(k)?[1], s.motion.get(k + 1)?[0])));
+            let next = match shared {
+                Some((mid, next)) => {
+                    self.y = rk4_step_floors(&self.plant, &self.y, dt, self.f0, &k1, &mid, &next);
+                    next
+                }
+                None => {
+                    let next = self.spec.excitation.at(self.time_at(first + j + 1));
+                    self.y = rk4_step_with(&self.plant, &self.spec.excitation, t, &self.y, dt, self.f0, &k1, &next);
+                    next
+                }
+            };
             floor = next;
         }
         self.k += 1;

@@ -57,7 +57,11 @@ pub fn closed_loop_delayed(
     controller: &mut dyn SeatController,
     delay_steps: u64,
 ) -> Result<Simulation, RunError> {
-    let mut sim = Simulation::new(model, spec)?;
+    drive(Simulation::new(model, spec)?, controller, delay_steps)
+}
+
+/// As [`closed_loop_delayed`], on a simulation already made (e.g. given shared floor steps).
+pub fn drive(mut sim: Simulation, controller: &mut dyn SeatController, delay_steps: u64) -> Result<Simulation, RunError> {
     let controlled = sim.spec().suspension.is_controlled();
     let mut line = DelayLine::default();
     // One buffer for every period's changes: nothing is allocated per step.

@@ -5,10 +5,12 @@
 use injury::{first_crossing, rms_over, Thresholds};
 use rayon::prelude::*;
 use seat_config::Config;
-use seat_sim::{ForcesKn, Recording, RunError, RunMeasures, RunResult, RunSpec, Suspension};
+use std::sync::Arc;
+
+use seat_sim::{FloorSteps, ForcesKn, Recording, RunError, RunMeasures, RunResult, RunSpec, Simulation, Suspension};
 use serde::Serialize;
 
-use crate::closed_loop::{offline_run, offline_simulation};
+use crate::closed_loop::{drive, offline_run, offline_simulation, RclfController};
 
 /// Fig. 4: one crash per suspension. Sequential: three sub-millisecond runs finish sooner on
 /// one thread than handed to a pool (measured 0.9 ms vs 1.3 ms on a busy 2-core machine).
@@ -178,11 +180,21 @@ pub fn log_frequencies(from: f64, to: f64, points: usize) -> Vec<f64> {
 
 /// One vibration run's steady-state transmissibilities.
 pub fn vibration_point(cfg: &Config, s: Suspension, f: f64) -> Result<VibrationRow, RunError> {
+    vibration_point_on(cfg, s, f, None)
+}
+
+/// [`vibration_point`], reading the floor from `floor` when given (computed once for every
+/// suspension at this frequency: the same values).
+fn vibration_point_on(cfg: &Config, s: Suspension, f: f64, floor: Option<&Arc<FloorSteps>>) -> Result<VibrationRow, RunError> {
     // The steady state measured as it comes (Recording::Rms: the same sums rms_over makes on the
     // recorded steady state, bit for bit), no history kept.
     let mut spec = RunSpec::vibration(cfg, s, f);
     spec.recording = Recording::Rms;
-    let sim = offline_simulation(cfg, spec)?;
+    let mut sim = Simulation::new(&cfg.model, spec)?;
+    if let Some(steps) = floor {
+        sim.use_floor_steps(Arc::clone(steps));
+    }
+    let sim = drive(sim, &mut RclfController::from_model(&cfg.model)?, 0)?;
     let r = sim.rms_stream().expect("an rms run");
     let floor = r.rms(0);
     let tr = |i: usize| r.rms(i + 1) / floor;
@@ -220,19 +232,28 @@ pub fn vibration(
     suspensions: &[Suspension],
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<VibrationSeries>, RunError> {
-    let jobs: Vec<(Suspension, f64)> = suspensions.iter().flat_map(|&s| frequencies.iter().map(move |&f| (s, f))).collect();
-    let rows: Vec<(Suspension, VibrationRow)> = jobs
+    // Per frequency, the floor motion is computed once (two sin_cos per step: a seventh of a
+    // run) and read by every suspension's run.
+    let rows: Vec<Vec<VibrationRow>> = frequencies
         .par_iter()
-        .map(|&(s, f)| {
-            let row = vibration_point(cfg, s, f)?;
-            progress();
-            Ok((s, row))
+        .map(|&f| {
+            let floor = match suspensions.first() {
+                Some(&s) if suspensions.len() > 1 => {
+                    Some(Arc::new(Simulation::new(&cfg.model, RunSpec::vibration(cfg, s, f))?.floor_steps()))
+                }
+                _ => None,
+            };
+            suspensions
+                .par_iter()
+                .map(|&s| {
+                    let row = vibration_point_on(cfg, s, f, floor.as_ref())?;
+                    progress();
+                    Ok(row)
+                })
+                .collect::<Result<Vec<_>, RunError>>()
         })
         .collect::<Result<_, RunError>>()?;
-    Ok(suspensions
-        .iter()
-        .map(|&s| VibrationSeries { suspension: s, rows: rows.iter().filter(|(x, _)| *x == s).map(|(_, r)| *r).collect() })
-        .collect())
+    Ok(suspensions.iter().enumerate().map(|(k, &s)| VibrationSeries { suspension: s, rows: rows.iter().map(|r| r[k]).collect() }).collect())
 }
 
 // ISO 2631-1 / ISO 10326-1: the SEAT value of each seat from the vibration study.
