@@ -199,14 +199,26 @@ fn figures(cfg: &Config, a: &cli::FiguresArgs, out: Out) -> Result<(), Failure> 
     let (th, all) = (Thresholds::default(), seat_sim::Suspension::ALL.to_vec());
     let shock_spec =
         report::ShockSpec { sink_rate: v0, shock_duration: ts, suspensions: all.clone(), input: report::ControllerInput::State };
-    let shock = report::shock(cfg, &shock_spec, &th).map_err(run_err("shock run"))?;
-    let mut files = write_shock(&shock, dir)?;
     let sweep_spec = report::SweepSpec { from: 6.1, to: 12.2, step: a.step, shock_duration: ts, suspensions: all.clone() };
-    let sweep = report::sweep(cfg, &sweep_spec, &th).map_err(run_err("sweep run"))?;
-    files.extend(write_sweep(&sweep, dir)?);
     let vibration_spec = report::VibrationSpec { from: 0.5, to: 20.0, points: a.points, suspensions: all };
-    let vib = report::vibration(cfg, &vibration_spec).map_err(run_err("vibration run"))?;
-    files.extend(write_vibration(&vib, dir)?);
+    // The vibration study (on rayon's pool) beside the crash studies and their plots (this
+    // thread; the plots are single-threaded): the same files, sooner.
+    let (crash, vibration) = std::thread::scope(|sc| {
+        let vibration = sc.spawn(|| -> Result<Vec<PathBuf>, Failure> {
+            let vib = report::vibration(cfg, &vibration_spec).map_err(run_err("vibration run"))?;
+            write_vibration(&vib, dir)
+        });
+        let crash = (|| -> Result<Vec<PathBuf>, Failure> {
+            let shock = report::shock(cfg, &shock_spec, &th).map_err(run_err("shock run"))?;
+            let mut files = write_shock(&shock, dir)?;
+            let sweep = report::sweep(cfg, &sweep_spec, &th).map_err(run_err("sweep run"))?;
+            files.extend(write_sweep(&sweep, dir)?);
+            Ok(files)
+        })();
+        (crash, vibration.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
+    });
+    let mut files = crash?;
+    files.extend(vibration?);
     match out.format {
         Format::Json => {
             let list: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
