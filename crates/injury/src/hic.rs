@@ -308,11 +308,15 @@ const STREAM_BLOCK: usize = 32;
 /// within a few ulps of its true value: 1e-12 is orders of magnitude on the safe side.
 const ORIENT_TOL: f64 = 1e-12;
 
+/// End blocks the stream holds before searching them (then the most promising first): memory of
+/// one window plus this many blocks, the same bounded work per block.
+const DEFER_BLOCKS: usize = 8;
+
 /// Relative slack on the bounds before they prune (they are computed in floating point).
 const BOUND_SLACK: f64 = 1e-12;
 
-/// [`hic`] computed as the samples come, in memory bounded by one window plus two blocks of
-/// [`STREAM_BLOCK`] samples, and in bounded work per sample.
+/// [`hic`] computed as the samples come, in memory bounded by one window plus
+/// [`DEFER_BLOCKS`] + 5 blocks of [`STREAM_BLOCK`] samples, and in bounded work per sample.
 ///
 /// **Method.** h(i, j) = (P_j - P_i)^2.5 / (t_j - t_i)^1.5 is the perspective of the convex
 /// I ↦ I^2.5, so it is jointly convex in the window's (D, I) = (t_j - t_i, P_j - P_i), and it
@@ -325,7 +329,9 @@ const BOUND_SLACK: f64 = 1e-12;
 /// blocks of [`STREAM_BLOCK`]; each block is tiled against aligned blocks of starts; a tile
 /// partly outside the window (the diagonal, the 15 ms edge) is halved until its parts are
 /// wholly in or out. A tile whose bound (the module's min(Ī^2.5/D̲^1.5, Ī·Â^1.5)) cannot beat
-/// the best so far is skipped.
+/// the best so far is skipped. End blocks are held until [`DEFER_BLOCKS`] have come, then
+/// searched the most promising (by Ī·Â^1.5) first, as [`hic`] orders its start blocks: on a
+/// rising pulse the later blocks hold the larger windows, and their best prunes the others.
 ///
 /// **Work.** With W samples per window and block B, an end block costs at most about
 /// 2W + 5·B·log2 B window evaluations before any pruning (full tiles 2B each, the two partial
@@ -522,6 +528,34 @@ impl Search<'_> {
         self.scratch.upper = upper;
     }
 
+    /// Every window whose end is in [e0, e1) (absolute indices, at most [`DEFER_BLOCKS`] blocks
+    /// from a block start), block by block, the most promising block first: on a rising pulse
+    /// the later blocks hold the larger windows, and a best found there prunes the earlier ones.
+    fn pending(&mut self, e0: usize, e1: usize) {
+        let mut blocks = [(0.0f64, 0usize, 0usize); DEFER_BLOCKS];
+        let mut k = 0;
+        let mut b = e0;
+        while b < e1 {
+            let be = (b + STREAM_BLOCK).min(e1);
+            // I <= P(last end) - P(first start reaching the first end), average <= the largest
+            // |a| in reach: a bound of every window ending in the block.
+            let (le0, le1) = (b - self.base, be - self.base);
+            let lo = first_reaching(self.t, le0, self.w);
+            let ib = self.p[le1 - 1] - self.p[lo];
+            let am = self.a[lo..le1].iter().fold(0.0f64, |m, &v| m.max(v));
+            blocks[k] = (ib * am * am.sqrt(), b, be);
+            k += 1;
+            b = be;
+        }
+        let blocks = &mut blocks[..k];
+        blocks.sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
+        for &(ub, b, be) in blocks.iter() {
+            if ub * (1.0 + BOUND_SLACK) > self.best.h {
+                self.ends(b, be);
+            }
+        }
+    }
+
     /// Every window whose end is in [e0, e1) (absolute indices; all starts still held).
     fn ends(&mut self, e0: usize, e1: usize) {
         let (le0, le1) = (e0 - self.base, e1 - self.base);
@@ -586,10 +620,10 @@ impl HicStream {
         self.p.push(self.acc);
         self.a.push(a);
         let n = self.base + self.t.len();
-        if n - self.done == STREAM_BLOCK {
+        if n - self.done == DEFER_BLOCKS * STREAM_BLOCK {
             let (w, base, done) = (self.w, self.base, self.done);
             let mut s = Search { w, t: &self.t, p: &self.p, a: &self.a, base, best: &mut self.best, scratch: &mut self.scratch };
-            s.ends(done, n);
+            s.pending(done, n);
             self.done = n;
             self.forget();
         }
@@ -615,7 +649,7 @@ impl HicStream {
         if n > self.done {
             let mut scratch = Scratch::default();
             let mut s = Search { w: self.w, t: &self.t, p: &self.p, a: &self.a, base: self.base, best: &mut best, scratch: &mut scratch };
-            s.ends(self.done, n);
+            s.pending(self.done, n);
         }
         best
     }
@@ -786,24 +820,27 @@ mod stream_tests {
         let t: Vec<f64> = (0..n).map(|k| k as f64 * dt).collect();
         let mut worst = (0.0, "");
         for (name, a) in cases(n, dt) {
+            // The stream searches every DEFER_BLOCKS blocks of ends at once: the work of each
+            // such group, per sample of it, is bounded too.
+            let group = DEFER_BLOCKS * STREAM_BLOCK;
             let mut s = HicStream::hic15();
-            let mut peak_block = 0u64;
+            let mut peak_group = 0u64;
             let mut before = 0u64;
             for (k, (&ti, &ai)) in t.iter().zip(&a).enumerate() {
                 s.push(ti, ai);
-                if (k + 1) % STREAM_BLOCK == 0 {
+                if (k + 1) % group == 0 {
                     let e = s.best.evaluations;
-                    peak_block = peak_block.max(e - before);
+                    peak_group = peak_group.max(e - before);
                     before = e;
                 }
             }
             let per_sample = s.evaluations() as f64 / n as f64;
             eprintln!(
-                "{name:>16}: {per_sample:6.2} evaluations per sample, worst block {:6.2} per sample",
-                peak_block as f64 / STREAM_BLOCK as f64
+                "{name:>16}: {per_sample:6.2} evaluations per sample, worst group {:6.2} per sample",
+                peak_group as f64 / group as f64
             );
             assert!(per_sample <= 12.0, "{name}: {per_sample} window evaluations per sample");
-            assert!(peak_block as f64 <= 40.0 * STREAM_BLOCK as f64, "{name}: a block took {peak_block} evaluations");
+            assert!(peak_group as f64 <= 40.0 * group as f64, "{name}: {group} ends took {peak_group} evaluations");
             if per_sample > worst.0 {
                 worst = (per_sample, name);
             }
@@ -817,6 +854,6 @@ mod stream_tests {
         }
         assert!(s.evaluations() <= 12 * 30_000, "{}", s.evaluations());
         // Memory: one window plus a few blocks, not the run.
-        assert!(s.t.len() <= 150 + 6 * STREAM_BLOCK, "{} samples held", s.t.len());
+        assert!(s.t.len() <= 150 + (DEFER_BLOCKS + 5) * STREAM_BLOCK, "{} samples held", s.t.len());
     }
 }
