@@ -67,7 +67,7 @@ print(f"Engine: {rust['threads']} threads; in process, median of {rust['repetiti
 import os
 load, cores = os.getloadavg()[0], os.cpu_count()
 print(f"ratio = now / recorded (BENCHMARKS.md, 'after'); > 1.25 flags a regression, or a loaded machine: "
-      f"load average {load:.1f} on {cores} cores now (the recorded figures: about 2.4 on 2)")
+      f"load average {load:.1f} on {cores} cores now (the recorded figures: about 1.7 on 2)")
 hdr = f"{'study':<26} {'now ms':>10} {'recorded ms':>12} {'ratio':>7} {'target ms':>10}  met"
 print(hdr); print("-" * len(hdr))
 for cells in rows:
