@@ -2,7 +2,7 @@
 //! in-process law, a controller across DDS, a fixed current) is not this module's business.
 
 use seat_config::{check_window, Config, ConfigError, Gravity, ModelConfig, PulseShape};
-use seat_physics::{rk4_step_with, Excitation, FloorMotion, Forces, Plant, State, Suspension};
+use seat_physics::{rk4_step_floors, rk4_step_with, Excitation, FloorMotion, Forces, Plant, State, Suspension};
 
 use crate::history::{History, HistoryRow};
 use crate::measures::RunMeasures;
@@ -39,6 +39,15 @@ pub enum Recording {
     /// measures computed as they come ([`crate::MeasureStream`]), so memory stays flat however
     /// long the run (the node's real-time runs, streamed to their CSV).
     Stream,
+    /// Only the measures, computed as the steps come: no history, no rows handed out (the
+    /// studies that return measures alone: the sweep, the comparison, the bound). The same
+    /// measures as `Full` and `Stream`, bit for bit.
+    Measures,
+    /// Only the steady-state figures of a vibration run ([`crate::RmsStream`]: the
+    /// acceleration rms of the floor and every body, the stroke's extremes), computed as the
+    /// steps come: the numbers `injury::rms_over` gives on an `Accelerations` history, bit for
+    /// bit, without the history.
+    Rms,
 }
 
 impl RunSpec {
@@ -142,6 +151,29 @@ pub struct Simulation {
     /// [`Recording::Stream`]: the last `advance`'s rows and the running measures.
     stream_rows: Vec<HistoryRow>,
     stream: Option<crate::MeasureStream>,
+    /// [`Recording::Rms`]: the running steady-state figures.
+    rms: Option<crate::RmsStream>,
+    /// The floor at every step and half step, computed once for runs sharing it.
+    floor_steps: Option<std::sync::Arc<FloorSteps>>,
+}
+
+/// The floor motion of a run at every physics step and half step (what each RK4 step
+/// evaluates), computed once for runs that share the excitation and the time grid (a vibration
+/// study's suspensions at one frequency): the same values, bit for bit, as evaluating the
+/// excitation at those instants.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FloorSteps {
+    excitation: Excitation,
+    time_step: f64,
+    /// [at(k·dt), at(k·dt + dt/2)] for k = 0..=steps.
+    motion: Vec<[FloorMotion; 2]>,
+}
+
+impl FloorSteps {
+    /// Whether these are the floor steps of `spec`'s runs.
+    fn fits(&self, spec: &RunSpec) -> bool {
+        self.excitation == spec.excitation && self.time_step == spec.time_step
+    }
 }
 
 /// The plant at one recorded physics step, as instruments on it would see it (paper signs).
@@ -177,8 +209,10 @@ impl Simulation {
         let recorded = ((spec.duration - record_from.max(0.0)) / spec.time_step).max(0.0);
         let n = (recorded as usize).min((periods * steps_per_period) as usize) + 1;
         let floor_now = spec.excitation.at(0.0);
-        let streamed = spec.recording == Recording::Stream;
+        let streamed = matches!(spec.recording, Recording::Stream | Recording::Measures);
         let stream = streamed.then(|| crate::MeasureStream::new(cfg, &plant));
+        let rms = (spec.recording == Recording::Rms).then(|| crate::RmsStream::with_rest_stroke(plant.rest_stroke()));
+        let streamed = streamed || rms.is_some();
         Ok(Simulation {
             spec,
             plant,
@@ -195,11 +229,35 @@ impl Simulation {
             period_first_row: 0,
             stream_rows: Vec::new(),
             stream,
+            rms,
+            floor_steps: None,
         })
     }
 
     pub fn spec(&self) -> &RunSpec {
         &self.spec
+    }
+
+    /// The floor motion at every step and half step of this run, for [`Self::use_floor_steps`]
+    /// of the runs that share its excitation and time grid.
+    pub fn floor_steps(&self) -> FloorSteps {
+        let steps = self.periods * self.steps_per_period;
+        let (ex, dt) = (&self.spec.excitation, self.spec.time_step);
+        let motion = (0..=steps)
+            .map(|k| {
+                let t = self.time_at(k);
+                [ex.at(t), ex.at(t + 0.5 * dt)]
+            })
+            .collect();
+        FloorSteps { excitation: ex.clone(), time_step: dt, motion }
+    }
+
+    /// Reads the floor from `steps` instead of evaluating the excitation (the same values);
+    /// ignored unless they were made for this run's excitation and time step.
+    pub fn use_floor_steps(&mut self, steps: std::sync::Arc<FloorSteps>) {
+        if steps.fits(&self.spec) {
+            self.floor_steps = Some(steps);
+        }
     }
 
     pub fn plant(&self) -> &Plant {
@@ -260,6 +318,10 @@ impl Simulation {
     }
 
     fn record(&mut self, t: f64, floor: &FloorMotion, f: &Forces, a: &[f64; 5]) {
+        if let Some(r) = self.rms.as_mut() {
+            r.push(t, floor.acceleration, a, self.y[0] - floor.position);
+            return;
+        }
         if let Some(m) = self.stream.as_mut() {
             let (y, s) = (&self.y, &self.start);
             let row = HistoryRow {
@@ -291,7 +353,9 @@ impl Simulation {
                 lumbar_load_n: f.spine,
             };
             m.push(&row);
-            self.stream_rows.push(row);
+            if self.spec.recording == Recording::Stream {
+                self.stream_rows.push(row);
+            }
             return;
         }
         let h = &mut self.history;
@@ -365,8 +429,19 @@ impl Simulation {
             let t = self.time_at(first + j);
             let a = self.sample(t, &floor);
             let k1 = Plant::derivative_from(&self.y, &a);
-            let next = self.spec.excitation.at(self.time_at(first + j + 1));
-            self.y = rk4_step_with(&self.plant, &self.spec.excitation, t, &self.y, dt, self.f0, &k1, &next);
+            let k = (first + j) as usize;
+            let shared = self.floor_steps.as_ref().and_then(|s| Some((s.motion.get(k)?[1], s.motion.get(k + 1)?[0])));
+            let next = match shared {
+                Some((mid, next)) => {
+                    self.y = rk4_step_floors(&self.plant, &self.y, dt, self.f0, &k1, &mid, &next);
+                    next
+                }
+                None => {
+                    let next = self.spec.excitation.at(self.time_at(first + j + 1));
+                    self.y = rk4_step_with(&self.plant, &self.spec.excitation, t, &self.y, dt, self.f0, &k1, &next);
+                    next
+                }
+            };
             floor = next;
         }
         self.k += 1;
@@ -380,6 +455,16 @@ impl Simulation {
 
     pub fn history(&self) -> &History {
         &self.history
+    }
+
+    /// [`Recording::Rms`]: the steady-state figures so far (None otherwise).
+    pub fn rms_stream(&self) -> Option<&crate::RmsStream> {
+        self.rms.as_ref()
+    }
+
+    /// [`Recording::Stream`] / [`Recording::Measures`]: the measures so far (None otherwise).
+    pub fn measure_stream(&self) -> Option<&crate::MeasureStream> {
+        self.stream.as_ref()
     }
 
     /// [`Recording::Stream`]: the rows the last `advance` recorded (empty otherwise).
@@ -416,7 +501,8 @@ impl Simulation {
         kept.chain(streamed)
     }
 
-    /// Ends the run and computes its measures (needs [`Recording::Full`]).
+    /// Ends the run and computes its measures (needs [`Recording::Full`], `Stream` or
+    /// `Measures`).
     pub fn finish(self, cfg: &ModelConfig) -> RunResult {
         let measures = match (&self.stream, self.spec.recording) {
             (Some(m), _) => m.measures(),
@@ -457,6 +543,14 @@ impl DelayLine {
     /// `first` and `steps` long, as steps of that period (an overdue one at step 0).
     pub fn take_period(&mut self, first: u64, steps: u64) -> Vec<ForceChange> {
         let mut out = Vec::new();
+        self.take_period_into(first, steps, &mut out);
+        out
+    }
+
+    /// [`DelayLine::take_period`] into `out` (cleared first): a loop that reuses one buffer
+    /// allocates nothing per period.
+    pub fn take_period_into(&mut self, first: u64, steps: u64, out: &mut Vec<ForceChange>) {
+        out.clear();
         while let Some(&(at, yield_force, desired_force)) = self.pending.front() {
             if at >= first + steps {
                 break;
@@ -464,7 +558,6 @@ impl DelayLine {
             self.pending.pop_front();
             out.push(ForceChange { step: at.saturating_sub(first), yield_force, desired_force });
         }
-        out
     }
 
     /// Forgets every command in flight (the fail-safe took over).

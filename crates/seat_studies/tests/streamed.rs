@@ -44,6 +44,11 @@ fn streamed_equals_full() {
         let mut ms2 = ms;
         ms2.hic15 = mf.hic15;
         assert_eq!(mf, ms2, "{s:?}: measures differ");
+        // Measures only (the sweep's and the comparison's mode): no rows, the same measures bit
+        // for bit.
+        let (rm, mm) = run(&cfg, s, Recording::Measures);
+        assert!(rm.is_empty(), "{s:?}: a measures-only run hands out no rows");
+        assert_eq!(format!("{mf:?}"), format!("{mm:?}"), "{s:?}: measures-only differs");
     }
     // And the offline loop helper agrees with it (the same engine).
     let full = closed_loop(
@@ -53,4 +58,18 @@ fn streamed_equals_full() {
     )
     .unwrap();
     assert_eq!(full.history().len(), 3001);
+}
+
+/// The vibration study's streamed steady state (Recording::Rms) gives the transmissibilities and
+/// stroke figures of the recorded history bit for bit.
+#[test]
+fn streamed_vibration_equals_the_recorded_history() {
+    let cfg = Config::default();
+    for s in Suspension::ALL {
+        for f in [0.5, 1.9, 4.7, 17.0] {
+            let a = seat_studies::studies::vibration_point(&cfg, s, f).unwrap();
+            let b = seat_studies::studies::vibration_point_from_history(&cfg, s, f).unwrap();
+            assert_eq!(format!("{a:?}"), format!("{b:?}"), "{s:?} at {f} Hz");
+        }
+    }
 }
