@@ -159,12 +159,23 @@ pub struct MsgDesc {
 impl MsgDesc {
     /// `seat_msgs/msg/SeatState`: the name ROS 2 tools, rosbag2 and MCAP schemas use.
     pub fn full_name(&self) -> String {
-        format!("{}/msg/{}", self.package, self.name)
+        format!("{}/{}/{}", self.package, self.interface(), self.name)
     }
 
     /// `seat_msgs::msg::dds_::SeatState_`: the DDS type name on the wire.
     pub fn dds_type_name(&self) -> String {
-        format!("{}::msg::dds_::{}_", self.package, self.name)
+        format!("{}::{}::dds_::{}_", self.package, self.interface(), self.name)
+    }
+
+    /// `msg`, or `srv` for the request or response of a service (`Trigger_Request`): a message
+    /// name has no `_` (rosidl's `^[A-Z][A-Za-z0-9]*$`), so only those end in `_Request` or
+    /// `_Response`.
+    pub fn interface(&self) -> &'static str {
+        if self.name.ends_with("_Request") || self.name.ends_with("_Response") {
+            "srv"
+        } else {
+            "msg"
+        }
     }
 
     /// Every message type this one refers to, directly or not, depth first, each once.
@@ -332,9 +343,10 @@ impl<T: RosFieldType> RosFieldType for Vec<T> {
 pub trait RosMsg: ros2_client::Message + Clone + std::fmt::Debug + 'static {
     fn desc() -> &'static MsgDesc;
 
-    /// ros2-client's name for the type, for `Node::create_topic`.
+    /// ros2-client's name for the type, for `Node::create_topic`, with its REP-2011 hash: every
+    /// endpoint on the topic announces it in discovery (`typehash=RIHS01_…;`), as ROS 2 does.
     fn type_name() -> ros2_client::MessageTypeName {
         let d = Self::desc();
-        ros2_client::MessageTypeName::new(d.package, d.name)
+        ros2_client::MessageTypeName::new(d.package, d.name).with_type_hash(&d.type_hash())
     }
 }

@@ -485,8 +485,8 @@ pub fn all_types() -> Vec<&'static MsgDesc> {
 }
 
 /// REP-2011 type hashes (RIHS01) of every type, as Jazzy's rosidl computes them from the .msg
-/// files. Pinned; `tests/type_hash.rs` recomputes them from the descriptors. RustDDS 0.15 has no
-/// USER_DATA QoS, so they are not announced in discovery (Jazzy tools show the hash as unknown).
+/// files. Pinned; `tests/type_hash.rs` recomputes them from the descriptors. Every endpoint
+/// announces its type's hash in discovery (USER_DATA `typehash=…;`, via `RosMsg::type_name`).
 pub const TYPE_HASHES: &[(&str, &str)] = &[
     ("seat_msgs/msg/SeatState", "RIHS01_8066e75f38309ce40499c6f813761f9e0bf870075b7e510a222bc6c7d062af96"),
     ("seat_msgs/msg/BodyAccelerations", "RIHS01_fc34b3ea9887b964d0cb27051809c07002ae645543d013285e3a4ff408d3d0d6"),
