@@ -33,6 +33,8 @@ pub enum FieldType {
     Array(&'static FieldType, u32),
     /// An unbounded sequence `T[]` (sensor_msgs/JointState's names and values).
     Sequence(&'static FieldType),
+    /// A bounded sequence `T[<=N]` (rcl_interfaces/ParameterDescriptor's ranges).
+    BoundedSequence(&'static FieldType, u32),
 }
 
 impl PartialEq for FieldType {
@@ -42,6 +44,7 @@ impl PartialEq for FieldType {
             (FieldType::Nested(a), FieldType::Nested(b)) => a().full_name() == b().full_name(),
             (FieldType::Array(a, n), FieldType::Array(b, m)) => n == m && a == b,
             (FieldType::Sequence(a), FieldType::Sequence(b)) => a == b,
+            (FieldType::BoundedSequence(a, n), FieldType::BoundedSequence(b, m)) => n == m && a == b,
             (a, b) => std::mem::discriminant(a) == std::mem::discriminant(b),
         }
     }
@@ -68,21 +71,22 @@ impl FieldType {
             FieldType::Nested(d) => d().msg_name(),
             FieldType::Array(t, n) => format!("{}[{n}]", t.msg_name()),
             FieldType::Sequence(t) => format!("{}[]", t.msg_name()),
+            FieldType::BoundedSequence(t, n) => format!("{}[<={n}]", t.msg_name()),
         }
     }
 
     /// The element type of an array or sequence (the type itself otherwise).
     pub fn element(&self) -> &FieldType {
         match self {
-            FieldType::Array(t, _) | FieldType::Sequence(t) => t,
+            FieldType::Array(t, _) | FieldType::Sequence(t) | FieldType::BoundedSequence(t, _) => t,
             t => t,
         }
     }
 
-    /// `capacity` of REP-2011's FieldType: the array size (0 for everything else).
+    /// `capacity` of REP-2011's FieldType: the array size or sequence bound (0 for everything else).
     pub fn capacity(&self) -> u32 {
         match self {
-            FieldType::Array(_, n) => *n,
+            FieldType::Array(_, n) | FieldType::BoundedSequence(_, n) => *n,
             _ => 0,
         }
     }
@@ -98,6 +102,7 @@ impl FieldType {
             FieldType::Nested(d) => format!("{}::msg::{}", d().package, d().name),
             FieldType::Array(t, n) => format!("{}[{n}]", t.idl_name()),
             FieldType::Sequence(t) => format!("sequence<{}>", t.idl_name()),
+            FieldType::BoundedSequence(t, n) => format!("sequence<{}, {n}>", t.idl_name()),
             other => other.msg_name(),
         }
     }
@@ -105,8 +110,9 @@ impl FieldType {
     /// `type_id` of type_description_interfaces/msg/FieldType (REP-2011).
     pub fn type_id(&self) -> u8 {
         match self {
-            // REP 2011: arrays are the element's id + 48, unbounded sequences + 144.
+            // REP 2011: arrays are the element's id + 48, bounded sequences + 96, unbounded + 144.
             FieldType::Array(t, _) => t.type_id() + 48,
+            FieldType::BoundedSequence(t, _) => t.type_id() + 96,
             FieldType::Sequence(t) => t.type_id() + 144,
             FieldType::Nested(_) => 1,
             FieldType::Int8 => 2,
