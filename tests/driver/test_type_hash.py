@@ -8,7 +8,9 @@ PID_USER_DATA and every endpoint reads as unknown; without the ros2-client one t
 endpoints (parameter services, rosout, parameter_events, ros_discovery_info) have none.
 
 Also the reverse: Cyclone endpoints announcing USER_DATA (ROS 2's form, and odd lengths that need
-padding) are discovered by the patched RustDDS and matched (their data flows)."""
+padding) are discovered by the patched RustDDS and matched (their data flows). That one guards the
+reading path the patch changed; it passed before the patch too (measured: with PID_USER_DATA not
+written, the first two tests report 48 of 48 endpoints without the hash, this one passes)."""
 import json
 import re
 import subprocess

@@ -80,7 +80,11 @@ async fn run() -> Result<(), Box<dyn Error>> {
     let context = make_context(&dds, &ros)?;
     let mut node = context.new_node(id.node_name()?, node_options(&ros, &params))?;
     let spinner = tokio::spawn(node.spinner()?.spin());
-    let topic = node.create_topic(&to_ros2_name(&topic_name)?, MessageTypeName::new("std_msgs", "String"), &DEFAULT_PUBLISHER_QOS)?;
+    // std_msgs/msg/String's REP-2011 hash (Jazzy's; msgs/tests/type_hash.rs computes the same),
+    // announced in the endpoints' USER_DATA as rmw does.
+    let string_type = MessageTypeName::new("std_msgs", "String")
+        .with_type_hash("RIHS01_df668c740482bbd48fb39d76a70dfd4bd59db1288021743503259e948f6b1a18");
+    let topic = node.create_topic(&to_ros2_name(&topic_name)?, string_type, &DEFAULT_PUBLISHER_QOS)?;
 
     let params_json: serde_json::Map<String, serde_json::Value> = params.iter().map(|(n, v)| (n.clone(), to_json(v))).collect();
     emit(serde_json::json!({
