@@ -33,6 +33,8 @@ pub enum FieldType {
     Array(&'static FieldType, u32),
     /// An unbounded sequence `T[]` (sensor_msgs/JointState's names and values).
     Sequence(&'static FieldType),
+    /// A bounded sequence `T[<=N]` (rcl_interfaces/ParameterDescriptor's ranges).
+    BoundedSequence(&'static FieldType, u32),
 }
 
 impl PartialEq for FieldType {
@@ -42,6 +44,7 @@ impl PartialEq for FieldType {
             (FieldType::Nested(a), FieldType::Nested(b)) => a().full_name() == b().full_name(),
             (FieldType::Array(a, n), FieldType::Array(b, m)) => n == m && a == b,
             (FieldType::Sequence(a), FieldType::Sequence(b)) => a == b,
+            (FieldType::BoundedSequence(a, n), FieldType::BoundedSequence(b, m)) => n == m && a == b,
             (a, b) => std::mem::discriminant(a) == std::mem::discriminant(b),
         }
     }
@@ -68,21 +71,22 @@ impl FieldType {
             FieldType::Nested(d) => d().msg_name(),
             FieldType::Array(t, n) => format!("{}[{n}]", t.msg_name()),
             FieldType::Sequence(t) => format!("{}[]", t.msg_name()),
+            FieldType::BoundedSequence(t, n) => format!("{}[<={n}]", t.msg_name()),
         }
     }
 
     /// The element type of an array or sequence (the type itself otherwise).
     pub fn element(&self) -> &FieldType {
         match self {
-            FieldType::Array(t, _) | FieldType::Sequence(t) => t,
+            FieldType::Array(t, _) | FieldType::Sequence(t) | FieldType::BoundedSequence(t, _) => t,
             t => t,
         }
     }
 
-    /// `capacity` of REP-2011's FieldType: the array size (0 for everything else).
+    /// `capacity` of REP-2011's FieldType: the array size or sequence bound (0 for everything else).
     pub fn capacity(&self) -> u32 {
         match self {
-            FieldType::Array(_, n) => *n,
+            FieldType::Array(_, n) | FieldType::BoundedSequence(_, n) => *n,
             _ => 0,
         }
     }
@@ -98,6 +102,7 @@ impl FieldType {
             FieldType::Nested(d) => format!("{}::msg::{}", d().package, d().name),
             FieldType::Array(t, n) => format!("{}[{n}]", t.idl_name()),
             FieldType::Sequence(t) => format!("sequence<{}>", t.idl_name()),
+            FieldType::BoundedSequence(t, n) => format!("sequence<{}, {n}>", t.idl_name()),
             other => other.msg_name(),
         }
     }
@@ -105,8 +110,9 @@ impl FieldType {
     /// `type_id` of type_description_interfaces/msg/FieldType (REP-2011).
     pub fn type_id(&self) -> u8 {
         match self {
-            // REP 2011: arrays are the element's id + 48, unbounded sequences + 144.
+            // REP 2011: arrays are the element's id + 48, bounded sequences + 96, unbounded + 144.
             FieldType::Array(t, _) => t.type_id() + 48,
+            FieldType::BoundedSequence(t, _) => t.type_id() + 96,
             FieldType::Sequence(t) => t.type_id() + 144,
             FieldType::Nested(_) => 1,
             FieldType::Int8 => 2,
@@ -159,12 +165,23 @@ pub struct MsgDesc {
 impl MsgDesc {
     /// `seat_msgs/msg/SeatState`: the name ROS 2 tools, rosbag2 and MCAP schemas use.
     pub fn full_name(&self) -> String {
-        format!("{}/msg/{}", self.package, self.name)
+        format!("{}/{}/{}", self.package, self.interface(), self.name)
     }
 
     /// `seat_msgs::msg::dds_::SeatState_`: the DDS type name on the wire.
     pub fn dds_type_name(&self) -> String {
-        format!("{}::msg::dds_::{}_", self.package, self.name)
+        format!("{}::{}::dds_::{}_", self.package, self.interface(), self.name)
+    }
+
+    /// `msg`, or `srv` for the request or response of a service (`Trigger_Request`): a message
+    /// name has no `_` (rosidl's `^[A-Z][A-Za-z0-9]*$`), so only those end in `_Request` or
+    /// `_Response`.
+    pub fn interface(&self) -> &'static str {
+        if self.name.ends_with("_Request") || self.name.ends_with("_Response") {
+            "srv"
+        } else {
+            "msg"
+        }
     }
 
     /// Every message type this one refers to, directly or not, depth first, each once.
@@ -332,9 +349,10 @@ impl<T: RosFieldType> RosFieldType for Vec<T> {
 pub trait RosMsg: ros2_client::Message + Clone + std::fmt::Debug + 'static {
     fn desc() -> &'static MsgDesc;
 
-    /// ros2-client's name for the type, for `Node::create_topic`.
+    /// ros2-client's name for the type, for `Node::create_topic`, with its REP-2011 hash: every
+    /// endpoint on the topic announces it in discovery (`typehash=RIHS01_…;`), as ROS 2 does.
     fn type_name() -> ros2_client::MessageTypeName {
         let d = Self::desc();
-        ros2_client::MessageTypeName::new(d.package, d.name)
+        ros2_client::MessageTypeName::new(d.package, d.name).with_type_hash(&d.type_hash())
     }
 }
