@@ -125,6 +125,13 @@ def endpoints(dp, seconds, done):
     return found
 
 
+# The plant's `~/run` action (seat_msgs/action/Run) announces no hash yet: ros2-client's
+# create_action_server takes no type hashes, and this project computes no action type
+# descriptions (the known gap, README "Known limitations"). Its 8 endpoints are asserted to
+# announce nothing, so the day they do, this list must go.
+ACTION_TOPIC = "/_action/"
+
+
 def test_every_endpoint_announces_its_type_hash(procs, domain, computed):
     procs(launch.plant, domain, "autostart:=false")
     procs(launch.controller, domain)
@@ -133,15 +140,20 @@ def test_every_endpoint_announces_its_type_hash(procs, domain, computed):
     seen = {(k, t) for k, t, _ in got}
     assert set(MUST_SEE) <= seen, f"not discovered in 20 s: {sorted(set(MUST_SEE) - seen)}"
     bad = []
+    actions = 0
     for (kind, topic, _), (ty, ud) in sorted(got.items()):
         m = USER_DATA.fullmatch(ud or b"")
         want = computed.get(ty)
-        if want is None:
+        if ACTION_TOPIC in topic:
+            actions += 1
+            if ud:
+                bad.append(f"{kind} {topic} {ty}: an action endpoint now announces {ud!r}: update ACTION_TOPIC")
+        elif want is None:
             bad.append(f"{kind} {topic} {ty}: no expected hash for the type")
         elif m is None or m.group(1).decode() != want:
             bad.append(f"{kind} {topic} {ty}: USER_DATA {ud!r}, want typehash={want};")
-    print(f"\n{len(got)} endpoints, {len(bad)} without the right typehash")
-    assert not bad, "\n".join(bad)
+    print(f"\n{len(got)} endpoints ({actions} of the run action), {len(bad)} without the right typehash")
+    assert actions == 8 and not bad, "\n".join(bad)
 
 
 def test_cyclone_endpoints_with_user_data_are_matched(procs, domain):
@@ -199,6 +211,7 @@ def test_fastdds_reads_every_endpoints_type_hash(procs, domain, computed):
     assert set(MUST_SEE) <= seen, f"Fast DDS did not discover: {sorted(set(MUST_SEE) - seen)}"
     bad = [f"{k} {t} {ty}: USER_DATA {ud!r}, want typehash={computed.get(ty)};"
            for k, t, ty, ud in sorted(got)
-           if not (m := USER_DATA.fullmatch(ud)) or m.group(1).decode() != computed.get(ty)]
+           if ACTION_TOPIC not in t and (not (m := USER_DATA.fullmatch(ud)) or m.group(1).decode() != computed.get(ty))]
+    bad += [f"{k} {t}: an action endpoint now announces {ud!r}" for k, t, _, ud in got if ACTION_TOPIC in t and ud]
     print(f"\nFast DDS: {len(got)} endpoints, {len(bad)} without the right typehash")
     assert not bad, "\n".join(bad)
