@@ -99,7 +99,7 @@ impl FieldType {
             FieldType::Char => "uint8".into(),
             FieldType::Float32 => "float".into(),
             FieldType::Float64 => "double".into(),
-            FieldType::Nested(d) => format!("{}::msg::{}", d().package, d().name),
+            FieldType::Nested(d) => format!("{}::{}::{}", d().package, d().interface(), d().name),
             FieldType::Array(t, n) => format!("{}[{n}]", t.idl_name()),
             FieldType::Sequence(t) => format!("sequence<{}>", t.idl_name()),
             FieldType::BoundedSequence(t, n) => format!("sequence<{}, {n}>", t.idl_name()),
@@ -173,14 +173,15 @@ impl MsgDesc {
         format!("{}::{}::dds_::{}_", self.package, self.interface(), self.name)
     }
 
-    /// `msg`, or `srv` for the request or response of a service (`Trigger_Request`): a message
-    /// name has no `_` (rosidl's `^[A-Z][A-Za-z0-9]*$`), so only those end in `_Request` or
-    /// `_Response`.
+    /// `msg`; `srv` for the request or response of a service (`Trigger_Request`); `action` for
+    /// the types rosidl derives from an action (`Run_Goal`, `Run_SendGoal_Request`, …). An
+    /// interface's own name has no `_` (rosidl's `^[A-Z][A-Za-z0-9]*$`), so the suffix after the
+    /// first `_` tells them apart.
     pub fn interface(&self) -> &'static str {
-        if self.name.ends_with("_Request") || self.name.ends_with("_Response") {
-            "srv"
-        } else {
-            "msg"
+        match self.name.split_once('_').map(|(_, suffix)| suffix) {
+            None => "msg",
+            Some("Request" | "Response") => "srv",
+            Some(_) => "action",
         }
     }
 

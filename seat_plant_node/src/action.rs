@@ -90,9 +90,8 @@ fn create(node: &mut ros2_client::Node) -> Result<Server, String> {
     let fqn = node.fully_qualified_name();
     let name = ros2_client::Name::new(&fqn, "run").map_err(|e| format!("run action name: {e:?}"))?;
     let mapping = ros2_client::ServiceMapping::from_rmw_implementation(std::env::var("RMW_IMPLEMENTATION").ok().as_deref());
-    let (pkg, ty) = seat_msgs::action::RUN_ACTION;
     let server = node
-        .create_action_server(mapping, &name, &ros2_client::ActionTypeName::new(pkg, ty), qos())
+        .create_action_server(mapping, &name, &seat_msgs::action::run_action_type_name(), qos())
         .map_err(|e| format!("run action: {e:?}"))?;
     Ok(AsyncActionServer::new(server))
 }

@@ -10,7 +10,8 @@ endpoints (parameter services, rosout, parameter_events, ros_discovery_info) hav
 Also the reverse: Cyclone endpoints announcing USER_DATA (ROS 2's form, and odd lengths that need
 padding) are discovered by the patched RustDDS and matched (their data flows). That one guards the
 reading path the patch changed; it passed before the patch too (measured: with PID_USER_DATA not
-written, the first two tests report 48 of 48 endpoints without the hash, this one passes)."""
+written, the first two tests report 48 of 48 endpoints without the hash, this one passes). The
+run action's endpoints: without ros2-client fix 11, the 8 report no USER_DATA."""
 import json
 import re
 import subprocess
@@ -68,6 +69,12 @@ JAZZY = {
     "rcl_interfaces::srv::dds_::DescribeParameters_Response_": "ad6747319613c6131589e062e095b469a46cc764f7d0f12a001a49e6cd893995",
     "std_srvs::srv::dds_::Trigger_Request_": "d010825374ce8918e72bfd826c82603e60f45419e932ea976f807b74a863a199",
     "std_srvs::srv::dds_::Trigger_Response_": "2d946c21e2fc3f1e9ca6986a8191d85fcc70097a8bb7771a053564bc47009cdf",
+    # Every action's cancel_goal service and status topic (hpm_sdk's Kilted action_msgs, as above;
+    # action_msgs is unchanged since Jazzy); the run action's own types are computed by seat_msgs
+    # (`seat_msgs_describe --action-types`; the derivation checked in msgs/tests/action_hash.rs).
+    "action_msgs::srv::dds_::CancelGoal_Request_": "3d3c84653c1f96918086887e1dcb236faec88b81a5b14fd4cf4840065bcdf8af",
+    "action_msgs::srv::dds_::CancelGoal_Response_": "35e682cf3f510e83c70a82a4aac888496dedee56773bf9d8e5e0aa81f9e1c960",
+    "action_msgs::msg::dds_::GoalStatusArray_": "6c1684b00f177d37438febe6e709fc4e2b0d4248dca4854946f9ed8b30cda83e",
 }
 JAZZY = {k: "RIHS01_" + v for k, v in JAZZY.items()}
 
@@ -89,9 +96,13 @@ MUST_SEE = [
 
 
 def our_hashes():
-    """DDS type name -> the hash seat_msgs' REP-2011 code computes (seat_msgs_describe)."""
-    out = subprocess.run([BIN / "seat_msgs_describe"], check=True, capture_output=True, text=True).stdout
-    return {d["dds_type_name"]: d["type_hash"] for d in json.loads(out)}
+    """DDS type name -> the hash seat_msgs' REP-2011 code computes (seat_msgs_describe), the run
+    action's derived types included."""
+    hashes = {}
+    for args in ([], ["--action-types"]):
+        out = subprocess.run([BIN / "seat_msgs_describe", *args], check=True, capture_output=True, text=True).stdout
+        hashes.update({d["dds_type_name"]: d["type_hash"] for d in json.loads(out)})
+    return hashes
 
 
 @pytest.fixture(scope="module")
@@ -125,10 +136,8 @@ def endpoints(dp, seconds, done):
     return found
 
 
-# The plant's `~/run` action (seat_msgs/action/Run) announces no hash yet: ros2-client's
-# create_action_server takes no type hashes, and this project computes no action type
-# descriptions (the known gap, README "Known limitations"). Its 8 endpoints are asserted to
-# announce nothing, so the day they do, this list must go.
+# The plant's `~/run` action (seat_msgs/action/Run): its 8 endpoints (3 services, feedback,
+# status) announce their types' hashes too (ros2-client fix 11); counted so that none is missed.
 ACTION_TOPIC = "/_action/"
 
 
@@ -144,11 +153,8 @@ def test_every_endpoint_announces_its_type_hash(procs, domain, computed):
     for (kind, topic, _), (ty, ud) in sorted(got.items()):
         m = USER_DATA.fullmatch(ud or b"")
         want = computed.get(ty)
-        if ACTION_TOPIC in topic:
-            actions += 1
-            if ud:
-                bad.append(f"{kind} {topic} {ty}: an action endpoint now announces {ud!r}: update ACTION_TOPIC")
-        elif want is None:
+        actions += ACTION_TOPIC in topic
+        if want is None:
             bad.append(f"{kind} {topic} {ty}: no expected hash for the type")
         elif m is None or m.group(1).decode() != want:
             bad.append(f"{kind} {topic} {ty}: USER_DATA {ud!r}, want typehash={want};")
@@ -211,7 +217,7 @@ def test_fastdds_reads_every_endpoints_type_hash(procs, domain, computed):
     assert set(MUST_SEE) <= seen, f"Fast DDS did not discover: {sorted(set(MUST_SEE) - seen)}"
     bad = [f"{k} {t} {ty}: USER_DATA {ud!r}, want typehash={computed.get(ty)};"
            for k, t, ty, ud in sorted(got)
-           if ACTION_TOPIC not in t and (not (m := USER_DATA.fullmatch(ud)) or m.group(1).decode() != computed.get(ty))]
-    bad += [f"{k} {t}: an action endpoint now announces {ud!r}" for k, t, _, ud in got if ACTION_TOPIC in t and ud]
-    print(f"\nFast DDS: {len(got)} endpoints, {len(bad)} without the right typehash")
-    assert not bad, "\n".join(bad)
+           if not (m := USER_DATA.fullmatch(ud)) or m.group(1).decode() != computed.get(ty)]
+    actions = sum(ACTION_TOPIC in t for _, t, _, _ in got)
+    print(f"\nFast DDS: {len(got)} endpoints ({actions} of the run action), {len(bad)} without the right typehash")
+    assert actions == 8 and not bad, "\n".join(bad)

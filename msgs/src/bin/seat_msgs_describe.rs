@@ -1,7 +1,8 @@
 //! Prints every message type of the crate as JSON: ROS and DDS names, fields in order, constants,
 //! REP-2011 type hash and the ros2msg schema. The Python tests and a curious user read it.
 //!
-//! `--hashes` prints the `TYPE_HASHES` table for lib.rs instead.
+//! `--hashes` prints the `TYPE_HASHES` table for lib.rs instead; `--action-types` the types
+//! derived from `action/Run.action` (name, DDS name, hash: what the `~/run` endpoints announce).
 
 use seat_msgs::desc::FieldType;
 use serde_json::json;
@@ -14,6 +15,14 @@ fn main() {
             println!("  (\"{}\", \"{}\"),", d.full_name(), d.type_hash());
         }
         println!("];");
+        return;
+    }
+    if std::env::args().any(|a| a == "--action-types") {
+        let out: Vec<_> = seat_msgs::action::desc::derived_types()
+            .iter()
+            .map(|d| json!({"name": d.full_name(), "dds_type_name": d.dds_type_name(), "type_hash": d.type_hash()}))
+            .collect();
+        println!("{}", serde_json::to_string_pretty(&out).unwrap());
         return;
     }
     let out: Vec<_> = types
