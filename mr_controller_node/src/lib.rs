@@ -16,6 +16,7 @@
 //! `seat/state` (a tick: only its stamp and seq are read) is answered with the estimate at its
 //! stamp, which is also published on `seat/estimated_state`.
 
+mod answer;
 mod diagnostics;
 mod params;
 mod responder;
@@ -24,20 +25,20 @@ mod sensors;
 
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-use ros2_client::{MessageInfo, Publisher, Subscription};
+use ros2_client::{Publisher, Subscription};
 use ros_node_kit::{close_node, make_context, node_options, rosout, LogLevel, ShutdownSignal, Signal};
-use seat_config::ModelConfig;
 use seat_msgs::diagnostic_msgs::DiagnosticArray;
 use seat_msgs::msg::{SeatState, YieldForceCommand};
 use seat_msgs::rosgraph_msgs::Clock;
 use seat_msgs::topics::typed;
 use seat_node::admission::{self, Admitter, WriterBinding};
 
+use answer::{Answering, ToTask};
 use params::{defaults, settings};
-use responder::{Responder, Response};
+use responder::Responder;
 use sensor_readers::SensorReaders;
 
 const ABOUT: &str = "ROS 2 node: the MR seat's semi-active yield-force controller";
@@ -79,29 +80,27 @@ async fn run() -> Result<(), StartError> {
     Ok(())
 }
 
-/// The controller's DDS endpoints.
+/// The controller's DDS endpoints (the state reader, the command writer and the sensor readers
+/// move into [`Answering`]).
 struct Endpoints {
     states: Subscription<SeatState>,
     commands: Publisher<YieldForceCommand>,
-    clock: Subscription<Clock>,
+    /// Only under `use_sim_time` (its stamps are read for nothing otherwise).
+    clock: Option<Subscription<Clock>>,
     diagnostics: Publisher<DiagnosticArray>,
     sensors: Option<SensorReaders>,
 }
 
-/// The node: its endpoints, the law's responder, and the one plant it answers.
+/// The node: the answering (shared with the state listener), the rest of its endpoints, and the
+/// task's side of the listener's hand-offs.
 struct Controller {
     node: ros2_client::Node,
     context: ros2_client::Context,
     spinner: tokio::task::JoinHandle<Result<(), String>>,
-    io: Endpoints,
-    store: seat_node::ParameterStore,
-    base: ModelConfig,
-    responder: Responder,
-    sensed: sensors::SensorInput,
-    use_sim_time: bool,
-    /// Sim time of the newest /clock (under `use_sim_time`).
-    sim_now: Option<f64>,
-    rejected_logged: u64,
+    answering: Arc<Mutex<Answering>>,
+    from_listener: tokio::sync::mpsc::UnboundedReceiver<ToTask>,
+    clock: Option<Subscription<Clock>>,
+    diagnostics: Publisher<DiagnosticArray>,
     /// One plant at a time: the first writer of a plausible state (its law fields finite; any
     /// tick on the sensor route), another only once that one has been silent for 1 s (a
     /// restarted plant).
@@ -128,8 +127,8 @@ impl Controller {
         let context = make_context(&dds, &ros).map_err(|e| StartError::Dds(e.to_string()))?;
         let mut node = context.new_node(id.node_name().map_err(|e| StartError::Dds(e.to_string()))?, options).map_err(|e| dds_err(&e))?;
         let spinner = ros_node_kit::spawn_spinner(node.spinner().map_err(|e| dds_err(&e))?);
-        let (io, names) =
-            Endpoints::create(&mut node, &id, first.input == params::Input::Sensors).map_err(|e| StartError::Dds(e.to_string()))?;
+        let (io, names) = Endpoints::create(&mut node, &id, first.input == params::Input::Sensors, use_sim_time)
+            .map_err(|e| StartError::Dds(e.to_string()))?;
         // The plant by identity (`plant_writer`, or the participant announcing
         // /ns/seat_plant_node); every other state writer's samples dropped on arrival.
         let plant = Admitter::new(WriterBinding::new(first.plant_writer, Duration::from_secs(1)), Default::default(), &admission::STATES)
@@ -144,18 +143,30 @@ impl Controller {
             "domain_id": dds.domain_id, "localhost_only": dds.localhost_only,
         });
         println!("{start}");
+        let (to_task, from_listener) = tokio::sync::mpsc::unbounded_channel();
+        let Endpoints { states, commands, clock, diagnostics, sensors } = io;
+        let sensed = sensors::SensorInput::new(&base.sensors.estimator, first.impact_velocity);
+        let answering = Arc::new(Mutex::new(Answering::new(
+            states,
+            commands,
+            sensors,
+            responder,
+            sensed,
+            plant.clone(),
+            store,
+            base.model,
+            use_sim_time,
+            to_task,
+        )));
+        Answering::listen(&answering).map_err(StartError::Dds)?;
         Ok(Controller {
             node,
             context,
             spinner,
-            io,
-            store,
-            responder,
-            sensed: sensors::SensorInput::new(&base.sensors.estimator, first.impact_velocity),
-            base: base.model,
-            use_sim_time,
-            sim_now: None,
-            rejected_logged: 0,
+            answering,
+            from_listener,
+            clock,
+            diagnostics,
             plant,
             incompatible,
             qos_task,
@@ -163,7 +174,12 @@ impl Controller {
         })
     }
 
-    /// Answers states until a signal.
+    fn answering(&self) -> std::sync::MutexGuard<'_, Answering> {
+        self.answering.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// Serves until a signal: the states the listener hands over, its log lines and deferred
+    /// commands, /clock, discovery bookkeeping and /diagnostics.
     async fn serve(&mut self, stop: &mut ShutdownSignal) -> Signal {
         let mut diag_tick = tokio::time::interval(Duration::from_secs(1));
         // ros_discovery_info, read from the spinner's bookkeeping (its status events can be dropped).
@@ -173,14 +189,42 @@ impl Controller {
                 s = stop.recv() => break s,
                 _ = names_tick.tick() => self.maintain(),
                 _ = diag_tick.tick() => self.publish_diagnostics(),
-                c = self.io.clock.async_take(), if self.use_sim_time => {
+                c = async { self.clock.as_ref().expect("guarded").async_take().await }, if self.clock.is_some() => {
                     if let Ok((c, _)) = c {
-                        self.sim_now = Some(c.clock.as_secs_f64());
+                        self.answering().sim_now = Some(c.clock.as_secs_f64());
                     }
                 }
-                r = self.io.states.async_take() => {
-                    if let Ok((state, info)) = r {
-                        self.on_state(state, &info).await;
+                m = self.from_listener.recv() => match m {
+                    Some(m) => self.from_listener(m).await,
+                    None => break Signal::Interrupt,
+                },
+            }
+        }
+    }
+
+    /// What the listener could not do itself.
+    async fn from_listener(&self, m: ToTask) {
+        match m {
+            ToTask::State(state, info) => self.answering().on_handed_state(*state, &info),
+            ToTask::Log(level, text) => rosout(&self.node, level, &text),
+            ToTask::Command(cmd) => {
+                // Retried for the command QoS's blocking time (`seat_msgs::qos`, 1 ms) without
+                // holding the lock in between (the listener needs it, and the event loop under
+                // it is what makes room), then reported as a write that waited would be.
+                let give_up = Instant::now() + Duration::from_millis(1);
+                let mut cmd = cmd;
+                loop {
+                    let sent = self.answering().commands.try_publish(cmd);
+                    match sent {
+                        Err(ros2_client::ros2::WriteError::WouldBlock { data }) if Instant::now() < give_up => {
+                            cmd = data;
+                            tokio::time::sleep(Duration::from_micros(100)).await;
+                        }
+                        Ok(()) => break,
+                        Err(e) => {
+                            rosout(&self.node, LogLevel::Warn, &format!("publish failed: {e:?}"));
+                            break;
+                        }
                     }
                 }
             }
@@ -196,100 +240,35 @@ impl Controller {
     }
 
     fn publish_diagnostics(&self) {
-        let plants = self.io.states.get_publisher_count(&self.node);
-        let sensed = self.io.sensors.is_some().then_some(&self.sensed.counters);
-        let _ = self.io.diagnostics.publish(diagnostics::controller_diagnostics(&self.diag_name, &self.responder.counters, plants, sensed));
-    }
-
-    /// One state: admitted if it is the plant's, answered with the law's command.
-    async fn on_state(&mut self, state: SeatState, info: &MessageInfo) {
-        let plausible = self.io.sensors.is_some()
-            || [state.floor_position, state.floor_velocity, state.seat_position, state.seat_velocity].iter().all(|x| x.is_finite());
-        let verdict = self.plant.admit(admission::writer_of(info), plausible, Instant::now());
-        if let Some((level, text)) = verdict.notice {
-            rosout(&self.node, admission::log_level(level), &text);
-        }
-        if !verdict.accepted {
-            self.responder.counters.rejected_foreign_writer += 1;
-            return;
-        }
-        self.apply_parameter_changes();
-        match self.respond(&state) {
-            Response::Command { state_seq, desired_force, yield_force } | Response::Repeat { state_seq, desired_force, yield_force } => {
-                self.send(&state, state_seq, desired_force, yield_force).await
-            }
-            Response::Reject(why) => self.rejected(&why),
-        }
-    }
-
-    /// Parameters changed since the last state: the law's from the next run.
-    fn apply_parameter_changes(&mut self) {
-        if !self.store.take_changed() {
-            return;
-        }
-        match settings(&self.base, &self.store.snapshot()) {
-            Ok(st) => {
-                let _ = self.responder.set_params(st.law, st.stamp_tolerance);
-                self.sensed.set_fallback(st.impact_velocity);
-                rosout(&self.node, LogLevel::Info, "parameters changed: the law's from the next run");
-            }
-            Err(e) => rosout(&self.node, LogLevel::Warn, &format!("parameters not applied: {e}")),
-        }
-    }
-
-    /// The law's answer to a state, from the state itself or (sensor input) from the estimate at
-    /// its stamp.
-    fn respond(&mut self, state: &SeatState) -> Response {
-        let Some(r) = &self.io.sensors else { return self.responder.on_state(state) };
-        r.drain(&mut self.sensed);
-        match self.sensed.estimate(seat_node::stamp_seconds(&state.header)) {
-            Ok(e) => {
-                let _ = r.estimated.publish(sensor_readers::estimated_state(state, &e));
-                let m = mr_control::Measured {
-                    seat_position: e.seat_position,
-                    seat_velocity: e.seat_velocity,
-                    floor_position: e.floor_position,
-                    floor_velocity: e.floor_velocity,
-                };
-                self.responder.on_tick(state, m)
-            }
-            Err(why) => Response::Reject(format!("SeatState seq {}: {why}", state.seq)),
-        }
-    }
-
-    /// The command answering `state`, stamped with sim time from /clock under `use_sim_time`,
-    /// else with the state's own stamp (the instant the command answers).
-    async fn send(&self, state: &SeatState, state_seq: u64, desired_force: f64, yield_force: f64) {
-        let own = seat_node::stamp_seconds(&state.header);
-        let stamp = if self.use_sim_time { self.sim_now.unwrap_or(own) } else { own };
-        let cmd = YieldForceCommand { header: seat_node::header(stamp), state_seq, desired_force, yield_force };
-        if let Err(e) = self.io.commands.async_publish(cmd).await {
-            rosout(&self.node, LogLevel::Warn, &format!("publish failed: {e:?}"));
-        }
-    }
-
-    /// Counts all, logs the first few and then every 1000th (a 1 kHz stream of bad states must
-    /// not flood /rosout).
-    fn rejected(&mut self, why: &str) {
-        self.rejected_logged += 1;
-        if self.rejected_logged <= 5 || self.rejected_logged.is_multiple_of(1000) {
-            rosout(&self.node, LogLevel::Warn, &format!("rejected: {why}"));
-        }
+        let a = self.answering();
+        let plants = a.states.get_publisher_count(&self.node);
+        let sensed = a.sensors.is_some().then_some(&a.sensed.counters);
+        let status = diagnostics::controller_diagnostics(&self.diag_name, &a.responder.counters, plants, sensed);
+        drop(a);
+        let _ = self.diagnostics.publish(status);
     }
 
     /// The exit line (counters, writers), then every endpoint before the node and the context.
     async fn close(self, signal: Signal) {
         self.qos_task.abort();
         self.plant.names().refresh(&self.node);
+        let a = self.answering();
+        let _ = a.states.set_on_data_available(None);
         let exit = serde_json::json!({
-            "event": "exit", "signal": format!("{signal:?}"), "counters": self.responder.counters,
-            "sensors": self.io.sensors.is_some().then_some(self.sensed.counters),
+            "event": "exit", "signal": format!("{signal:?}"), "counters": a.responder.counters,
+            "sensors": a.sensors.is_some().then_some(a.sensed.counters), "paths": a.paths,
             "incompatible_qos_matches": self.incompatible.load(Ordering::Relaxed), "state_writers": self.plant.writers(),
             "ignored_messages": self.plant.dropped(),
         });
+        drop(a);
         println!("{exit}");
-        let io = self.io;
-        close_node((io.states, io.commands, io.clock, io.diagnostics, io.sensors), self.node, Some(self.spinner), self.context).await;
+        // The listener holds only a weak reference: this is the last strong one.
+        let answering = Arc::into_inner(self.answering).map(|m| m.into_inner().unwrap_or_else(|p| p.into_inner()));
+        let (states, commands, sensors) = match answering {
+            Some(a) => (Some(a.states), Some(a.commands), a.sensors),
+            None => (None, None, None),
+        };
+        close_node((states, commands, self.clock, self.diagnostics, sensors), self.node, Some(self.spinner), self.context).await;
     }
 }
 
@@ -299,16 +278,21 @@ impl Endpoints {
         node: &mut ros2_client::Node,
         id: &ros_node_kit::NodeIdentity,
         sensor_input: bool,
+        use_sim_time: bool,
     ) -> Result<(Endpoints, (String, String)), Box<dyn std::error::Error>> {
         let (state_topic, state_name) = seat_node::create_topic(node, id, &typed::SEAT_STATE)?;
         let (cmd_topic, cmd_name) = seat_node::create_topic(node, id, &typed::YIELD_FORCE_COMMAND)?;
-        let (clock_topic, _) = seat_node::create_topic(node, id, &typed::CLOCK)?;
+        let clock_topic = if use_sim_time { Some(seat_node::create_topic(node, id, &typed::CLOCK)?.0) } else { None };
         let (diag_topic, _) = seat_node::create_topic(node, id, &typed::DIAGNOSTICS)?;
         let sensors = if sensor_input { Some(SensorReaders::create(node, id)?) } else { None };
+        let clock = match clock_topic {
+            Some(t) => Some(node.create_subscription(&t, None)?),
+            None => None,
+        };
         let io = Endpoints {
             states: node.create_subscription(&state_topic, None)?,
             commands: node.create_publisher(&cmd_topic, None)?,
-            clock: node.create_subscription(&clock_topic, None)?,
+            clock,
             diagnostics: node.create_publisher(&diag_topic, None)?,
             sensors,
         };
@@ -318,8 +302,10 @@ impl Endpoints {
     /// Every endpoint with its resolved name, for the QoS watch (a bridge with the wrong
     /// reliability would otherwise leave the controller silent without a word).
     fn endpoints(&self, id: &ros_node_kit::NodeIdentity, names: &(String, String)) -> Vec<(seat_node::qos_watch::GUID, String)> {
-        let mut e =
-            vec![(self.states.guid(), names.0.clone()), (self.commands.guid(), names.1.clone()), (self.clock.guid(), "/clock".to_string())];
+        let mut e = vec![(self.states.guid(), names.0.clone()), (self.commands.guid(), names.1.clone())];
+        if let Some(c) = &self.clock {
+            e.push((c.guid(), "/clock".to_string()));
+        }
         if let Some(r) = &self.sensors {
             e.extend(r.endpoints(id));
         }

@@ -12,7 +12,8 @@ ROLES = {
     "/seat/body_accelerations": ({"/seat_plant_node"}, set()),
     "/seat/yield_force_command": ({"/mr_controller_node"}, {"/seat_plant_node"}),
     "/seat/injury_assessment": ({"/seat_plant_node"}, set()),
-    "/clock": ({"/seat_plant_node"}, {"/mr_controller_node"}),
+    # The controller reads /clock only under use_sim_time (its stamps are not read otherwise).
+    "/clock": ({"/seat_plant_node"}, set()),
 }
 
 

@@ -85,7 +85,7 @@ USER_DATA = re.compile(rb"typehash=(RIHS01_[0-9a-f]{64});")
 MUST_SEE = [
     ("w", "rt/seat/state"), ("r", "rt/seat/state"), ("w", "rt/seat/yield_force_command"),
     ("r", "rt/seat/yield_force_command"), ("w", "rt/seat/body_accelerations"),
-    ("w", "rt/seat/injury_assessment"), ("w", "rt/clock"), ("r", "rt/clock"),
+    ("w", "rt/seat/injury_assessment"), ("w", "rt/clock"),
     ("w", "rt/diagnostics"), ("w", "rt/rosout"), ("w", "rt/parameter_events"), ("w", "ros_discovery_info"),
     ("r", "ros_discovery_info"),
     ("r", "rq/seat_plant_node/start_runRequest"), ("w", "rr/seat_plant_node/start_runReply"),

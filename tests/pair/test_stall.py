@@ -57,12 +57,13 @@ def test_lockstep_recovers_after_a_stall(launch, who, seconds):
     # The fail-safe covered the stall and only the stall, judged by the plant's own counters:
     # a stalled controller opens exactly one fallback window, which lasts the stall less the
     # 50 ms lockstep_timeout at one period per <= 1 ms wait while on the fallback (the plant
-    # waits up to 1 ms a period for a controller that comes back; measured 1.07 ms): between
-    # (S - 0.05 s) / 1.5 ms and (S + 0.05 s) / 1 ms periods. A stalled plant needs none (sim time
+    # waits up to 1 ms a period for a controller that comes back; measured 1.07 ms quiet, 1.56 ms
+    # with a release build running beside the suite on the 2 cores): between (S - 0.05 s) / 2.5 ms
+    # and (S + 0.05 s) / 1 ms periods. A stalled plant needs none (sim time
     # stops with it); at most the period in flight when it resumed (its wait ran through the stall).
     if who == "controller":
         assert c["fallback_activations"] == 1 and len(rep["fallback_times"]["events"]) == 1, rep["fallback_times"]
-        assert (seconds - 0.05) / 1.5e-3 <= c["fallback_periods"] <= (seconds + 0.05) / 1e-3, c
+        assert (seconds - 0.05) / 2.5e-3 <= c["fallback_periods"] <= (seconds + 0.05) / 1e-3, c
     else:
         assert c["fallback_activations"] <= 1 and c["fallback_periods"] <= 1, c
     # The loop closed again: the run did not end on the fail-safe, and most periods were answered.

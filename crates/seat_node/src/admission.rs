@@ -117,6 +117,11 @@ impl Admitter {
         self.binding.lock().unwrap().reset();
     }
 
+    /// Whether `writer` holds the binding now (its next sample is accepted without a word).
+    pub fn is_bound(&self, writer: &Guid) -> bool {
+        self.binding.lock().unwrap().bound() == Some(*writer)
+    }
+
     /// Whether `writer`'s participant announces the preferred peer's node.
     fn is_peer(&self, writer: &Guid) -> bool {
         self.prefer.as_deref().is_some_and(|want| self.names.hosts(writer, want))
