@@ -23,7 +23,8 @@ import threading
 import time
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
-BIN = REPO / "target" / "release"
+# SEAT_BENCH_BIN: another build's binaries (a before/after pair, interleaved by the caller).
+BIN = pathlib.Path(os.environ.get("SEAT_BENCH_BIN", REPO / "target" / "release"))
 HZ = os.sysconf("SC_CLK_TCK")
 
 
@@ -58,12 +59,12 @@ def report_of(out):
     raise RuntimeError("no report line:\n" + out[-2000:])
 
 
-def pair_realtime(seconds, domain=41, keystore=None):
+def pair_realtime(seconds, domain=41, keystore=None, period=0.001):
     ctrl = subprocess.Popen([BIN / "mr_controller_node", "--ros-args", *enclave("mr_controller_node", keystore)],
                             env=env(domain, keystore), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     time.sleep(0.5)
     plant = subprocess.Popen([BIN / "seat_plant_node", "--ros-args", "-p", "mode:=realtime", "-p", f"run_duration:={seconds}",
-                              "-p", "realtime_period:=0.001", "-p", "exit_after_run:=true", *enclave("seat_plant_node", keystore)],
+                              "-p", f"realtime_period:={period}", "-p", "exit_after_run:=true", *enclave("seat_plant_node", keystore)],
                              env=env(domain, keystore), stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
     samples = {"plant": [], "controller": []}
     out = []
@@ -189,8 +190,68 @@ def security_overhead(seconds, out_dir, domain=44, protection="ENCRYPT"):
     print(f"\n(JSON: {out_dir / 'security.json'})")
 
 
+def rigs(n, seconds, domain=45):
+    """N pairs at 1 kHz at once, each in its own ROS namespace (/rig0 ...), one domain: each pair's
+    late and missing share, round trip and CPU."""
+    procs = []
+    for k in range(n):
+        ns = ["-r", f"__ns:=/rig{k}"]
+        procs.append(subprocess.Popen([BIN / "mr_controller_node", "--ros-args", *ns], env=env(domain),
+                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+    time.sleep(1.0)
+    plants = [subprocess.Popen([BIN / "seat_plant_node", "--ros-args", "-r", f"__ns:=/rig{k}", "-p", "mode:=realtime",
+                                "-p", f"run_duration:={seconds}", "-p", "realtime_period:=0.001", "-p", "exit_after_run:=true"],
+                               env=env(domain), stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True) for k in range(n)]
+    outs = [[] for _ in plants]
+    readers = [threading.Thread(target=lambda p=p, o=o: o.append(p.stdout.read()), daemon=True) for p, o in zip(plants, outs)]
+    for r in readers:
+        r.start()
+    pids = [(p.pid, c.pid) for p, c in zip(plants, procs)]
+    t0, c0 = time.monotonic(), [(cpu_s(a), cpu_s(b)) for a, b in pids]
+    time.sleep(seconds * 0.8)
+    t1, c1 = time.monotonic(), [(cpu_s(a), cpu_s(b)) for a, b in pids]
+    for r in readers:
+        r.join(seconds + 60)
+    for c in procs:
+        c.terminate()
+        c.wait(10)
+    rows = []
+    for k, (o, (a0, b0), (a1, b1)) in enumerate(zip(outs, c0, c1)):
+        rep = report_of(o[0] if o else "")
+        c, rt = rep["counters"], rep["timing"]["round_trip_s"]
+        n_st = max(1, c["states_published"])
+        rows.append({"rig": f"/rig{k}", "late_percent": round(100 * c["commands_late"] / n_st, 3),
+                     "missing_percent": round(100 * c["commands_missing"] / n_st, 3),
+                     "round_trip_us": {q: round(rt[q] * 1e6, 1) for q in ("median", "p99")},
+                     "cpu_percent": {"plant": round(100 * (a1 - a0) / (t1 - t0), 1),
+                                     "controller": round(100 * (b1 - b0) / (t1 - t0), 1)}})
+    return rows
+
+
 def main():
     args = sys.argv[1:]
+    if args and args[0] == "--rigs":
+        # bash bench/loop.sh --rigs N [SECONDS]
+        n, seconds = int(args[1]), int(args[2]) if len(args) > 2 else 10
+        rows = rigs(n, seconds)
+        print(f"{n} pairs at 1 kHz, {seconds} s, one domain:")
+        print(f"{'rig':8} {'late %':>8} {'missing %':>10} {'RT median / p99 (us)':>22} {'CPU plant / ctl (%)':>20}")
+        for r in rows:
+            print(f"{r['rig']:8} {r['late_percent']:>8} {r['missing_percent']:>10} "
+                  f"{r['round_trip_us']['median']:>10} / {r['round_trip_us']['p99']:<9} "
+                  f"{r['cpu_percent']['plant']:>8} / {r['cpu_percent']['controller']:<8}")
+        return None
+    if args and args[0] == "--period":
+        # bash bench/loop.sh --period P [SECONDS]: one real-time run at that period (0.0001: 10 kHz).
+        period, seconds = float(args[1]), int(args[2]) if len(args) > 2 else 5
+        rep, cpu, _ = pair_realtime(seconds, period=period)
+        c, t = rep["counters"], rep["timing"]
+        n_st = max(1, c["states_published"])
+        print(f"{seconds} s at {1 / period:.0f} Hz: states {c['states_published']}, late {100 * c['commands_late'] / n_st:.2f}%, "
+              f"missing {100 * c['commands_missing'] / n_st:.2f}%, fallback periods {c['fallback_periods']}, "
+              f"round trip median / p99 {t['round_trip_s']['median'] * 1e6:.0f} / {t['round_trip_s']['p99'] * 1e6:.0f} us, "
+              f"tick lateness p99 {t['tick_lateness_s']['p99'] * 1e6:.0f} us, CPU plant / controller {cpu['plant']} / {cpu['controller']}%")
+        return None
     secure = [a for a in args if a.startswith("--secure")]
     args = [a for a in args if not a.startswith("--secure")]
     seconds = int(args[0]) if args else 20

@@ -4,6 +4,8 @@
 #   bash bench/loop.sh [SECONDS]   (default 20; needs cyclonedds-tools for the ddsperf column)
 #   bash bench/loop.sh --secure[=SIGN] [SECONDS]   (what DDS Security costs: unsecured vs secured pair)
 #   bash bench/loop.sh --bridge [SECONDS] [RUNS]   (what the live view costs: bench/bridge.py)
+#   bash bench/loop.sh --period P [SECONDS]   (one real-time run at period P: 0.0001 is 10 kHz)
+#   bash bench/loop.sh --rigs N [SECONDS]   (N namespaced pairs at 1 kHz at once, one domain)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 cd "$top"

@@ -34,6 +34,10 @@ pub struct PathCounters {
     /// Commands the reliable writer could not take at once, published by the task when there
     /// is room.
     pub commands_deferred: u64,
+    /// States the task found waiting in the reader (every 200 ms it looks): the listener did not
+    /// take them. 0, or a rare state the task took just as it arrived; if the listener were
+    /// lost, every state, answered late.
+    pub found_waiting: u64,
 }
 
 /// What the node's task does for the listener.
@@ -116,6 +120,13 @@ impl Answering {
         drop(a);
         shared.lock().unwrap().take_all();
         Ok(())
+    }
+
+    /// The task's look for states the listener left (see [`PathCounters::found_waiting`]).
+    pub fn take_waiting(&mut self) {
+        let before = self.paths.answered_on_receive + self.paths.handed_to_task;
+        self.take_all();
+        self.paths.found_waiting += self.paths.answered_on_receive + self.paths.handed_to_task - before;
     }
 
     /// Every state that has arrived: answered here, or handed to the task.

@@ -231,8 +231,10 @@ impl Controller {
         }
     }
 
-    /// The peers' names from discovery; ignored writers heard again once the plant is silent.
+    /// The peers' names from discovery; ignored writers heard again once the plant is silent;
+    /// states the listener left behind (none, unless it was lost).
     fn maintain(&self) {
+        self.answering().take_waiting();
         self.plant.names().refresh(&self.node);
         if let Some((level, text)) = self.plant.maintain(Instant::now()) {
             rosout(&self.node, admission::log_level(level), &text);

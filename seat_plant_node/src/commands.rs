@@ -1,11 +1,15 @@
-//! The plant's command reader: a thread that takes every `seat/yield_force_command` off DDS the
-//! moment it arrives and stamps it with that instant (so a loop sleeping to its tick still knows
-//! when each command came), admits only the run's command writer (`seat_node::admission`), and
-//! hands the rest to the loop by channel.
+//! The plant's command reader: every `seat/yield_force_command` is taken off DDS the moment it
+//! arrives, inside the subscription's data-available listener on the DDS event-loop thread
+//! (vendored rustdds fix 8), and stamped with that instant (so a loop sleeping to its tick still
+//! knows when each command came); the run's command writer is admitted (`seat_node::admission`)
+//! and its commands go to the loop by channel, with no thread in between. A command of any other
+//! writer, or one while such a command is still being judged, goes to the `plant-commands`
+//! thread instead, in arrival order: rejecting a writer may ignore it in the DDS participant,
+//! which the event-loop thread must not wait for.
 
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::sync::{mpsc, Arc};
+use std::time::Instant;
 
 use ros2_client::Subscription;
 use seat_msgs::msg::YieldForceCommand;
@@ -30,17 +34,26 @@ pub struct CommandReader {
     running: Option<Running>,
 }
 
-/// The reader thread of one run.
+/// One run's listener and its thread for the commands it does not admit itself.
 struct Running {
-    commands: std::sync::mpsc::Receiver<Arrival>,
-    stop: Option<tokio::sync::oneshot::Sender<()>>,
+    commands: mpsc::Receiver<Arrival>,
+    sub: Arc<Subscription<YieldForceCommand>>,
+    slow: Option<mpsc::Sender<Slow>>,
     thread: Option<std::thread::JoinHandle<()>>,
+}
+
+/// What the `plant-commands` thread gets.
+enum Slow {
+    Command(YieldForceCommand, admission::Guid, Instant),
+    Stop,
 }
 
 impl Drop for Running {
     fn drop(&mut self) {
-        if let Some(stop) = self.stop.take() {
-            let _ = stop.send(());
+        // Takes effect asynchronously; the listener's channels then lead nowhere until it does.
+        let _ = self.sub.set_on_data_available(None);
+        if let Some(slow) = self.slow.take() {
+            let _ = slow.send(Slow::Stop);
         }
         if let Some(t) = self.thread.take() {
             let _ = t.join();
@@ -70,27 +83,30 @@ impl CommandReader {
         &self.admitter
     }
 
-    /// Starts the run's reader thread (its own small runtime waits on the DDS reader); commands
-    /// above `f_max` cannot bind the run.
+    /// Starts the run's listener and its thread; commands above `f_max` cannot bind the run.
     pub fn start(&mut self, f_max: f64, notices: Notices) -> std::io::Result<()> {
-        let rt = tokio::runtime::Builder::new_current_thread().enable_time().build()?;
-        let (tx, rx) = std::sync::mpsc::channel();
-        let (stop_tx, stop_rx) = tokio::sync::oneshot::channel::<()>();
+        self.running = None;
+        let (tx, rx) = mpsc::channel();
+        let (slow_tx, slow_rx) = mpsc::channel();
         // Commands left from before this run (keep-last) answer nothing of it.
         while let Ok(Some(_)) = self.sub.take() {}
         self.admitter.reset();
         self.published_seq.store(u64::MAX, Ordering::Relaxed);
-        let take = Take {
-            sub: self.sub.clone(),
+        let judge = Arc::new(Judge {
             admitter: self.admitter.clone(),
-            undecodable: self.undecodable.clone(),
             published: self.published_seq.clone(),
             f_max,
             notices,
             tx,
-        };
-        let thread = std::thread::Builder::new().name("plant-commands".into()).spawn(move || rt.block_on(take.run(stop_rx)))?;
-        self.running = Some(Running { commands: rx, stop: Some(stop_tx), thread: Some(thread) });
+            pending: AtomicU64::new(0),
+        });
+        let j = judge.clone();
+        let thread = std::thread::Builder::new().name("plant-commands".into()).spawn(move || j.run(slow_rx))?;
+        let listener = Listener { sub: self.sub.clone(), judge, undecodable: self.undecodable.clone(), slow: slow_tx.clone() };
+        self.sub
+            .set_on_data_available(Some(Box::new(move || listener.take_all())))
+            .map_err(|e| std::io::Error::other(format!("command listener: {e}")))?;
+        self.running = Some(Running { commands: rx, sub: self.sub.clone(), slow: Some(slow_tx), thread: Some(thread) });
         Ok(())
     }
 
@@ -119,46 +135,36 @@ impl CommandReader {
     }
 }
 
-/// What the reader thread owns.
-struct Take {
-    sub: Arc<Subscription<YieldForceCommand>>,
+/// Admission, shared by the listener and the `plant-commands` thread.
+struct Judge {
     admitter: Admitter,
-    undecodable: Arc<AtomicU64>,
     published: Arc<AtomicU64>,
     f_max: f64,
     notices: Notices,
-    tx: std::sync::mpsc::Sender<Arrival>,
+    tx: mpsc::Sender<Arrival>,
+    /// Commands handed to the thread and not yet judged: while any is, later ones follow it.
+    pending: AtomicU64,
 }
 
-impl Take {
-    async fn run(self, mut stop: tokio::sync::oneshot::Receiver<()>) {
-        loop {
-            tokio::select! {
-                _ = &mut stop => break,
-                r = self.sub.async_take() => match r {
-                    Ok((c, info)) => {
-                        if !self.admit(c, admission::writer_of(&info)) {
-                            break;
-                        }
-                    }
-                    Err(_) => {
-                        self.undecodable.fetch_add(1, Ordering::Relaxed);
-                        // Never spin: an error that persists costs this thread 1 ms a turn.
-                        tokio::time::sleep(Duration::from_millis(1)).await;
-                    }
-                },
-            }
+impl Judge {
+    /// The `plant-commands` thread: the commands the listener did not admit itself.
+    fn run(&self, slow: mpsc::Receiver<Slow>) {
+        while let Ok(Slow::Command(c, writer, at)) = slow.recv() {
+            self.admit(c, writer, at);
+            self.pending.fetch_sub(1, Ordering::AcqRel);
         }
     }
 
-    /// Admits one command, stamped now; false once the loop has gone.
-    fn admit(&self, c: YieldForceCommand, writer: admission::Guid) -> bool {
-        let now = Instant::now();
-        let verdict = self.admitter.admit(writer, self.plausible(&c), now);
+    /// Admits one command that arrived `at`.
+    fn admit(&self, c: YieldForceCommand, writer: admission::Guid, at: Instant) {
+        let verdict = self.admitter.admit(writer, self.plausible(&c), at);
         if let Some((level, text)) = verdict.notice {
             self.notices.send(level, text);
         }
-        !verdict.accepted || self.tx.send((c, now)).is_ok()
+        if verdict.accepted {
+            // The loop may have ended the run: nobody to tell.
+            let _ = self.tx.send((c, at));
+        }
     }
 
     /// Plausible: answers one of the last states published, finite forces in [0, F_max].
@@ -169,5 +175,41 @@ impl Take {
             && newest - c.state_seq < PLAUSIBLE_STATES
             && (0.0..=self.f_max).contains(&c.yield_force)
             && c.desired_force.is_finite()
+    }
+}
+
+/// The data-available listener, on the DDS event-loop thread.
+struct Listener {
+    sub: Arc<Subscription<YieldForceCommand>>,
+    judge: Arc<Judge>,
+    undecodable: Arc<AtomicU64>,
+    slow: mpsc::Sender<Slow>,
+}
+
+impl Listener {
+    fn take_all(&self) {
+        loop {
+            match self.sub.take() {
+                Ok(Some((c, info))) => {
+                    let at = Instant::now();
+                    let writer = admission::writer_of(&info);
+                    if self.judge.pending.load(Ordering::Acquire) == 0 && self.judge.admitter.is_bound(&writer) {
+                        self.judge.admit(c, writer, at);
+                    } else {
+                        self.judge.pending.fetch_add(1, Ordering::AcqRel);
+                        if self.slow.send(Slow::Command(c, writer, at)).is_err() {
+                            self.judge.pending.fetch_sub(1, Ordering::AcqRel);
+                        }
+                    }
+                }
+                Ok(None) => break,
+                Err(_) => {
+                    // Counted; the next arrival calls again (never spin here: this thread
+                    // sends and receives for the whole participant).
+                    self.undecodable.fetch_add(1, Ordering::Relaxed);
+                    break;
+                }
+            }
+        }
     }
 }

@@ -53,7 +53,15 @@ def test_lockstep_is_bit_for_bit_reproducible(launch, tmp_path):
         assert rep["counters"]["commands_missing"] == 0, rep["counters"]
         csvs.append((out / "semi-active.csv").read_bytes())
     ctrl.stop()
-    assert ctrl.wait_event("exit", 1)["counters"]["runs_started"] == 2
+    ex = ctrl.wait_event("exit", 1)
+    assert ex["counters"]["runs_started"] == 2
+    # Answered on the DDS receive thread (the data-available listener), all but each run's first
+    # state (a new plant writer: bound by the node's task) and its re-sends while it is bound (7
+    # for the two runs, measured); none left for the task's 200 ms look (at most a rare one it
+    # took just as it arrived); no command waited for room.
+    paths = ex["paths"]
+    assert paths["answered_on_receive"] >= 5990 and paths["handed_to_task"] <= 20, paths
+    assert paths["found_waiting"] <= 2 and paths["commands_deferred"] == 0, paths
     assert len(csvs[0]) > 100_000 and csvs[0].count(b"\n") == 3002  # header + 3001 samples
     assert csvs[0] == csvs[1], "two lockstep semi-active runs wrote different CSVs"
 
