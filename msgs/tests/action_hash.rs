@@ -24,6 +24,13 @@ fn uuid() -> &'static MsgDesc {
     &UUID
 }
 
+/// Each descriptor's REP-2011 hash is `RIHS01_` + the hex given.
+fn assert_hashes(want: &[(&MsgDesc, &str)]) {
+    for (d, hash) in want {
+        assert_eq!(d.type_hash(), format!("RIHS01_{hash}"), "{}", d.full_name());
+    }
+}
+
 // action_msgs (Jazzy's msg/GoalInfo.msg, GoalStatus.msg, GoalStatusArray.msg, srv/CancelGoal.srv;
 // constants are not hashed).
 desc!(GOAL_INFO, goal_info, "action_msgs", "GoalInfo", ["goal_id": T::Nested(uuid), "stamp": T::Nested(Time::desc)]);
@@ -39,17 +46,14 @@ desc!(CANCEL_GOAL_RS, _cs, "action_msgs", "CancelGoal_Response",
 /// since Jazzy.
 #[test]
 fn action_msgs_hash_as_rosidl_generates() {
-    let want: [(&MsgDesc, &str); 6] = [
+    assert_hashes(&[
         (&UUID, "1b8e8aca958cbea28fe6ef60bf6c19b683c97a9ef60bb34752067d0f2f7ab437"),
         (&GOAL_INFO, "6398fe763154554353930716b225947f93b672f0fb2e49fdd01bb7a7e37933e9"),
         (&GOAL_STATUS, "32f4cfd717735d17657e1178f24431c1ce996c878c515230f6c5b3476819dbb9"),
         (&GOAL_STATUS_ARRAY, "6c1684b00f177d37438febe6e709fc4e2b0d4248dca4854946f9ed8b30cda83e"),
         (&CANCEL_GOAL_RQ, "3d3c84653c1f96918086887e1dcb236faec88b81a5b14fd4cf4840065bcdf8af"),
         (&CANCEL_GOAL_RS, "35e682cf3f510e83c70a82a4aac888496dedee56773bf9d8e5e0aa81f9e1c960"),
-    ];
-    for (d, hash) in want {
-        assert_eq!(d.type_hash(), format!("RIHS01_{hash}"), "{}", d.full_name());
-    }
+    ]);
 }
 
 /// What ros2-client announces on every action's cancel_goal service and status topic.
@@ -89,7 +93,7 @@ desc!(PT_FEEDBACK_MESSAGE, _p5, "roomie_msgs", "PerformTask_FeedbackMessage",
 /// trees were not built from the .action files we know, and they prove nothing either way.)
 #[test]
 fn an_actions_derived_types_hash_as_rosidl_generates() {
-    let want: [(&MsgDesc, &str); 8] = [
+    assert_hashes(&[
         (&PT_GOAL, "a1fe9fae120505524afa3975ec8282ebd22356eca5fbaa0d8f8968302f10c4a2"),
         (&PT_RESULT, "2ece17698376b3e4021d08ac4e6f57ce990a31ac91c5bb932fb6d05053075e81"),
         (&PT_FEEDBACK, "a17e26a68f8f57443f5bc3ea92d68a65da0dce97c509324856aabef922ec657c"),
@@ -98,10 +102,7 @@ fn an_actions_derived_types_hash_as_rosidl_generates() {
         (&PT_GET_RESULT_RQ, "faa3b22cc7002050bd2663ddbffb5575693127bff6fd4844136b05c7f401f9df"),
         (&PT_GET_RESULT_RS, "af03b8bbea4ee7c7508d5a41d59986fabf00f84d14a38c1eea6166ebf318ed11"),
         (&PT_FEEDBACK_MESSAGE, "63e1850aa8311ae4d68dfe45c4b6ee665e680554372d90d918c3280e22bfe68c"),
-    ];
-    for (d, hash) in want {
-        assert_eq!(d.type_hash(), format!("RIHS01_{hash}"), "{}", d.full_name());
-    }
+    ]);
 }
 
 /// Run's derived types are built as PerformTask's: the same shapes around Run's goal, result and
