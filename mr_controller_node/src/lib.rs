@@ -195,7 +195,7 @@ impl Controller {
                     }
                 }
                 m = self.from_listener.recv() => match m {
-                    Some(m) => self.from_listener(m).await,
+                    Some(m) => self.on_listener_message(m).await,
                     None => break Signal::Interrupt,
                 },
             }
@@ -203,7 +203,7 @@ impl Controller {
     }
 
     /// What the listener could not do itself.
-    async fn from_listener(&self, m: ToTask) {
+    async fn on_listener_message(&self, m: ToTask) {
         match m {
             ToTask::State(state, info) => self.answering().on_handed_state(*state, &info),
             ToTask::Log(level, text) => rosout(&self.node, level, &text),
@@ -254,15 +254,16 @@ impl Controller {
     async fn close(self, signal: Signal) {
         self.qos_task.abort();
         self.plant.names().refresh(&self.node);
-        let a = self.answering();
-        let _ = a.states.set_on_data_available(None);
-        let exit = serde_json::json!({
-            "event": "exit", "signal": format!("{signal:?}"), "counters": a.responder.counters,
-            "sensors": a.sensors.is_some().then_some(a.sensed.counters), "paths": a.paths,
-            "incompatible_qos_matches": self.incompatible.load(Ordering::Relaxed), "state_writers": self.plant.writers(),
-            "ignored_messages": self.plant.dropped(),
-        });
-        drop(a);
+        let exit = {
+            let a = self.answering();
+            let _ = a.states.set_on_data_available(None);
+            serde_json::json!({
+                "event": "exit", "signal": format!("{signal:?}"), "counters": a.responder.counters,
+                "sensors": a.sensors.is_some().then_some(a.sensed.counters), "paths": a.paths,
+                "incompatible_qos_matches": self.incompatible.load(Ordering::Relaxed), "state_writers": self.plant.writers(),
+                "ignored_messages": self.plant.dropped(),
+            })
+        };
         println!("{exit}");
         // The listener holds only a weak reference: this is the last strong one.
         let answering = Arc::into_inner(self.answering).map(|m| m.into_inner().unwrap_or_else(|p| p.into_inner()));
