@@ -285,13 +285,10 @@ impl Endpoints {
     ) -> Result<(Endpoints, (String, String)), Box<dyn std::error::Error>> {
         let (state_topic, state_name) = seat_node::create_topic(node, id, &typed::SEAT_STATE)?;
         let (cmd_topic, cmd_name) = seat_node::create_topic(node, id, &typed::YIELD_FORCE_COMMAND)?;
-        let clock_topic = if use_sim_time { Some(seat_node::create_topic(node, id, &typed::CLOCK)?.0) } else { None };
+        let clock =
+            if use_sim_time { Some(node.create_subscription(&seat_node::create_topic(node, id, &typed::CLOCK)?.0, None)?) } else { None };
         let (diag_topic, _) = seat_node::create_topic(node, id, &typed::DIAGNOSTICS)?;
         let sensors = if sensor_input { Some(SensorReaders::create(node, id)?) } else { None };
-        let clock = match clock_topic {
-            Some(t) => Some(node.create_subscription(&t, None)?),
-            None => None,
-        };
         let io = Endpoints {
             states: node.create_subscription(&state_topic, None)?,
             commands: node.create_publisher(&cmd_topic, None)?,

@@ -2,23 +2,11 @@
 //! from a `.action` file (`<A>_SendGoal_Request`, …) and the `action_msgs` types every action uses,
 //! computed with this crate's code and checked against the values rosidl itself generated.
 
+#[macro_use]
+mod common;
+
 use seat_msgs::action::desc::{self as run, UUID};
 use seat_msgs::{FieldType as T, MsgDesc, RosMsg, Time};
-
-macro_rules! desc {
-    ($id:ident, $f:ident, $pkg:literal, $name:literal, [$($field:literal: $ty:expr),* $(,)?]) => {
-        static $id: seat_msgs::MsgDesc = seat_msgs::MsgDesc {
-            package: $pkg,
-            name: $name,
-            fields: &[$(seat_msgs::desc::FieldDesc { name: $field, ty: $ty }),*],
-            constants: &[],
-            definition: "",
-        };
-        fn $f() -> &'static MsgDesc {
-            &$id
-        }
-    };
-}
 
 fn uuid() -> &'static MsgDesc {
     &UUID

@@ -6,6 +6,9 @@
 //! ros2-client writes by hand) are described from Jazzy's files, hashed here and checked against
 //! rosidl's values, against what ros2-client announces, and against ros2-client's structs' layout.
 
+#[macro_use]
+mod common;
+
 use seat_msgs::desc::{FieldDesc, FieldType, MsgDesc, RosMsg};
 use seat_msgs::*;
 
@@ -115,21 +118,6 @@ fn seat_msgs_hashes_are_pinned() {
 // the wire does not see).
 
 use seat_msgs::Time;
-
-macro_rules! desc {
-    ($id:ident, $f:ident, $pkg:literal, $name:literal, [$($field:literal: $ty:expr),* $(,)?]) => {
-        static $id: MsgDesc = MsgDesc {
-            package: $pkg,
-            name: $name,
-            fields: &[$(FieldDesc { name: $field, ty: $ty }),*],
-            constants: &[],
-            definition: "",
-        };
-        fn $f() -> &'static MsgDesc {
-            &$id
-        }
-    };
-}
 
 use FieldType as T;
 desc!(FLOATING_POINT_RANGE, fpr, "rcl_interfaces", "FloatingPointRange",
