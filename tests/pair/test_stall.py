@@ -59,13 +59,14 @@ def test_lockstep_recovers_after_a_stall(launch, who, seconds):
     # 50 ms lockstep_timeout at one period per <= 1 ms wait while on the fallback (the plant
     # waits up to 1 ms a period for a controller that comes back; measured 1.07 ms quiet, 1.56 ms
     # with a release build running beside the suite on the 2 cores): between (S - 0.05 s) / 2.5 ms
-    # and (S + 0.05 s) / 1 ms periods. A stalled plant needs none (sim time
-    # stops with it); at most the period in flight when it resumed (its wait ran through the stall).
+    # and (S + 0.05 s) / 1 ms periods. A stalled plant needs none: sim time stops with it, and
+    # the wait in flight does not count the time its own thread was stopped (seat_loop::OWN_STALL;
+    # before that rule, the period in flight fell back, and a slow catch-up made it 2).
     if who == "controller":
         assert c["fallback_activations"] == 1 and len(rep["fallback_times"]["events"]) == 1, rep["fallback_times"]
         assert (seconds - 0.05) / 2.5e-3 <= c["fallback_periods"] <= (seconds + 0.05) / 1e-3, c
     else:
-        assert c["fallback_activations"] <= 1 and c["fallback_periods"] <= 1, c
+        assert c["fallback_activations"] == 0 and c["fallback_periods"] == 0, c
     # The loop closed again: the run did not end on the fail-safe, and most periods were answered.
     assert rep["fallback_active_at_end"] is False, c
     assert c["commands_missing"] < 0.5 * c["states_published"], c

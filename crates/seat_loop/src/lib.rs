@@ -17,7 +17,7 @@ mod timing;
 pub mod writer_binding;
 
 pub use link::{Command, CommandLink, Level, MemoryLink};
-pub use lockstep::lockstep;
+pub use lockstep::{lockstep, OWN_STALL};
 pub use realtime::realtime;
 pub use report::{OutcomeSummary, Peers, RunInfo, RunReport, RunStarted};
 pub use supervisor::{Counters, FallbackEvent, FallbackTimes, Offer, Supervisor};

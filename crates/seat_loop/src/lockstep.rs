@@ -89,40 +89,54 @@ pub(crate) struct Patience {
     pub resend: Duration,
 }
 
+/// A wake-up this much later than the wait asked for means the waiting thread itself did not
+/// run (its process was stopped, or it was descheduled): that time is the plant's, not the
+/// controller's, and is not counted against the answer. Well above the scheduling noise of a
+/// loaded 2-core machine (~1-2 ms), well below any `lockstep_timeout` worth setting.
+pub const OWN_STALL: Duration = Duration::from_millis(5);
+
 /// Waits (at most `p.wait`) for the command answering `state` (seq, stamp time), re-sending
 /// the state every `p.resend`; returns its forces and when it arrived. Valid late commands are
 /// counted but not applied; one that ends a fallback extends the wait to `p.full`, so the state
 /// it is catching up to gets its answer instead of the loop falling back again. The deadline
 /// and the re-send are checked after every command, so a stream of rejected ones cannot hold
-/// them off.
+/// them off. Time the waiter overslept by more than [`OWN_STALL`] moves the deadline on by as
+/// much: a plant stopped mid-wait (SIGSTOP, a debugger) wakes to the answer waiting in its
+/// socket, not to a fallback the controller did nothing to earn.
 pub(crate) fn wait_for_answer(
     sup: &mut Supervisor,
     link: &mut dyn CommandLink,
     state: (u64, f64),
     p: &Patience,
 ) -> Option<((f64, f64), Instant)> {
-    let ((seq, t), (wait, full, resend)) = (state, (p.wait, p.full, p.resend));
+    let (seq, t) = state;
     let start = Instant::now();
-    let mut deadline = start + wait;
-    let mut resend_at = start + resend;
+    let (mut limit, mut lost) = (p.wait, Duration::ZERO);
+    let mut resend_at = start + p.resend;
     loop {
-        if let Some((cmd, arrived)) = link.read(Some(deadline.min(resend_at))) {
+        let asked = (start + limit + lost).min(resend_at);
+        let got = link.read(Some(asked));
+        let overslept = Instant::now().saturating_duration_since(asked);
+        if overslept > OWN_STALL {
+            lost += overslept;
+        }
+        if let Some((cmd, arrived)) = got {
             let was_in_fallback = sup.in_fallback();
             let offer = sup.take(&cmd, seq, t, link);
             if matches!(offer, Offer::Current { .. }) {
                 return offer.forces().map(|f| (f, arrived));
             }
             if was_in_fallback && !sup.in_fallback() {
-                deadline = deadline.max(start + full);
+                limit = limit.max(p.full);
             }
         }
         let now = Instant::now();
-        if now >= deadline {
+        if now >= start + limit + lost {
             return None;
         }
         if now >= resend_at {
             link.resend();
-            resend_at = now + resend;
+            resend_at = now + p.resend;
         }
     }
 }

@@ -134,6 +134,62 @@ fn lockstep_rejects_a_nan_command_and_counts_it() {
 
 use seat_loop::CommandLink;
 
+/// The plant's own thread stops while it waits for the answer to state `seq` (SIGSTOP, a
+/// debugger): its read wakes `freeze` after its deadline, and the answer (sent at once) is
+/// only taken after that, as from a socket nobody read during the stop.
+struct FrozenWhileWaiting {
+    inner: MemoryLink,
+    seq: u64,
+    freeze: Duration,
+    held: Option<Command>,
+}
+
+impl CommandLink for FrozenWhileWaiting {
+    fn write(&mut self, sample: &seat_sim::SeatSample, acc: &[f64; 5]) {
+        self.inner.write(sample, acc);
+        if sample.seq == self.seq && self.held.is_none() {
+            self.held = self.inner.read(None).map(|(c, _)| c);
+        }
+    }
+    fn resend(&mut self) {
+        self.inner.resend();
+    }
+    fn read(&mut self, deadline: Option<std::time::Instant>) -> Option<(Command, std::time::Instant)> {
+        match (self.held, deadline) {
+            (Some(c), Some(d)) if self.freeze > Duration::ZERO => {
+                std::thread::sleep(d.saturating_duration_since(std::time::Instant::now()) + self.freeze);
+                self.freeze = Duration::ZERO;
+                self.inner.inject(c);
+                None
+            }
+            _ => {
+                self.held = None;
+                self.inner.read(deadline)
+            }
+        }
+    }
+    fn notice(&mut self, level: Level, text: &str) {
+        self.inner.notice(level, text);
+    }
+}
+
+#[test]
+fn lockstep_does_not_count_its_own_stall_against_the_controller() {
+    let cfg = paper_window();
+    let spec = RunSpec::crash(&cfg, Suspension::SemiActive, 6.71, 0.03);
+    // Frozen 20x OWN_STALL past a 4 ms deadline: without the rule, state 300 falls back.
+    let freeze = seat_loop::OWN_STALL * 20;
+    let mut link = FrozenWhileWaiting { inner: controller(&cfg, f64::INFINITY), seq: 300, freeze, held: None };
+    let mut s = settings(Mode::Lockstep);
+    s.lockstep_timeout = 0.004;
+    let out = run(&cfg.model, spec.clone(), &s, &mut link, &AtomicBool::new(false)).unwrap();
+    let c = out.supervisor.counters;
+    assert_eq!((c.commands_received, c.commands_missing, c.fallback_activations, c.commands_late), (1500, 0, 0, 0));
+    assert!(link.freeze.is_zero(), "the freeze never happened");
+    assert!(link.inner.resent >= 1, "the overdue state was not re-sent");
+    assert_same_history(out.sim.history(), offline_simulation(&cfg, spec).unwrap().history());
+}
+
 #[test]
 fn lockstep_with_an_injected_delay_equals_the_offline_engine_with_that_delay() {
     let cfg = Config::default();
