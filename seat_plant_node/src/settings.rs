@@ -196,6 +196,8 @@ mod tests {
             ("floor_csv", _) => (s(csv[1]), vec![("scenario", s("floor_csv")), ("floor_csv", s(csv[0]))]),
             ("output_dir", _) => (s("/tmp/elsewhere"), none),
             ("model.upper_torso.k3_reading", _) => (s("compression_secant"), none),
+            // Eq. 12's origin matters only under weight (the rest stroke is 0 without).
+            ("model.mr_damper.displacement_origin", _) => (s("free_length"), vec![("gravity", s("static"))]),
             ("control_period", _) => (ParameterValue::Double(2e-4), none),
             ("realtime_period", _) => (ParameterValue::Double(2e-3), vec![("mode", s("realtime"))]),
             ("physics_step", _) => (ParameterValue::Double(5e-5), none),

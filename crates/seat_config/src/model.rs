@@ -78,12 +78,47 @@ pub struct MrDamper {
     pub max_yield_force: f64,
     /// τ of the first-order lag (Eq. 32), s.
     pub tau: f64,
+    /// Where Eq. 12's displacement term λ1·(z1 - z0) is measured from (a reading: MODEL-NOTES).
+    pub displacement_origin: DisplacementOrigin,
 }
 impl Default for MrDamper {
     fn default() -> Self {
-        Self { c1: 750.0, lambda1: 7.5, lambda2: 65.0, passive_yield_force: 1.5e3, max_yield_force: 1.5e3, tau: 0.010 }
+        Self {
+            c1: 750.0,
+            lambda1: 7.5,
+            lambda2: 65.0,
+            passive_yield_force: 1.5e3,
+            max_yield_force: 1.5e3,
+            tau: 0.010,
+            displacement_origin: DisplacementOrigin::Rest,
+        }
     }
 }
+
+/// The origin of Eq. 12's displacement term. It matters only with gravity `static` (without
+/// weight the rest stroke is 0 and both are the same); see MODEL-NOTES.md.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DisplacementOrigin {
+    /// From the rest stroke under the occupant's weight: a damper at rest carries no yield force.
+    Rest,
+    /// From the spring's free length: at rest the yield force holds part of the occupant's
+    /// weight (the static equilibrium includes it), and the MR seats stiffen.
+    FreeLength,
+}
+
+/// The model's readings of garbled or ambiguous text: keys whose values are names, not numbers
+/// (so they have no entry in [`crate::limits::MODEL`]), with what each name means.
+pub const READINGS: [(&str, &str); 2] = [
+    (
+        "upper_torso.k3_reading",
+        "how Eq. 10's stiff branch is read: stretch_secant (as written), compression_secant, stretch_tangent",
+    ),
+    (
+        "mr_damper.displacement_origin",
+        "where Eq. 12's displacement term is measured from (gravity static only): rest (the rest stroke), free_length (the spring's free length)",
+    ),
+];
 
 /// Soft seat cushion K2c, C2c (Table 1), in series with the pelvis (Eq. 7).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -106,7 +106,7 @@ impl ModelConfig {
                 Value::Null => {
                     limit().check(&key, f64::NAN)?;
                 }
-                // Enum readings (upper_torso.k3_reading) are checked by serde.
+                // Readings (model::READINGS, names) are checked by serde.
                 _ => {}
             }
         }
@@ -194,7 +194,7 @@ mod tests {
     fn every_model_key_has_one_limit() {
         let keys: Vec<String> = ModelConfig::default().flatten().into_iter().map(|(k, _)| k).collect();
         for k in &keys {
-            if k != "upper_torso.k3_reading" {
+            if !crate::READINGS.iter().any(|(r, _)| r == k) {
                 assert!(limits::model(k).is_some(), "{k} has no limit");
             }
         }

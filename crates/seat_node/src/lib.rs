@@ -302,13 +302,7 @@ pub fn model_descriptor(name: &str) -> Option<ros2_client::parameters::Parameter
     let key = name.strip_prefix(MODEL_PREFIX)?;
     match seat_config::limits::model(key) {
         Some(l) => Some(descriptor(name, l.description, Some(l), false)),
-        None if key == "upper_torso.k3_reading" => Some(descriptor(
-            name,
-            "how Eq. 10's stiff branch is read: stretch_secant (as written), compression_secant, stretch_tangent",
-            None,
-            false,
-        )),
-        None => None,
+        None => seat_config::READINGS.iter().find(|(k, _)| *k == key).map(|(_, what)| descriptor(name, what, None, false)),
     }
 }
 

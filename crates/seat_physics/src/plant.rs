@@ -1,7 +1,7 @@
 //! Equations of motion 1-5 with the nonlinear elements of Eqs. 7, 9-13.
 
 use nalgebra::SVector;
-use seat_config::{Gravity, K3Reading, ModelConfig, G};
+use seat_config::{DisplacementOrigin, Gravity, K3Reading, ModelConfig, G};
 use serde::{Deserialize, Serialize};
 
 use crate::excitation::FloorMotion;
@@ -104,9 +104,17 @@ pub struct Plant {
     k_st1: f64,
     k_st3: f64,
     gravity: Gravity,
-    /// Stroke z1 - z0 at rest; Eq. 12's displacement term is measured from it (a damper at rest
-    /// carries no yield force), and so are the controller's states.
+    /// Stroke z1 - z0 at rest; the controller's states are measured from it (as a rig's
+    /// sensors are zeroed with the occupant seated).
     rest_stroke: f64,
+    /// The stroke Eq. 12's displacement term is measured from: the rest stroke (reading
+    /// `rest`: a damper at rest carries no yield force) or 0 (`free_length`).
+    yield_origin: f64,
+    /// The reading, and the F0 the suspension holds at rest (the passive MR seat's constant
+    /// F0; 0 for the others: Eq. 32 starts the semi-active lag at 0), which under
+    /// `free_length` carries part of the weight in the static equilibrium.
+    origin: DisplacementOrigin,
+    rest_yield_force: f64,
 }
 
 impl Plant {
@@ -144,9 +152,15 @@ impl Plant {
             k_st3: cfg.end_stop.k_cubic,
             gravity,
             rest_stroke: 0.0,
+            yield_origin: 0.0,
+            origin: cfg.mr_damper.displacement_origin,
+            rest_yield_force: if suspension == Suspension::PassiveMr { cfg.mr_damper.passive_yield_force } else { 0.0 },
         };
         if gravity == Gravity::Static {
             plant.rest_stroke = plant.static_equilibrium()[0];
+            if plant.origin == DisplacementOrigin::Rest {
+                plant.yield_origin = plant.rest_stroke;
+            }
         }
         plant
     }
@@ -221,7 +235,7 @@ impl Plant {
         if f0 == 0.0 {
             return 0.0;
         }
-        let x = (stroke_rate + self.lambda1 * (stroke - self.rest_stroke)) * self.lambda2;
+        let x = (stroke_rate + self.lambda1 * (stroke - self.yield_origin)) * self.lambda2;
         // The model's most expensive operation: an exp-based tanh within 1e-14 relative of
         // f64::tanh, exactly ±1 when saturated (|x| > 20), as almost always during a crash.
         f0 * crate::fast_tanh::tanh(x)
@@ -283,7 +297,8 @@ impl Plant {
 
     /// The static equilibrium under weight with the floor at z0 = 0: absolute positions z1..z5.
     /// Zero without gravity. Solved from the top (head) down, each spring carrying the weight of
-    /// everything above it; the yield force carries none (measured from rest).
+    /// everything above it; the yield force carries none under the reading `rest`, its F0 at
+    /// rest at the stroke under `free_length`.
     pub fn static_equilibrium(&self) -> [f64; 5] {
         if self.gravity == Gravity::None {
             return [0.0; 5];
@@ -296,9 +311,14 @@ impl Plant {
         let spine = bisect(|d| self.spine_force(d, 0.0) - (w[2] + w[3] + w[4]), -0.5, 0.5);
         // Cushion carries the whole occupant: cushion_force(q) = W2345.
         let q = bisect(|q| self.cushion_force(q, 0.0) - (w[1] + w[2] + w[3] + w[4]), 0.0, 1.0);
-        // Spring (and end-stop, should the rest stroke exceed the free travel) carry everything.
+        // Spring (and end-stop, should the rest stroke exceed the free travel) carry everything,
+        // with the yield force measured from the free length if so read.
         let total: f64 = w.iter().sum();
-        let s = bisect(|s| self.k1 * s + self.end_stop_force(s) - total, 0.0, 1.0);
+        let held = |s: f64| match self.origin {
+            DisplacementOrigin::Rest => 0.0,
+            DisplacementOrigin::FreeLength => self.yield_force(self.rest_yield_force, s, 0.0),
+        };
+        let s = bisect(|s| self.k1 * s + held(s) + self.end_stop_force(s) - total, 0.0, 1.0);
         let z1 = s;
         let z2 = z1 + q;
         let z3 = z2 + spine;
@@ -349,6 +369,36 @@ mod tests {
         }
         // Coil spring carries M g: 76.6 kg * g / 22.6 kN/m = 33.24 mm of stroke.
         assert!((p.rest_stroke() - 76.6 * G / 22600.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn free_length_reading_lets_the_yield_force_hold_the_weight_at_rest() {
+        let mut c = cfg();
+        c.mr_damper.displacement_origin = DisplacementOrigin::FreeLength;
+        let p = Plant::new(&c, Suspension::PassiveMr, Gravity::Static);
+        let y = p.initial_state(0.0);
+        let a = p.accelerations_from(&p.forces(&FloorMotion::default(), &y, 1500.0));
+        for (i, ai) in a.iter().enumerate() {
+            assert!(ai.abs() < 1e-9, "mass {} accelerates at {ai}", i + 1);
+        }
+        // K1 s + F0 tanh(λ1 λ2 s) = M g: 22.6 kN/m s + 1.5 kN tanh(487.5 s) = 751.2 N, solved
+        // by hand (Newton, 1e-12): s = 1.0847 mm, where the spring alone needs 33.24 mm.
+        let (w, f0, k) = (76.6 * G, 1500.0, 7.5 * 65.0);
+        let mut s: f64 = 0.001;
+        for _ in 0..50 {
+            let (f, df) = (22600.0 * s + f0 * (k * s).tanh() - w, 22600.0 + f0 * k / (k * s).cosh().powi(2));
+            s -= f / df;
+        }
+        assert!((p.rest_stroke() - s).abs() < 1e-12 && (s - 1.0847e-3).abs() < 1e-7, "{} vs {s}", p.rest_stroke());
+        // The yield force at rest holds all but the spring's share.
+        assert!((p.yield_force(1500.0, p.rest_stroke(), 0.0) - (w - 22600.0 * s)).abs() < 1e-6);
+        // The hydraulic seat has no yield force: the same equilibrium under both readings.
+        let h = |o| {
+            let mut c = cfg();
+            c.mr_damper.displacement_origin = o;
+            Plant::new(&c, Suspension::Hydraulic, Gravity::Static).initial_state(0.0)
+        };
+        assert_eq!(h(DisplacementOrigin::Rest), h(DisplacementOrigin::FreeLength));
     }
 
     #[test]
