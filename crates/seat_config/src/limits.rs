@@ -141,6 +141,13 @@ pub const SETTLE_TIME: Limit =
     Limit::new("vibration.settle_time", "s", NONNEG, Incl(600.0), "start transient left out of a transmissibility");
 pub const MEASURE_CYCLES: Limit =
     Limit::new("vibration.measure_cycles", "", Incl(1.0), Incl(1000.0), "whole cycles a transmissibility is measured over");
+pub const SETTLE_TOLERANCE: Limit = Limit::new(
+    "vibration.settle_tolerance",
+    "",
+    NONNEG,
+    Incl(1.0),
+    "largest difference between the measurement halves' transmissibilities of a settled point",
+);
 // 100 Hz: five times the paper's range, and still 100 RK4 steps per cycle at the default step.
 pub const VIBRATION_FREQUENCY: Limit = Limit::new("vibration_frequency", "Hz", POS, Incl(100.0), "f of z0 = A sin(2 pi f t)");
 
@@ -255,13 +262,14 @@ pub const IMPACT_VELOCITY: Limit = Limit::new(
 pub const MAX_RECORDED_STEPS: f64 = 1e7;
 
 /// Every limit outside the model table: the scenario, the numerics, the nodes' run settings.
-pub const OTHER: [&Limit; 21] = [
+pub const OTHER: [&Limit; 22] = [
     &SINK_RATE,
     &PULSE_DURATION,
     &RUN_DURATION,
     &VIBRATION_AMPLITUDE,
     &SETTLE_TIME,
     &MEASURE_CYCLES,
+    &SETTLE_TOLERANCE,
     &VIBRATION_FREQUENCY,
     &TIME_STEP,
     &CONTROL_PERIOD,
@@ -298,7 +306,7 @@ mod tests {
             assert_eq!(crate::limit(l.key), Some(l), "{}", l.key);
         }
         let all: Vec<&Limit> = MODEL.iter().chain(OTHER).chain(crate::SENSOR_LIMITS).collect();
-        assert_eq!(all.len(), MODEL.len() + 21 + 15);
+        assert_eq!(all.len(), MODEL.len() + 22 + 15);
         for l in all {
             for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
                 assert!(!l.contains(bad), "{} takes {bad}", l.key);

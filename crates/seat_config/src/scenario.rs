@@ -184,10 +184,13 @@ pub struct Vibration {
     pub settle_time: f64,
     /// Whole cycles over which the steady-state rms is measured.
     pub measure_cycles: u32,
+    /// A point has settled when the transmissibilities of the measurement's two halves differ
+    /// by at most this fraction (every segment); above it the point is flagged `settled: false`.
+    pub settle_tolerance: f64,
 }
 impl Default for Vibration {
     fn default() -> Self {
-        Self { amplitude: 0.0254, gravity: Gravity::Static, settle_time: 3.0, measure_cycles: 4 }
+        Self { amplitude: 0.0254, gravity: Gravity::Static, settle_time: 3.0, measure_cycles: 4, settle_tolerance: 0.01 }
     }
 }
 

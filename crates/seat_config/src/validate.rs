@@ -124,6 +124,7 @@ impl Scenario {
         limits::VIBRATION_AMPLITUDE.check("vibration.amplitude", v.amplitude)?;
         limits::SETTLE_TIME.check("vibration.settle_time", v.settle_time)?;
         limits::MEASURE_CYCLES.check("vibration.measure_cycles", v.measure_cycles as f64)?;
+        limits::SETTLE_TOLERANCE.check("vibration.settle_tolerance", v.settle_tolerance)?;
         check_pulse(("crash.duration", c.duration), ("crash.run_duration", c.run_duration))
     }
 }

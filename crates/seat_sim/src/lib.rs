@@ -16,4 +16,4 @@ pub use run::{
     vibration_window, DelayLine, FloorSteps, ForceChange, Recording, RunError, RunResult, RunSpec, SeatSample, Simulation, StepSample,
 };
 pub use seat_physics::Suspension;
-pub use stream::{MeasureStream, RmsStream};
+pub use stream::{halves_rms, MeasureStream, RmsStream};

@@ -89,6 +89,13 @@ impl RunSpec {
             recording: Recording::Accelerations,
         }
     }
+
+    /// Where a vibration run's measurement is split in two halves (the spread between them says
+    /// whether the steady state has settled): mid-window, a quarter step early so the sample
+    /// nearest the middle starts the second half.
+    pub fn measure_midpoint(&self) -> f64 {
+        0.5 * (self.record_from + self.duration)
+    }
 }
 
 /// (start of the measured steady state, end of the run) for a vibration run, s: the settle time
@@ -211,7 +218,8 @@ impl Simulation {
         let floor_now = spec.excitation.at(0.0);
         let streamed = matches!(spec.recording, Recording::Stream | Recording::Measures);
         let stream = streamed.then(|| crate::MeasureStream::new(cfg, &plant));
-        let rms = (spec.recording == Recording::Rms).then(|| crate::RmsStream::with_rest_stroke(plant.rest_stroke()));
+        let rms = (spec.recording == Recording::Rms)
+            .then(|| crate::RmsStream::with_rest_stroke(plant.rest_stroke()).split_at(spec.measure_midpoint()));
         let streamed = streamed || rms.is_some();
         Ok(Simulation {
             spec,

@@ -132,12 +132,22 @@ pub struct RmsStream {
     max_abs_stroke: f64,
     rest: f64,
     max_dev: f64,
+    /// The two halves of the measurement, split at the first sample at or after `split`: the
+    /// sums up to and including that sample (the second half's are the rest of the whole's).
+    split: f64,
+    first_half: Option<(f64, [f64; 6])>,
 }
 
 impl RmsStream {
     /// A stream measuring the stroke's deviation from `rest` (the rest stroke, m).
     pub fn with_rest_stroke(rest: f64) -> Self {
-        RmsStream { rest, ..Default::default() }
+        RmsStream { rest, split: f64::INFINITY, ..Default::default() }
+    }
+
+    /// The same, also measuring the two halves of the window either side of the first sample
+    /// at or after `t` (s): how far the steady state still moves ([`RmsStream::halves`]).
+    pub fn split_at(self, t: f64) -> Self {
+        RmsStream { split: t, ..self }
     }
 
     /// One recorded step: time (s), floor acceleration, z̈1..z̈5 (m/s²) and stroke z1 - z0 (m).
@@ -148,6 +158,9 @@ impl RmsStream {
             for ((s, &a), &b) in self.integral.iter_mut().zip(&xp).zip(&x) {
                 *s += 0.5 * (a * a + b * b) * dt;
             }
+        }
+        if self.first_half.is_none() && t >= self.split {
+            self.first_half = Some((t, self.integral));
         }
         self.first_t.get_or_insert(t);
         self.last = Some((t, x));
@@ -167,6 +180,16 @@ impl RmsStream {
         (self.integral[k] / span).sqrt()
     }
 
+    /// rms of channel `k` over the first and the second half ([`RmsStream::split_at`], the
+    /// split sample ends one and starts the other; the second's sum is the whole's less the
+    /// first's, no work per sample): NaN without a split.
+    pub fn halves(&self, k: usize) -> (f64, f64) {
+        let (Some(t0), Some((t1, _)), Some((tm, first))) = (self.first_t, self.last, self.first_half) else {
+            return (f64::NAN, f64::NAN);
+        };
+        halves_rms((t0, tm, t1), first[k], self.integral[k])
+    }
+
     /// max |stroke - rest stroke| over the samples, m (0 before any).
     pub fn stroke_amplitude(&self) -> f64 {
         self.max_dev
@@ -176,4 +199,11 @@ impl RmsStream {
     pub fn max_abs_stroke(&self) -> f64 {
         self.max_abs_stroke
     }
+}
+
+/// (first, second) half rms from the times (start, split, end), the first half's sum of
+/// squares and the whole's: the one formula the streamed and the recorded measures share.
+pub fn halves_rms((t0, tm, t1): (f64, f64, f64), first: f64, whole: f64) -> (f64, f64) {
+    let rms = |sum: f64, span: f64| if span > 0.0 { (sum / span).sqrt() } else { f64::NAN };
+    (rms(first, tm - t0), rms(whole - first, t1 - tm))
 }

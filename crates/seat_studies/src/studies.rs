@@ -160,6 +160,20 @@ pub struct VibrationRow {
     /// max |z1 - z0 - rest stroke| over the steady state, m.
     pub stroke_amplitude_m: f64,
     pub end_stop_hit: bool,
+    /// How far the steady state still moves: the largest relative difference, over the five
+    /// segments, between the transmissibility of the measurement's first half and its second,
+    /// |T₂ - T₁| / T (a settled periodic response gives 0: each half is whole half-cycles).
+    pub settling_spread: f64,
+    /// `settling_spread` within `vibration.settle_tolerance`: false flags a point with no steady
+    /// state (the passive MR seat breaking away and re-sticking) or one that needs a longer settle.
+    pub settled: bool,
+}
+
+/// [`VibrationRow::settling_spread`] from each half's rms (floor first, then z̈1..z̈5) and the
+/// whole window's transmissibilities.
+fn settling_spread(first: [f64; 6], second: [f64; 6], whole: &Transmissibility) -> f64 {
+    let t = whole.as_array();
+    (0..5).map(|i| ((second[i + 1] / second[0] - first[i + 1] / first[0]) / t[i]).abs()).fold(0.0, f64::max)
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -199,29 +213,50 @@ fn vibration_point_on(cfg: &Config, s: Suspension, f: f64, floor: Option<&Arc<Fl
     let floor = r.rms(0);
     let tr = |i: usize| r.rms(i + 1) / floor;
     let z_st = cfg.model.end_stop.free_travel;
+    let transmissibility = Transmissibility { seat: tr(0), pelvis: tr(1), upper_torso: tr(2), viscera: tr(3), head: tr(4) };
+    let halves: [(f64, f64); 6] = std::array::from_fn(|k| r.halves(k));
+    let spread = settling_spread(halves.map(|h| h.0), halves.map(|h| h.1), &transmissibility);
     Ok(VibrationRow {
         frequency_hz: f,
-        transmissibility: Transmissibility { seat: tr(0), pelvis: tr(1), upper_torso: tr(2), viscera: tr(3), head: tr(4) },
+        transmissibility,
         stroke_amplitude_m: r.stroke_amplitude(),
         end_stop_hit: r.max_abs_stroke() > z_st,
+        settling_spread: spread,
+        settled: spread <= cfg.scenario.vibration.settle_tolerance,
     })
 }
 
 /// [`vibration_point`] from a recorded history (`Recording::Accelerations`, the steady state
 /// only): the reference the streamed figures are tested against.
 pub fn vibration_point_from_history(cfg: &Config, s: Suspension, f: f64) -> Result<VibrationRow, RunError> {
-    let sim = offline_simulation(cfg, RunSpec::vibration(cfg, s, f))?;
+    let spec = RunSpec::vibration(cfg, s, f);
+    let mid = spec.measure_midpoint();
+    let sim = offline_simulation(cfg, spec)?;
     let rest = sim.plant().rest_stroke();
     let h = sim.history();
     // The history starts at the end of the settling time (RunSpec::vibration's record_from).
     let floor = rms_over(&h.time, &h.floor_acceleration, h.time[0]);
     let tr = |i: usize| rms_over(&h.time, &h.acceleration[i], h.time[0]) / floor;
     let z_st = cfg.model.end_stop.free_travel;
+    let transmissibility = Transmissibility { seat: tr(0), pelvis: tr(1), upper_torso: tr(2), viscera: tr(3), head: tr(4) };
+    // The halves split at the first sample at or after the middle, from the sums of squares
+    // as RmsStream adds them (trapezoid, in time order).
+    let m = h.time.iter().position(|&t| t >= mid).expect("the split is inside the window");
+    let channel = |k: usize| if k == 0 { &h.floor_acceleration } else { &h.acceleration[k - 1] };
+    let sum_to = |x: &[f64], end: usize| {
+        h.time[..=end].windows(2).zip(x.windows(2)).fold(0.0, |s, (t, x)| s + 0.5 * (x[0] * x[0] + x[1] * x[1]) * (t[1] - t[0]))
+    };
+    let times = (h.time[0], h.time[m], h.time[h.len() - 1]);
+    let halves: [(f64, f64); 6] =
+        std::array::from_fn(|k| seat_sim::halves_rms(times, sum_to(channel(k), m), sum_to(channel(k), h.len() - 1)));
+    let spread = settling_spread(halves.map(|x| x.0), halves.map(|x| x.1), &transmissibility);
     Ok(VibrationRow {
         frequency_hz: f,
-        transmissibility: Transmissibility { seat: tr(0), pelvis: tr(1), upper_torso: tr(2), viscera: tr(3), head: tr(4) },
+        transmissibility,
         stroke_amplitude_m: h.stroke.iter().fold(0.0, |m, s| m.max((s - rest).abs())),
         end_stop_hit: h.stroke.iter().any(|s| s.abs() > z_st),
+        settling_spread: spread,
+        settled: spread <= cfg.scenario.vibration.settle_tolerance,
     })
 }
 

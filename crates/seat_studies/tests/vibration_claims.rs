@@ -134,3 +134,35 @@ fn a_rigid_seat_transmits_one() {
         }
     }
 }
+
+/// The study says when a point has no steady state: the passive MR seat at 4.84 Hz breaks away
+/// and re-sticks (its two measurement halves differ by 2.9%, by 5.9% at 5.85 Hz: flagged at the
+/// default 1% tolerance), while the hydraulic seat settles everywhere (at most 0.51%, at 20 Hz:
+/// a transient still dying after the 3 s settle; after 12 s the halves agree to 1e-14).
+#[test]
+fn unsettled_points_are_flagged() {
+    let cfg = Config::default();
+    let point = |s, f| studies::vibration_point(&cfg, s, f).unwrap();
+    for f in [0.5, 1.0, 2.0, 4.84, 10.0, 20.0] {
+        let r = point(Suspension::Hydraulic, f);
+        println!("hydraulic {f} Hz: spread {:.4}%", 100.0 * r.settling_spread);
+        assert!(r.settled && r.settling_spread < 0.006, "hydraulic at {f} Hz: {r:?}");
+        if f <= 1.0 {
+            // Far below resonance the response is a settled sinusoid: the halves agree closely.
+            assert!(r.settling_spread < 1e-4, "hydraulic at {f} Hz: {r:?}");
+        }
+    }
+    for (f, at_least) in [(4.84, 0.02), (5.85, 0.05)] {
+        let r = point(Suspension::PassiveMr, f);
+        println!("passive MR {f} Hz: spread {:.2}%", 100.0 * r.settling_spread);
+        assert!(!r.settled && r.settling_spread > at_least, "passive MR at {f} Hz: {r:?}");
+    }
+    let mut long = cfg.clone();
+    long.scenario.vibration.settle_time = 12.0;
+    let r = studies::vibration_point(&long, Suspension::Hydraulic, 20.0).unwrap();
+    assert!(r.settling_spread < 1e-9, "hydraulic at 20 Hz after 12 s: {r:?}");
+    // The tolerance is the config's: at 10% both points pass.
+    let mut loose = cfg.clone();
+    loose.scenario.vibration.settle_tolerance = 0.1;
+    assert!(studies::vibration_point(&loose, Suspension::PassiveMr, 5.85).unwrap().settled);
+}

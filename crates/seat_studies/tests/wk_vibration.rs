@@ -15,6 +15,8 @@ fn row(f: f64, t_seat: f64) -> VibrationRow {
         transmissibility: Transmissibility { seat: t_seat, pelvis: 1.0, upper_torso: 1.0, viscera: 1.0, head: 1.0 },
         stroke_amplitude_m: 0.0,
         end_stop_hit: false,
+        settling_spread: 0.0,
+        settled: true,
     }
 }
 

@@ -206,6 +206,8 @@ pub struct VibrationReport {
     /// Floor displacement amplitude A of z0 = A sin(2πft), m.
     pub amplitude_m: f64,
     pub gravity: Gravity,
+    /// A point whose measurement halves differ by more than this is flagged `settled: false`.
+    pub settle_tolerance: f64,
     pub frequencies_hz: Vec<f64>,
     pub suspensions: BySuspension<VibrationEntry>,
 }
@@ -229,6 +231,7 @@ pub fn vibration(cfg: &Config, spec: &VibrationSpec) -> Result<VibrationReport, 
         study: "vibration",
         amplitude_m: cfg.scenario.vibration.amplitude,
         gravity: cfg.scenario.vibration.gravity,
+        settle_tolerance: cfg.scenario.vibration.settle_tolerance,
         frequencies_hz: freqs,
         suspensions: BySuspension(entries),
     })

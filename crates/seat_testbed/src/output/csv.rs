@@ -33,6 +33,8 @@ struct VibrationCsvRow<'a> {
     head_transmissibility: f64,
     stroke_amplitude_m: f64,
     end_stop_hit: bool,
+    settling_spread: f64,
+    settled: bool,
 }
 
 /// The shock histories: one `shock_<suspension>.csv` per run, header [`History::csv_header`].
@@ -87,6 +89,8 @@ pub fn vibration(r: &VibrationReport, path: &std::path::Path) -> Result<(), csv:
                 head_transmissibility: t.head,
                 stroke_amplitude_m: row.stroke_amplitude_m,
                 end_stop_hit: row.end_stop_hit,
+                settling_spread: row.settling_spread,
+                settled: row.settled,
             })?;
         }
     }

@@ -172,7 +172,9 @@ pub fn vibration(r: &VibrationReport) -> String {
     for (i, f) in r.frequencies_hz.iter().enumerate() {
         let mut row = vec![format!("{f:.2}")];
         for (_, e) in r.suspensions.iter() {
-            row.extend(e.rows[i].transmissibility.as_array().iter().map(|t| format!("{t:.3}")));
+            // `*`: the point has not settled (VibrationRow::settled).
+            let mark = if e.rows[i].settled { "" } else { "*" };
+            row.extend(e.rows[i].transmissibility.as_array().iter().map(|t| format!("{t:.3}{mark}")));
         }
         rows.push(row);
     }
@@ -196,7 +198,26 @@ pub fn vibration(r: &VibrationReport) -> String {
     out.push_str(label.trim_end());
     out.push('\n');
     out.push_str(&body);
+    out.push_str(&unsettled_note(r));
     out
+}
+
+/// The footnote of the `*` marks: how many points have not settled, and the worst.
+fn unsettled_note(r: &VibrationReport) -> String {
+    let points: Vec<(Suspension, &seat_studies::studies::VibrationRow)> =
+        r.suspensions.iter().flat_map(|(s, e)| e.rows.iter().filter(|x| !x.settled).map(move |x| (*s, x))).collect();
+    let Some((s, worst)) = points.iter().max_by(|a, b| a.1.settling_spread.total_cmp(&b.1.settling_spread)) else {
+        return String::new();
+    };
+    format!(
+        "* not settled ({} points): the measurement's two halves differ by more than {:.1}% \
+         (vibration.settle_tolerance); worst {} at {:.2} Hz, {:.1}%\n",
+        points.len(),
+        100.0 * r.settle_tolerance,
+        s.name(),
+        worst.frequency_hz,
+        100.0 * worst.settling_spread
+    )
 }
 
 /// The sensing study: one line per instrument variant and control period.
