@@ -4,7 +4,8 @@
 #   - Debian packages listed in tests/apt.d/*.txt (one name per line, # comments),
 #   - a venv at .venv with the pinned Python packages of tests/requirements.d/*.txt,
 #   - the pinned npm packages of tests/foxglove/package-lock.json (npm ci),
-#   - every Rust crate and test binary (cargo build --workspace --all-targets).
+#   - every Rust crate and test binary (cargo build --workspace --all-targets),
+#   - the Python module seat_testbed (crates/seat_testbed_py) into the venv.
 # Idempotent: a second run only checks.
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
@@ -58,3 +59,8 @@ bash third_party/check-vendored.sh --fetch-only
 
 echo "setup: cargo build --workspace --all-targets"
 cargo build --workspace --all-targets --release -q
+
+# The Python module seat_testbed into the venv, exactly as a lab installs it (pip install of its
+# folder; maturin from the pinned requirements, the Rust build shared with the one above).
+echo "setup: pip install crates/seat_testbed_py"
+PATH="$top/.venv/bin:$PATH" .venv/bin/pip install -q --no-build-isolation crates/seat_testbed_py
