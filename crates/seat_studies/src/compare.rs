@@ -140,8 +140,35 @@ impl Default for Grid {
     }
 }
 
+/// One job's share of a study: the `index`-th of `count` contiguous runs of its work list (a
+/// job array, a Dask task). Joined in index order, the shares are the whole list, in order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct Share {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl Share {
+    pub const WHOLE: Share = Share { index: 0, count: 1 };
+
+    /// The positions of this share in a list of `len`.
+    pub fn range(self, len: usize) -> std::ops::Range<usize> {
+        (len * self.index / self.count)..(len * (self.index + 1) / self.count)
+    }
+}
+
 /// Every case of the grid, on every core; `progress(done, total)` after each.
 pub fn compare(base: &Config, grid: &Grid, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<Vec<CaseResult>, RunError> {
+    compare_share(base, grid, Share::WHOLE, progress)
+}
+
+/// The cases of `share` of the grid (in the grid's order: pulse, occupant, sink rate, law).
+pub fn compare_share(
+    base: &Config,
+    grid: &Grid,
+    share: Share,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Vec<CaseResult>, RunError> {
     let mut cases = Vec::new();
     for p in &grid.pulses {
         let pulse: PulsePreset = p.parse().map_err(|e| RunError::Control(format!("pulse {e}")))?;
@@ -155,6 +182,7 @@ pub fn compare(base: &Config, grid: &Grid, progress: &(dyn Fn(usize, usize) + Sy
             }
         }
     }
+    let cases = &cases[share.range(cases.len())];
     let done = std::sync::atomic::AtomicUsize::new(0);
     cases
         .par_iter()
@@ -459,13 +487,25 @@ pub struct BoundResult {
 
 /// [`bound`] for every (pulse, occupant) of the grid at the pulse's own sink rate, on every core.
 pub fn bounds(base: &Config, grid: &Grid, objective: Objective, segments: usize, horizon: f64) -> Result<Vec<BoundResult>, RunError> {
+    bounds_share(base, grid, objective, (segments, horizon), Share::WHOLE)
+}
+
+/// The bounds of `share` of the grid's (pulse, occupant) cases, in the grid's order.
+pub fn bounds_share(
+    base: &Config,
+    grid: &Grid,
+    objective: Objective,
+    (segments, horizon): (usize, f64),
+    share: Share,
+) -> Result<Vec<BoundResult>, RunError> {
     let mut jobs = Vec::new();
     for p in &grid.pulses {
         for o in &grid.occupants {
             jobs.push((p.clone(), o.clone()));
         }
     }
-    jobs.par_iter()
+    jobs[share.range(jobs.len())]
+        .par_iter()
         .map(|(p, o)| {
             let pulse: PulsePreset = p.parse().map_err(|e| RunError::Control(format!("pulse {e}")))?;
             let occupant: Occupant = o.parse().map_err(|e| RunError::Control(format!("occupant {e}")))?;

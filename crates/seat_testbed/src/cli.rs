@@ -92,6 +92,9 @@ pub enum Command {
     /// the mass-aware laws told the right and the wrong occupant, and with --bound the best any
     /// yield-force history of the same damper achieves (the gap of every law to it).
     Compare(CompareArgs),
+    /// Join the JSON outputs of `compare --shard I/N` (one per share, any order, each once) into
+    /// the output of the unsharded run; prints JSON (and writes compare.json into --out DIR)
+    Merge(MergeArgs),
     /// Recorded bags: `bag repair DIR` rebuilds a bag its writer did not finish (a killed
     /// plant): the MCAP up to its first damaged record, with a summary, and metadata.yaml.
     #[command(subcommand)]
@@ -109,6 +112,13 @@ pub enum BagCommand {
         #[arg(value_name = "DIR")]
         dir: PathBuf,
     },
+}
+
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The shares' JSON files (`compare --shard I/N --format json` each)
+    #[arg(value_name = "FILE", required = true)]
+    pub files: Vec<PathBuf>,
 }
 
 #[derive(Debug, Args)]
@@ -130,6 +140,11 @@ pub struct CompareArgs {
     /// pulse's own sink rate (about 1-3 s per case)
     #[arg(long)]
     pub bound: bool,
+    /// Run only share I of N of the grid (0 <= I < N <= 10000; a job array's task): contiguous
+    /// runs of the cases and of the bounds, the told-mass study in share 0. `seat-testbed merge`
+    /// joins the N outputs into the unsharded one
+    #[arg(long, value_name = "I/N", value_parser = parse_shard)]
+    pub shard: Option<seat_studies::compare::Share>,
     /// What the bound minimises
     #[arg(long, value_enum, default_value_t = ObjectiveArg::LumbarLoad)]
     pub objective: ObjectiveArg,
@@ -297,6 +312,18 @@ pub struct FiguresArgs {
     /// Number of frequencies of Fig. 3 (0.5..20 Hz), >= 2
     #[arg(long, value_name = "N", default_value_t = 40, value_parser = parse_points)]
     pub points: usize,
+}
+
+/// `I/N`: share I (from 0) of N.
+fn parse_shard(s: &str) -> Result<seat_studies::compare::Share, String> {
+    let bad = || format!("`{s}` is not a share I/N (whole numbers, 0 <= I < N <= 10000)");
+    let (i, n) = s.trim().split_once('/').ok_or_else(bad)?;
+    let (index, count): (usize, usize) = (i.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+    if index < count && count <= 10_000 {
+        Ok(seat_studies::compare::Share { index, count })
+    } else {
+        Err(bad())
+    }
 }
 
 fn parse_f64(s: &str) -> Result<f64, String> {

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use seat_config::{Config, Occupant, PulsePreset};
-use seat_studies::compare::{self, BoundResult, CaseResult, Grid, Objective};
+use seat_studies::compare::{self, BoundResult, CaseResult, Grid, Objective, Share};
 use serde::Serialize;
 
 use crate::cli::{CompareArgs, ObjectiveArg};
@@ -21,30 +21,56 @@ struct CompareReport {
     told: Vec<(CaseResult, CaseResult)>,
     bounds: Vec<BoundResult>,
     wall_time_s: f64,
+    /// `--shard I/N`: which share this is, and the whole grid's sizes (merge checks them).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    shard: Option<ShardInfo>,
+}
+
+#[derive(Serialize)]
+struct ShardInfo {
+    index: usize,
+    count: usize,
+    /// Cases and bounds of the whole grid.
+    cases: usize,
+    bounds: usize,
 }
 
 pub(crate) fn run(cfg: &Config, a: &CompareArgs, out: Out) -> Result<(), Failure> {
+    if a.shard.is_some() && out.dir.is_some() {
+        return Err(Failure::Usage(
+            "--shard prints its share's JSON on stdout; --out is for the whole study (seat-testbed merge --out DIR)".into(),
+        ));
+    }
     let grid =
         Grid { laws: a.laws.clone(), occupants: a.occupants.clone(), pulses: a.pulses.clone(), sink_rate_fractions: a.fractions.clone() };
     let occupants = check_names(cfg, &grid)?;
     let t0 = std::time::Instant::now();
     let total = grid.laws.len() * grid.occupants.len() * grid.pulses.len() * grid.sink_rate_fractions.len();
     let bar = crate::progress::bar(total as u64, "compare");
-    let cases = compare::compare(cfg, &grid, &|done, _| bar.set_position(done as u64)).map_err(crate::run_err("compare run"))?;
+    let share = a.shard.unwrap_or(Share::WHOLE);
+    let cases =
+        compare::compare_share(cfg, &grid, share, &|done, _| bar.set_position(done as u64)).map_err(crate::run_err("compare run"))?;
     bar.finish_and_clear();
     let mass_aware: Vec<&str> = ["rclf", "soft_landing"].into_iter().filter(|l| grid.laws.iter().any(|g| g == l)).collect();
-    let told = compare::told_study(cfg, &mass_aware, &occupants, PulsePreset::Paper).map_err(crate::run_err("told-mass run"))?;
+    let told = if share.index == 0 {
+        compare::told_study(cfg, &mass_aware, &occupants, PulsePreset::Paper).map_err(crate::run_err("told-mass run"))?
+    } else {
+        Vec::new()
+    };
     let objective = match a.objective {
         ObjectiveArg::LumbarLoad => Objective::LumbarLoad,
         ObjectiveArg::SeatDeceleration => Objective::SeatDeceleration,
     };
     let bounds = if a.bound {
-        compare::bounds(cfg, &grid, objective, a.segments as usize, a.horizon).map_err(crate::run_err("bound"))?
+        compare::bounds_share(cfg, &grid, objective, (a.segments as usize, a.horizon), share).map_err(crate::run_err("bound"))?
     } else {
         Vec::new()
     };
+    let shard =
+        a.shard.map(|s| ShardInfo { index: s.index, count: s.count, cases: total, bounds: grid.pulses.len() * grid.occupants.len() });
     let report = CompareReport {
         study: "compare",
+        shard,
         grid,
         lumbar_limit_kn: compare::LUMBAR_LIMIT_KN,
         cases,
@@ -233,4 +259,77 @@ fn table(r: &CompareReport) -> String {
     }
     s += &format!("\n{} runs in {:.1} s\n", r.cases.len(), r.wall_time_s);
     s
+}
+
+/// `seat-testbed merge FILE...`: the shares of `compare --shard I/N` joined into the unsharded
+/// study's JSON ([`merge_shares`]); with `--out DIR` also DIR/compare.json.
+pub(crate) fn merge(files: &[std::path::PathBuf], out: Out) -> Result<(), Failure> {
+    let mut texts = Vec::new();
+    for f in files {
+        let text = std::fs::read_to_string(f).map_err(|e| Failure::Usage(format!("merge {}: {e}", f.display())))?;
+        texts.push((f.display().to_string(), text));
+    }
+    let merged = merge_shares(&texts)?;
+    let text = crate::output::json::to_string(&merged);
+    out.emit(|| text.clone(), &merged);
+    match out.dir {
+        Some(dir) => crate::write_json(&merged, &dir.join("compare.json")),
+        None => Ok(()),
+    }
+}
+
+/// The shares' JSON texts (each with a label for errors: its file) joined: the unsharded
+/// study's JSON (the same values; `wall_time_s` the shares' sum). Every share exactly once, all
+/// of one grid and one count; anything else is refused naming the share.
+pub fn merge_shares(texts: &[(String, String)]) -> Result<serde_json::Value, Failure> {
+    let mut shares: Vec<(usize, serde_json::Value)> = Vec::new();
+    let mut count = None;
+    for (label, text) in texts {
+        let bad = |why: String| Failure::Usage(format!("merge {label}: {why}"));
+        let v: serde_json::Value = serde_json::from_str(text).map_err(|e| bad(format!("not JSON: {e}")))?;
+        if v["study"] != "compare" {
+            return Err(bad("not the output of `seat-testbed compare --format json`".into()));
+        }
+        let (Some(i), Some(n)) = (v["shard"]["index"].as_u64(), v["shard"]["count"].as_u64()) else {
+            return Err(bad("has no `shard` (run compare with --shard I/N)".into()));
+        };
+        if *count.get_or_insert(n) != n {
+            return Err(bad(format!("is share {i} of {n}, the others of {}", count.unwrap_or(n))));
+        }
+        if shares.iter().any(|(j, _)| *j == i as usize) {
+            return Err(bad(format!("share {i} of {n} given twice")));
+        }
+        if let Some((_, first)) = shares.first() {
+            for key in ["grid", "lumbar_limit_kn"] {
+                if first[key] != v[key] {
+                    return Err(bad(format!("its `{key}` differs from the other shares'")));
+                }
+            }
+        }
+        shares.push((i as usize, v));
+    }
+    let n = count.unwrap_or(0) as usize;
+    if shares.len() != n {
+        let have: Vec<usize> = shares.iter().map(|s| s.0).collect();
+        return Err(Failure::Usage(format!("merge: {} of {n} shares given (have {have:?}): every share is needed once", shares.len())));
+    }
+    shares.sort_by_key(|s| s.0);
+    let joined =
+        |key: &str| -> Vec<serde_json::Value> { shares.iter().flat_map(|(_, v)| v[key].as_array().cloned().unwrap_or_default()).collect() };
+    let mut merged = shares[0].1.clone();
+    let (cases, bounds) = (joined("cases"), joined("bounds"));
+    for (key, got) in [("cases", cases.len()), ("bounds", bounds.len())] {
+        let want = merged["shard"][key].as_u64().unwrap_or(0) as usize;
+        // Bounds exist only in a --bound run: then all of them, else none.
+        if got != want && !(key == "bounds" && got == 0) {
+            return Err(Failure::Usage(format!("merge: the shares hold {got} {key}, the grid has {want}")));
+        }
+    }
+    merged["cases"] = cases.into();
+    merged["bounds"] = bounds.into();
+    merged["wall_time_s"] = shares.iter().map(|(_, v)| v["wall_time_s"].as_f64().unwrap_or(0.0)).sum::<f64>().into();
+    if let Some(m) = merged.as_object_mut() {
+        m.remove("shard");
+    }
+    Ok(merged)
 }

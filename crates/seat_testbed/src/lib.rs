@@ -90,6 +90,12 @@ pub fn cli_command() -> clap::Command {
     Cli::command()
 }
 
+/// `seat-testbed merge` on texts instead of files: the shares of `compare --shard I/N` (each
+/// labelled for the errors) joined into the unsharded study's JSON text.
+pub fn merge_compare_shares(texts: &[(String, String)]) -> Result<String, Failure> {
+    compare::merge_shares(texts).map(|v| output::json::to_string(&v))
+}
+
 /// What a study printed with `--format json`, captured instead of printed (the Python module's
 /// results: the very output of the CLI), and the shock runs' histories when asked for.
 #[derive(Debug, Default)]
@@ -124,7 +130,9 @@ fn run(cli: Cli, capture: Option<&std::cell::RefCell<Captured>>) -> Result<(), F
     }
     let Some(command) = cli.command else {
         let _ = Cli::command().print_help();
-        return Err(Failure::Usage("no subcommand given (shock, sweep, vibration, figures, report, sensing, drop-record, config)".into()));
+        return Err(Failure::Usage(
+            "no subcommand given (shock, sweep, vibration, figures, report, sensing, drop-record, compare, merge, bag, config)".into(),
+        ));
     };
     let out = Out { format: cli.common.format, dir: cli.common.out.as_deref(), capture };
     if let Some(dir) = out.dir {
@@ -142,6 +150,7 @@ fn run(cli: Cli, capture: Option<&std::cell::RefCell<Captured>>) -> Result<(), F
         Command::Sensing(a) => sensing(&cfg, &a, out),
         Command::DropRecord(a) => drop_record(&cfg, &a, out),
         Command::Compare(a) => compare::run(&cfg, &a, out),
+        Command::Merge(a) => compare::merge(&a.files, out),
         Command::Bag(cli::BagCommand::Repair { dir }) => bag_repair(&dir, out),
         Command::Config => unreachable!("handled above"),
     }

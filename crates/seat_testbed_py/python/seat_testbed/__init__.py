@@ -101,9 +101,27 @@ def vibration(**kwargs):
     return run("vibration", **kwargs)
 
 
-def compare(**kwargs):
-    """Control laws x occupants x crash pulses: `seat-testbed compare`."""
-    return run("compare", **kwargs)
+def compare(client=None, chunks=None, **kwargs):
+    """Control laws x occupants x crash pulses: `seat-testbed compare`, on every local core; or,
+    with `client` (a ``dask.distributed.Client``), as `chunks` tasks on its cluster (default
+    4 per worker), each `compare --shard I/N`, joined as `seat-testbed merge` joins them: the
+    same result as the local run, value for value (`wall_time_s` is the tasks' summed time)."""
+    if client is None:
+        return run("compare", **kwargs)
+    if "shard" in kwargs:
+        raise TypeError("compare(client=...) shards the grid itself: give `shard` or `client`, not both")
+    n = chunks or 4 * max(1, len(client.scheduler_info()["workers"]))
+    argvs = [_argv("compare", {**kwargs, "shard": f"{i}/{n}"}) for i in range(n)]
+    try:
+        texts = client.gather(client.map(_share_json, argvs, pure=False))
+    except ValueError as e:
+        raise ValueError(_named(e, kwargs)) from None
+    return json.loads(_native.merge_compare(texts))
+
+
+def _share_json(argv):
+    """One task of a cluster study: the CLI's JSON text for `argv` (a share)."""
+    return _native.run(argv, False)[0]
 
 
 def sensing(**kwargs):
