@@ -90,3 +90,37 @@ def test_a_bad_value_on_the_cluster_names_the_keyword(client):
     with pytest.raises(ValueError) as e:
         seat_testbed.compare(client=client, **{**KW, "fractions": [3.0]})
     assert str(e.value).startswith("fractions: "), str(e.value)
+
+
+MC = {"runs": 60, "seed": 11, "mass_cv": 0.2, "tau_cv": 0.3}
+
+
+@pytest.mark.parametrize("n", [1, 4, 61])
+def test_monte_carlo_shards_merge_into_the_unsharded_study(tmp_path, n):
+    flags = ["--runs", "60", "--seed", "11", "--mass-cv", "0.2", "--tau-cv", "0.3"]
+    whole = json.loads(cli("monte-carlo", *flags, "--format", "json").stdout)
+    files = []
+    for i in range(n):
+        f = tmp_path / f"mc{i}.json"
+        f.write_text(cli("monte-carlo", *flags, "--shard", f"{i}/{n}", "--format", "json").stdout)
+        files.append(str(f))
+    merged = json.loads(cli("merge", *files).stdout)
+    assert timeless(merged) == timeless(whole)
+    assert [d["run"] for d in merged["draws"]] == list(range(60))
+    s = merged["summary"]["semi-active"]["lumbar_load_kN"]
+    assert s["p5"] <= s["p50"] <= s["p95"] <= s["max"] and s["sd"] > 0, s
+    # A foreign share is refused: another seed's.
+    other = tmp_path / "other.json"
+    other.write_text(cli("monte-carlo", "--runs", "60", "--seed", "12", "--shard", f"0/{n}", "--format", "json").stdout)
+    if n > 1:
+        r = cli("merge", str(other), *files[1:], check=False)
+        assert r.returncode == 2 and "seed" in r.stderr, r.stderr
+
+
+def test_monte_carlo_on_a_dask_cluster_equals_the_local_run(client):
+    local = seat_testbed.monte_carlo(**MC)
+    spread = seat_testbed.monte_carlo(client=client, chunks=7, **MC)
+    assert timeless(spread) == timeless(local)
+    with pytest.raises(ValueError) as e:
+        seat_testbed.monte_carlo(client=client, **{**MC, "tau_cv": 0.5})
+    assert str(e.value).startswith("tau_cv: ") and "[0, 0.3]" in str(e.value), str(e.value)

@@ -31,7 +31,7 @@ pub use config::Config;
 pub use limits::{Bound, Limit};
 pub use model::*;
 pub use numerics::Numerics;
-pub use occupant::{Occupant, OccupantScale};
+pub use occupant::{Occupant, OccupantScale, HYBRID_III_50M_MASS, MASS_RANGE};
 pub use scenario::{Crash, Gravity, PulsePreset, PulseShape, Scenario, Vibration};
 pub use sensors::{Channel, EstimatorConfig, LightGate, Sensors, LIMITS as SENSOR_LIMITS};
 pub use validate::{check_pulse, check_window, check_yield_force, limit, ConfigError, Named};

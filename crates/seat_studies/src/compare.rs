@@ -142,7 +142,7 @@ impl Default for Grid {
 
 /// One job's share of a study: the `index`-th of `count` contiguous runs of its work list (a
 /// job array, a Dask task). Joined in index order, the shares are the whole list, in order.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 pub struct Share {
     pub index: usize,
     pub count: usize,

@@ -9,6 +9,7 @@
 
 pub mod closed_loop;
 pub mod compare;
+pub mod monte_carlo;
 pub mod sensed;
 pub mod studies;
 

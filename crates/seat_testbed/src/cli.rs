@@ -92,8 +92,13 @@ pub enum Command {
     /// the mass-aware laws told the right and the wrong occupant, and with --bound the best any
     /// yield-force history of the same damper achieves (the gap of every law to it).
     Compare(CompareArgs),
-    /// Join the JSON outputs of `compare --shard I/N` (one per share, any order, each once) into
-    /// the output of the unsharded run; prints JSON (and writes compare.json into --out DIR)
+    /// The three seats over spreads of the occupant's mass, the pulse's duration and sink rate,
+    /// and the damper's F_max and τ (log-normal, seeded: any share gives the same runs): the
+    /// lumbar load's and the seat deceleration's distribution per seat
+    MonteCarlo(MonteCarloArgs),
+    /// Join the JSON outputs of `compare --shard I/N` or `monte-carlo --shard I/N` (one per
+    /// share, any order, each once) into the output of the unsharded run; prints JSON (and
+    /// writes <study>.json into --out DIR)
     Merge(MergeArgs),
     /// Recorded bags: `bag repair DIR` rebuilds a bag its writer did not finish (a killed
     /// plant): the MCAP up to its first damaged record, with a summary, and metadata.yaml.
@@ -112,6 +117,36 @@ pub enum BagCommand {
         #[arg(value_name = "DIR")]
         dir: PathBuf,
     },
+}
+
+#[derive(Debug, Args)]
+pub struct MonteCarloArgs {
+    /// Number of runs (each runs every --suspension), in [1, 1000000]
+    #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+    pub runs: u64,
+    /// Seed of the draws (run k's generator is seeded from the seed and k)
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Spread of the occupant's whole-body mass around 78.2 kg (coefficient of variation), in [0, 0.3]
+    #[arg(long, value_name = "CV", default_value_t = 0.1, value_parser = parse_cv)]
+    pub mass_cv: f64,
+    /// Spread of the pulse duration around crash.duration, in [0, 0.3]
+    #[arg(long, value_name = "CV", default_value_t = 0.1, value_parser = parse_cv)]
+    pub duration_cv: f64,
+    /// Spread of the sink rate (the pulse's amplitude, Δv) around crash.sink_rate, in [0, 0.3]
+    #[arg(long, value_name = "CV", default_value_t = 0.1, value_parser = parse_cv)]
+    pub sink_rate_cv: f64,
+    /// Spread of the damper's F_max (and the passive MR seat's F0 with it), in [0, 0.3]
+    #[arg(long, value_name = "CV", default_value_t = 0.05, value_parser = parse_cv)]
+    pub max_yield_force_cv: f64,
+    /// Spread of the lag τ (Eq. 32), in [0, 0.3]
+    #[arg(long, value_name = "CV", default_value_t = 0.1, value_parser = parse_cv)]
+    pub tau_cv: f64,
+    #[arg(long, value_enum, default_value_t = SuspensionArg::All)]
+    pub suspension: SuspensionArg,
+    /// Run only share I of N of the runs (0 <= I < N <= 10000); `seat-testbed merge` joins them
+    #[arg(long, value_name = "I/N", value_parser = parse_shard)]
+    pub shard: Option<seat_studies::compare::Share>,
 }
 
 #[derive(Debug, Args)]
@@ -323,6 +358,17 @@ fn parse_shard(s: &str) -> Result<seat_studies::compare::Share, String> {
         Ok(seat_studies::compare::Share { index, count })
     } else {
         Err(bad())
+    }
+}
+
+/// A spread (coefficient of variation) within [0, MAX_CV].
+fn parse_cv(s: &str) -> Result<f64, String> {
+    let v = parse_f64(s)?;
+    let max = seat_studies::monte_carlo::MAX_CV;
+    if v.is_finite() && (0.0..=max).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("{v} is out of range: allowed [0, {max}]"))
     }
 }
 

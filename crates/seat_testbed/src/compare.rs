@@ -261,35 +261,14 @@ fn table(r: &CompareReport) -> String {
     s
 }
 
-/// `seat-testbed merge FILE...`: the shares of `compare --shard I/N` joined into the unsharded
-/// study's JSON ([`merge_shares`]); with `--out DIR` also DIR/compare.json.
-pub(crate) fn merge(files: &[std::path::PathBuf], out: Out) -> Result<(), Failure> {
-    let mut texts = Vec::new();
-    for f in files {
-        let text = std::fs::read_to_string(f).map_err(|e| Failure::Usage(format!("merge {}: {e}", f.display())))?;
-        texts.push((f.display().to_string(), text));
-    }
-    let merged = merge_shares(&texts)?;
-    let text = crate::output::json::to_string(&merged);
-    out.emit(|| text.clone(), &merged);
-    match out.dir {
-        Some(dir) => crate::write_json(&merged, &dir.join("compare.json")),
-        None => Ok(()),
-    }
-}
-
-/// The shares' JSON texts (each with a label for errors: its file) joined: the unsharded
-/// study's JSON (the same values; `wall_time_s` the shares' sum). Every share exactly once, all
-/// of one grid and one count; anything else is refused naming the share.
-pub fn merge_shares(texts: &[(String, String)]) -> Result<serde_json::Value, Failure> {
+/// The shares of `compare --shard I/N` (JSON values, labelled for errors: their files) joined:
+/// the unsharded study's JSON (the same values; `wall_time_s` the shares' sum). Every share
+/// exactly once, all of one grid and one count; anything else is refused naming the share.
+pub fn merge_shares(values: Vec<(String, serde_json::Value)>) -> Result<serde_json::Value, Failure> {
     let mut shares: Vec<(usize, serde_json::Value)> = Vec::new();
     let mut count = None;
-    for (label, text) in texts {
+    for (label, v) in values {
         let bad = |why: String| Failure::Usage(format!("merge {label}: {why}"));
-        let v: serde_json::Value = serde_json::from_str(text).map_err(|e| bad(format!("not JSON: {e}")))?;
-        if v["study"] != "compare" {
-            return Err(bad("not the output of `seat-testbed compare --format json`".into()));
-        }
         let (Some(i), Some(n)) = (v["shard"]["index"].as_u64(), v["shard"]["count"].as_u64()) else {
             return Err(bad("has no `shard` (run compare with --shard I/N)".into()));
         };

@@ -13,6 +13,7 @@
 
 mod cli;
 mod compare;
+mod monte_carlo;
 mod output;
 mod plant_reports;
 mod plots;
@@ -90,10 +91,46 @@ pub fn cli_command() -> clap::Command {
     Cli::command()
 }
 
-/// `seat-testbed merge` on texts instead of files: the shares of `compare --shard I/N` (each
-/// labelled for the errors) joined into the unsharded study's JSON text.
-pub fn merge_compare_shares(texts: &[(String, String)]) -> Result<String, Failure> {
-    compare::merge_shares(texts).map(|v| output::json::to_string(&v))
+/// `seat-testbed merge` on texts instead of files: the shares of `compare --shard I/N` or
+/// `monte-carlo --shard I/N` (each labelled for the errors) joined into the unsharded study's
+/// JSON text.
+pub fn merge_shares(texts: &[(String, String)]) -> Result<String, Failure> {
+    merged(texts).map(|(_, v)| output::json::to_string(&v))
+}
+
+/// The shares parsed, of one study, joined by that study's rule: (the study, the whole).
+fn merged(texts: &[(String, String)]) -> Result<(String, serde_json::Value), Failure> {
+    let mut values = Vec::new();
+    for (label, text) in texts {
+        let v: serde_json::Value = serde_json::from_str(text).map_err(|e| Failure::Usage(format!("merge {label}: not JSON: {e}")))?;
+        values.push((label.clone(), v));
+    }
+    let study = values.first().and_then(|(_, v)| v["study"].as_str()).unwrap_or("").to_string();
+    if let Some((label, _)) = values.iter().find(|(_, v)| v["study"] != study.as_str()) {
+        return Err(Failure::Usage(format!("merge {label}: another study's output than the first share's ({study})")));
+    }
+    let whole = match study.as_str() {
+        "compare" => compare::merge_shares(values)?,
+        "monte_carlo" => monte_carlo::merge_shares(values)?,
+        _ => return Err(Failure::Usage("merge: the shares are not `compare` or `monte-carlo --shard I/N` outputs".into())),
+    };
+    Ok((study, whole))
+}
+
+/// `merge FILE...`: the joined study on stdout (JSON), and into --out DIR as <study>.json.
+fn merge(files: &[PathBuf], out: Out) -> Result<(), Failure> {
+    let mut texts = Vec::new();
+    for f in files {
+        let text = std::fs::read_to_string(f).map_err(|e| Failure::Usage(format!("merge {}: {e}", f.display())))?;
+        texts.push((f.display().to_string(), text));
+    }
+    let (study, whole) = merged(&texts)?;
+    let text = output::json::to_string(&whole);
+    out.emit(|| text.clone(), &whole);
+    match out.dir {
+        Some(dir) => write_json(&whole, &dir.join(format!("{study}.json"))),
+        None => Ok(()),
+    }
 }
 
 /// What a study printed with `--format json`, captured instead of printed (the Python module's
@@ -150,7 +187,8 @@ fn run(cli: Cli, capture: Option<&std::cell::RefCell<Captured>>) -> Result<(), F
         Command::Sensing(a) => sensing(&cfg, &a, out),
         Command::DropRecord(a) => drop_record(&cfg, &a, out),
         Command::Compare(a) => compare::run(&cfg, &a, out),
-        Command::Merge(a) => compare::merge(&a.files, out),
+        Command::MonteCarlo(a) => monte_carlo::run(&cfg, &a, out),
+        Command::Merge(a) => merge(&a.files, out),
         Command::Bag(cli::BagCommand::Repair { dir }) => bag_repair(&dir, out),
         Command::Config => unreachable!("handled above"),
     }

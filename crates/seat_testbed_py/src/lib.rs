@@ -46,12 +46,13 @@ fn run(py: Python<'_>, args: Vec<String>, histories: bool) -> PyResult<(String, 
     Ok((captured.json, out.unbind()))
 }
 
-/// The JSON texts of `compare --shard I/N` for every I, joined into the unsharded study's
-/// JSON text (`seat-testbed merge`); a ValueError names a missing, doubled or foreign share.
+/// The JSON texts of a study's `--shard I/N` runs for every I, joined into the unsharded
+/// study's JSON text (`seat-testbed merge`); a ValueError names a missing, doubled or foreign
+/// share.
 #[pyfunction]
-fn merge_compare(py: Python<'_>, shares: Vec<String>) -> PyResult<String> {
+fn merge(py: Python<'_>, shares: Vec<String>) -> PyResult<String> {
     let labelled: Vec<(String, String)> = shares.into_iter().enumerate().map(|(i, t)| (format!("share #{i}"), t)).collect();
-    py.allow_threads(|| seat_testbed::merge_compare_shares(&labelled)).map_err(|e| PyValueError::new_err(e.to_string()))
+    py.allow_threads(|| seat_testbed::merge_shares(&labelled)).map_err(|e| PyValueError::new_err(e.to_string()))
 }
 
 /// The options of subcommand `command` as the CLI declares them: (long name, takes a value),
@@ -74,6 +75,6 @@ fn options(command: &str) -> PyResult<Vec<(String, bool)>> {
 fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(options, m)?)?;
-    m.add_function(wrap_pyfunction!(merge_compare, m)?)?;
+    m.add_function(wrap_pyfunction!(merge, m)?)?;
     Ok(())
 }

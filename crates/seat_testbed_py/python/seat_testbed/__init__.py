@@ -19,7 +19,7 @@ import numpy as np
 
 from . import _native
 
-__all__ = ["shock", "sweep", "vibration", "compare", "sensing", "run"]
+__all__ = ["shock", "sweep", "vibration", "compare", "monte_carlo", "sensing", "run"]
 
 _FLAG = re.compile(r"--([a-z0-9][a-z0-9-]*)")
 
@@ -106,17 +106,32 @@ def compare(client=None, chunks=None, **kwargs):
     with `client` (a ``dask.distributed.Client``), as `chunks` tasks on its cluster (default
     4 per worker), each `compare --shard I/N`, joined as `seat-testbed merge` joins them: the
     same result as the local run, value for value (`wall_time_s` is the tasks' summed time)."""
+    return _study("compare", client, chunks, kwargs)
+
+
+def monte_carlo(client=None, chunks=None, **kwargs):
+    """The three seats over spreads of occupant mass, pulse duration and sink rate, damper F_max
+    and tau (`seat-testbed monte-carlo`: runs, seed, mass_cv, duration_cv, sink_rate_cv,
+    max_yield_force_cv, tau_cv, suspension): per seat every run's lumbar load and seat
+    deceleration and their distribution. With `client`, spread over a Dask cluster as
+    :func:`compare` is; the result equals the local run's bit for bit (each run draws from its
+    own generator, seeded from the seed and its index)."""
+    return _study("monte-carlo", client, chunks, kwargs)
+
+
+def _study(study, client, chunks, kwargs):
+    """`study` locally, or as `chunks` shares on `client`'s cluster joined by the CLI's merge."""
     if client is None:
-        return run("compare", **kwargs)
+        return run(study, **kwargs)
     if "shard" in kwargs:
-        raise TypeError("compare(client=...) shards the grid itself: give `shard` or `client`, not both")
+        raise TypeError(f"{study.replace('-', '_')}(client=...) shards the study itself: give `shard` or `client`, not both")
     n = chunks or 4 * max(1, len(client.scheduler_info()["workers"]))
-    argvs = [_argv("compare", {**kwargs, "shard": f"{i}/{n}"}) for i in range(n)]
+    argvs = [_argv(study, {**kwargs, "shard": f"{i}/{n}"}) for i in range(n)]
     try:
         texts = client.gather(client.map(_share_json, argvs, pure=False))
     except ValueError as e:
         raise ValueError(_named(e, kwargs)) from None
-    return json.loads(_native.merge_compare(texts))
+    return json.loads(_native.merge(texts))
 
 
 def _share_json(argv):
