@@ -93,6 +93,13 @@ def test_histories_are_numpy_arrays_of_the_run():
         assert abs(h["stroke"].max() - r["suspensions"][s]["max_stroke_m"]) < 1e-12, s
     # The passive MR seat's damper yields at F0 = 1.5 kN (|F_y| <= F0).
     assert np.abs(r["history"]["passive-mr"]["yield_force"]).max() <= 1500.0 + 1e-9
+    # Another occupant: the forces are its scaled masses times its decelerations (95th male:
+    # every mass x 101.3 / 78.2), as the JSON's peaks are.
+    big = seat_testbed.shock(history=True, suspension="hydraulic", occupant="hybrid3-95m")
+    f, peak = big["history"]["hydraulic"]["force"]["pelvis"], big["suspensions"]["hydraulic"]["forces_kN"]["pelvis"]
+    assert abs(f.max() / 1e3 - peak) <= 1e-9 * peak
+    a = big["history"]["hydraulic"]["acceleration"]["pelvis"]
+    assert abs(f.max() / (-a).max() - 29.0 * 101.3 / 78.2) < 1e-9, f.max() / (-a).max()
 
 
 def test_the_gil_is_released_while_a_study_runs():
