@@ -43,8 +43,10 @@ SAMPLE_EVERY = 1.0
 # chunks, the allocator's arenas), s; flat means max - value at SETTLE within FLAT_KB.
 SETTLE = 10.0
 FLAT_KB = 1024
-# A short run (the 2-minute test) also extrapolates: the least-squares slope of RSS from SLOPE_FROM
-# s to the run's end, times the 30-minute soak's judged span (1800 s - SETTLE), must stay within
+# A short run (the 2-minute test) also extrapolates: the slope of RSS from SLOPE_FROM s to the
+# run's end (the median over 10 s spans: a steady growth, not an allocator's one-off step;
+# steady_growth() says why),
+# beyond the allowance, times the 30-minute soak's judged span (1800 s - SETTLE), must stay within
 # FLAT_KB too, so slow growth that only a long run would push past 1 MB fails in 2 minutes.
 SLOPE_FROM = 30.0
 SOAK_SECONDS = 1800.0
@@ -238,6 +240,25 @@ def run(seconds, out_dir, domain=42, period=PERIOD, log=print, plant_extra=(), p
 
 # ---- the checks: each returns (figures, problems) -------------------------------------------
 
+def steady_growth(samples, window=10.0):
+    """RSS growth rate (KiB/s) of (t, rss, ...) samples: the median of the growth over
+    consecutive `window`-second spans. A steady growth (a leak) raises every span; an
+    allocator's one-off step raises one: the MCAP index's vector doubles its capacity at ~26,
+    52, 104 s of a run (measured: 100-450 KiB jumps of RSS within 2 s, 2-4 KiB/s between them),
+    and a least-squares slope over a 2-minute run read the one at 104 s as 536 KiB/min
+    (the CI of 93fc177 failed on it), a median of pairwise slopes as 460."""
+    spans, k = [], 0
+    for i, s in enumerate(samples):
+        if s[0] - samples[k][0] >= window:
+            spans.append((s[1] - samples[k][1]) / (s[0] - samples[k][0]))
+            k = i
+    if not spans:
+        return None
+    spans.sort()
+    m = len(spans) // 2
+    return spans[m] if len(spans) % 2 else 0.5 * (spans[m - 1] + spans[m])
+
+
 def memory(samples, t_clock, t_run_end, settle=SETTLE, flat_kb=FLAT_KB):
     """RSS of each node at `settle` s after the clock started and its max from then until the run
     ended (the report's own allocations after the last period are not the run's), and CPU."""
@@ -255,10 +276,7 @@ def memory(samples, t_clock, t_run_end, settle=SETTLE, flat_kb=FLAT_KB):
         net_top = max(s[1] - allowed * (s[0] - run[0][0]) for s in run) - base
         cpu = (run[-1][2] - run[0][2]) / (run[-1][0] - run[0][0])
         tail = [s for s in run if s[0] >= t_clock + SLOPE_FROM]
-        slope = None
-        if len(tail) >= 10:
-            mt, mr = sum(s[0] for s in tail) / len(tail), sum(s[1] for s in tail) / len(tail)
-            slope = sum((s[0] - mt) * (s[1] - mr) for s in tail) / sum((s[0] - mt) ** 2 for s in tail)
+        slope = steady_growth(tail) if len(tail) >= 10 else None
         projected = None if slope is None else (slope - allowed) * (SOAK_SECONDS - settle)
         after = [s[1] for s in ss if s[0] > t_run_end]
         figs[name] = {"rss_at_settle_kb": base, "rss_max_kb": top, "rss_max_at_s": round(t_top, 1),

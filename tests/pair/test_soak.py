@@ -65,6 +65,15 @@ def test_the_soak_checks_catch_a_leak_a_drift_and_a_short_file(tmp_path):
     both = [(float(t), 20_000 + 13 * t, 0.1 * t) for t in range(n + 1)]
     figs, bad = soak.memory({"plant": both}, 0.0, float(n))
     assert len(bad) == 1 and "30-minute soak" in bad[0], (figs, bad)
+    # The index as measured: 2 KiB/s between its vector's doublings, jumps of 108 KiB at 52 s
+    # and 420 KiB at 100 s (the CI of 93fc177): a least-squares slope failed it (536 KiB/min);
+    # the steady rate passes, and the same series with 7 KiB/s more fails.
+    steps = lambda t: 2 * t + (108 if t >= 52 else 0) + (420 if t >= 100 else 0)
+    measured = [(float(t), 20_000 + steps(t), 0.1 * t) for t in range(n + 1)]
+    assert soak.memory({"plant": measured}, 0.0, float(n))[1] == []
+    leak = [(float(t), 20_000 + steps(t) + 7 * t, 0.1 * t) for t in range(n + 1)]
+    figs, bad = soak.memory({"plant": leak}, 0.0, float(n))
+    assert any("30-minute soak" in b for b in bad), (figs, bad)
 
     def progress(slip, late_per_s):
         out, late = [], 0

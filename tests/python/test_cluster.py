@@ -59,6 +59,10 @@ def test_merge_refuses_missing_doubled_and_foreign_shares(tmp_path):
     b.write_text(share(1, 2, "--laws", "rclf"))
     r = cli("merge", str(a), str(b), check=False)
     assert r.returncode == 2 and "`grid` differs" in r.stderr and "b.json" in r.stderr, r.stderr
+    a.write_text(share(0, 2, *GRID, "--bound", "--segments", "8"))
+    b.write_text(share(1, 2, *GRID, "--bound", "--segments", "9"))
+    r = cli("merge", str(a), str(b), check=False)
+    assert r.returncode == 2 and "`bound_settings` differs" in r.stderr, r.stderr
     b.write_text(cli("compare", *GRID, "--format", "json").stdout)
     r = cli("merge", str(b), check=False)
     assert r.returncode == 2 and "has no `shard`" in r.stderr, r.stderr
@@ -109,12 +113,23 @@ def test_monte_carlo_shards_merge_into_the_unsharded_study(tmp_path, n):
     assert [d["run"] for d in merged["draws"]] == list(range(60))
     s = merged["summary"]["semi-active"]["lumbar_load_kN"]
     assert s["p5"] <= s["p50"] <= s["p95"] <= s["max"] and s["sd"] > 0, s
-    # A foreign share is refused: another seed's.
-    other = tmp_path / "other.json"
-    other.write_text(cli("monte-carlo", "--runs", "60", "--seed", "12", "--shard", f"0/{n}", "--format", "json").stdout)
+    # Foreign shares are refused: another seed's, another seat list's.
     if n > 1:
-        r = cli("merge", str(other), *files[1:], check=False)
-        assert r.returncode == 2 and "seed" in r.stderr, r.stderr
+        for bad, why in [(["--seed", "12"], "seed"), (["--suspension", "hydraulic"], "seats (--suspension) differ")]:
+            other = tmp_path / "other.json"
+            flags2 = [f for f in flags if f not in ("--seed", "11")] if bad[0] == "--seed" else flags
+            other.write_text(cli("monte-carlo", *flags2, *bad, "--shard", f"0/{n}", "--format", "json").stdout)
+            r = cli("merge", str(other), *files[1:], check=False)
+            assert r.returncode == 2 and why in r.stderr, r.stderr
+
+
+def test_monte_carlo_refuses_spreads_that_leave_the_models_ranges(tmp_path):
+    # A 0.2 s pulse in a 0.3 s run: at cv 0.3 the longest pulse drawn (0.49 s) outlasts the run.
+    cfg = tmp_path / "long.toml"
+    cfg.write_text("[crash]\nduration = 0.2\n")
+    r = cli("monte-carlo", "--config", str(cfg), "--duration-cv", "0.3", "--runs", "5", check=False)
+    assert r.returncode == 2 and "--duration-cv 0.3" in r.stderr and "crash.run_duration" in r.stderr, r.stderr
+    assert cli("monte-carlo", "--config", str(cfg), "--duration-cv", "0.1", "--runs", "2", check=False).returncode == 0
 
 
 def test_monte_carlo_on_a_dask_cluster_equals_the_local_run(client):

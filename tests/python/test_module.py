@@ -46,6 +46,23 @@ def test_each_study_returns_the_clis_json(study, kwargs, flags):
     assert got == want
 
 
+def test_numpy_values_and_negative_numbers_pass_as_the_cli_reads_them():
+    # np.float64 reprs as `np.float64(6.71)`; a sweep over np.linspace must still work.
+    assert seat_testbed.shock(v0=np.float64(6.71), suspension="hydraulic") == seat_testbed.shock(v0=6.71, suspension="hydraulic")
+    r = seat_testbed.vibration(from_=np.float64(1.0), to=np.float32(2.0), points=np.int64(2), suspension="hydraulic")
+    assert r["frequencies_hz"] == [1.0, 2.0]
+    # A negative value reaches the range check (not read as a flag), named.
+    with pytest.raises(ValueError) as e:
+        seat_testbed.shock(ts=-0.01)
+    assert str(e.value).startswith("ts: ") and "-0.01" in str(e.value), str(e.value)
+
+
+def test_only_the_studies_run_in_the_module():
+    with pytest.raises(ValueError) as e:
+        seat_testbed.run("config")
+    assert "only the studies" in str(e.value), str(e.value)
+
+
 def test_defaults_are_the_clis():
     # No keyword: the CLI's defaults (62 sink rates from 6.1 to 12.2 by 0.1).
     r = seat_testbed.sweep()
@@ -120,8 +137,9 @@ def test_the_gil_is_released_while_a_study_runs():
     th.join()
     inside = [t for t in ticks if t0 + 0.05 < t < t1 - 0.05]
     print(f"\nvibration took {t1 - t0:.2f} s; the other thread ticked {len(inside)} times meanwhile")
-    # Held, the other thread could not tick at all; released, it ticks about once a ms.
-    assert t1 - t0 > 0.2 and len(inside) > 0.2 * (t1 - t0 - 0.1) * 1e3, (t1 - t0, len(inside))
+    # Held, the other thread could not tick at all (0, seen); released, it ticks about once a
+    # ms on a quiet machine, less while the study's threads hold both cores: at least 10.
+    assert t1 - t0 > 0.2 and len(inside) >= 10, (t1 - t0, len(inside))
 
 
 def test_the_readmes_notebook_example_runs_as_written(tmp_path, monkeypatch):

@@ -118,7 +118,9 @@ pub(crate) fn wait_for_answer(
         let got = link.read(Some(asked));
         let overslept = Instant::now().saturating_duration_since(asked);
         if overslept > OWN_STALL {
-            lost += overslept;
+            // The lost time, and one re-send period more: a stall over the wait's last slice
+            // still leaves the answer (waiting in the socket, or re-asked) time to be read.
+            lost += overslept + p.resend.min(p.wait);
         }
         if let Some((cmd, arrived)) = got {
             let was_in_fallback = sup.in_fallback();

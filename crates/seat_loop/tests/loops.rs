@@ -142,6 +142,9 @@ struct FrozenWhileWaiting {
     seq: u64,
     freeze: Duration,
     held: Option<Command>,
+    /// Reads of the overdue state to let pass before the freeze (1: the freeze covers the
+    /// wait's last slice, after the first re-send).
+    skip: u32,
 }
 
 impl CommandLink for FrozenWhileWaiting {
@@ -156,6 +159,11 @@ impl CommandLink for FrozenWhileWaiting {
     }
     fn read(&mut self, deadline: Option<std::time::Instant>) -> Option<(Command, std::time::Instant)> {
         match (self.held, deadline) {
+            (Some(_), Some(d)) if self.freeze > Duration::ZERO && self.skip > 0 => {
+                self.skip -= 1;
+                std::thread::sleep(d.saturating_duration_since(std::time::Instant::now()));
+                None
+            }
             (Some(c), Some(d)) if self.freeze > Duration::ZERO => {
                 std::thread::sleep(d.saturating_duration_since(std::time::Instant::now()) + self.freeze);
                 self.freeze = Duration::ZERO;
@@ -178,16 +186,20 @@ fn lockstep_does_not_count_its_own_stall_against_the_controller() {
     let cfg = paper_window();
     let spec = RunSpec::crash(&cfg, Suspension::SemiActive, 6.71, 0.03);
     // Frozen 20x OWN_STALL past a 4 ms deadline: without the rule, state 300 falls back.
-    let freeze = seat_loop::OWN_STALL * 20;
-    let mut link = FrozenWhileWaiting { inner: controller(&cfg, f64::INFINITY), seq: 300, freeze, held: None };
-    let mut s = settings(Mode::Lockstep);
-    s.lockstep_timeout = 0.004;
-    let out = run(&cfg.model, spec.clone(), &s, &mut link, &AtomicBool::new(false)).unwrap();
-    let c = out.supervisor.counters;
-    assert_eq!((c.commands_received, c.commands_missing, c.fallback_activations, c.commands_late), (1500, 0, 0, 0));
-    assert!(link.freeze.is_zero(), "the freeze never happened");
-    assert!(link.inner.resent >= 1, "the overdue state was not re-sent");
-    assert_same_history(out.sim.history(), offline_simulation(&cfg, spec).unwrap().history());
+    // Frozen over the wait's first slice (up to the first re-send, at 2 ms) or over its last
+    // (from the re-send to the deadline).
+    for skip in [0, 1] {
+        let freeze = seat_loop::OWN_STALL * 20;
+        let mut link = FrozenWhileWaiting { inner: controller(&cfg, f64::INFINITY), seq: 300, freeze, held: None, skip };
+        let mut s = settings(Mode::Lockstep);
+        s.lockstep_timeout = 0.004;
+        let out = run(&cfg.model, spec.clone(), &s, &mut link, &AtomicBool::new(false)).unwrap();
+        let c = out.supervisor.counters;
+        assert_eq!((c.commands_received, c.commands_missing, c.fallback_activations, c.commands_late), (1500, 0, 0, 0), "skip {skip}");
+        assert!(link.freeze.is_zero(), "the freeze never happened");
+        assert!(link.inner.resent >= 1, "the overdue state was not re-sent");
+        assert_same_history(out.sim.history(), offline_simulation(&cfg, spec.clone()).unwrap().history());
+    }
 }
 
 #[test]

@@ -91,8 +91,9 @@ impl RunSpec {
     }
 
     /// Where a vibration run's measurement is split in two halves (the spread between them says
-    /// whether the steady state has settled): mid-window, a quarter step early so the sample
-    /// nearest the middle starts the second half.
+    /// whether the steady state has settled): the middle of [record_from, duration], which is a
+    /// quarter step before the measured window's middle (record_from is half a step early), so
+    /// the first sample at or after it is the one nearest the middle.
     pub fn measure_midpoint(&self) -> f64 {
         0.5 * (self.record_from + self.duration)
     }

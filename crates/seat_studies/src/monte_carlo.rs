@@ -87,6 +87,19 @@ impl Summary {
     }
 }
 
+/// Refuses spreads whose extreme draws (nominal · e^{±3 cv}) leave the model's ranges: a sink
+/// rate beyond its limit, a pulse longer than the run (it would be cut off and measured as if
+/// whole), named with the flag and the value reached.
+pub fn check(cfg: &Config, s: &Spread) -> Result<(), String> {
+    let c = &cfg.scenario.crash;
+    let (v_max, d_max) = (c.sink_rate * (3.0 * s.sink_rate_cv).exp(), c.duration * (3.0 * s.duration_cv).exp());
+    seat_config::limits::SINK_RATE
+        .check("crash.sink_rate", v_max)
+        .map_err(|e| format!("--sink-rate-cv {}: the largest draw, {v_max:.3} m/s, is out of range: {e}", s.sink_rate_cv))?;
+    seat_config::check_pulse(("crash.duration", d_max), ("crash.run_duration", c.run_duration))
+        .map_err(|e| format!("--duration-cv {}: the longest pulse drawn, {d_max:.4} s: {e}", s.duration_cv))
+}
+
 /// The draws of runs `range` of a study seeded `seed`.
 pub fn draws(cfg: &Config, spread: &Spread, seed: u64, range: std::ops::Range<usize>) -> Vec<Draw> {
     range.map(|k| draw(cfg, spread, seed, k)).collect()

@@ -173,7 +173,10 @@ pub struct VibrationRow {
 /// whole window's transmissibilities.
 fn settling_spread(first: [f64; 6], second: [f64; 6], whole: &Transmissibility) -> f64 {
     let t = whole.as_array();
-    (0..5).map(|i| ((second[i + 1] / second[0] - first[i + 1] / first[0]) / t[i]).abs()).fold(0.0, f64::max)
+    // NaN (a half without samples, a diverged run) stays NaN: never "settled".
+    (0..5)
+        .map(|i| ((second[i + 1] / second[0] - first[i + 1] / first[0]) / t[i]).abs())
+        .fold(0.0, |m, x| if x.is_nan() || x > m { x } else { m })
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -160,9 +160,11 @@ fn unsettled_points_are_flagged() {
     let mut long = cfg.clone();
     long.scenario.vibration.settle_time = 12.0;
     let r = studies::vibration_point(&long, Suspension::Hydraulic, 20.0).unwrap();
-    assert!(r.settling_spread < 1e-9, "hydraulic at 20 Hz after 12 s: {r:?}");
+    assert!(r.settling_spread < 1e-12, "hydraulic at 20 Hz after 12 s: {r:?}");
     // The tolerance is the config's: at 10% both points pass.
     let mut loose = cfg.clone();
     loose.scenario.vibration.settle_tolerance = 0.1;
-    assert!(studies::vibration_point(&loose, Suspension::PassiveMr, 5.85).unwrap().settled);
+    for f in [4.84, 5.85] {
+        assert!(studies::vibration_point(&loose, Suspension::PassiveMr, f).unwrap().settled, "{f} Hz");
+    }
 }

@@ -20,10 +20,20 @@ struct CompareReport {
     /// The mass-aware laws told the occupant (right) and the paper's 50th male (wrong).
     told: Vec<(CaseResult, CaseResult)>,
     bounds: Vec<BoundResult>,
+    /// With `--bound`: what it minimised, over how many segments and how long.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    bound_settings: Option<BoundSettings>,
     wall_time_s: f64,
     /// `--shard I/N`: which share this is, and the whole grid's sizes (merge checks them).
     #[serde(skip_serializing_if = "Option::is_none")]
     shard: Option<ShardInfo>,
+}
+
+#[derive(Serialize)]
+struct BoundSettings {
+    objective: Objective,
+    segments: u32,
+    horizon_s: f64,
 }
 
 #[derive(Serialize)]
@@ -76,6 +86,7 @@ pub(crate) fn run(cfg: &Config, a: &CompareArgs, out: Out) -> Result<(), Failure
         cases,
         told,
         bounds,
+        bound_settings: a.bound.then_some(BoundSettings { objective, segments: a.segments, horizon_s: a.horizon }),
         wall_time_s: t0.elapsed().as_secs_f64(),
     };
     out.emit(|| table(&report), &report);
@@ -272,6 +283,9 @@ pub fn merge_shares(values: Vec<(String, serde_json::Value)>) -> Result<serde_js
         let (Some(i), Some(n)) = (v["shard"]["index"].as_u64(), v["shard"]["count"].as_u64()) else {
             return Err(bad("has no `shard` (run compare with --shard I/N)".into()));
         };
+        if i >= n {
+            return Err(bad(format!("share {i} of {n}: the index must be below the count")));
+        }
         if *count.get_or_insert(n) != n {
             return Err(bad(format!("is share {i} of {n}, the others of {}", count.unwrap_or(n))));
         }
@@ -279,7 +293,7 @@ pub fn merge_shares(values: Vec<(String, serde_json::Value)>) -> Result<serde_js
             return Err(bad(format!("share {i} of {n} given twice")));
         }
         if let Some((_, first)) = shares.first() {
-            for key in ["grid", "lumbar_limit_kn"] {
+            for key in ["grid", "lumbar_limit_kn", "bound_settings"] {
                 if first[key] != v[key] {
                     return Err(bad(format!("its `{key}` differs from the other shares'")));
                 }

@@ -147,11 +147,41 @@ pub struct Captured {
 /// `--format json`, and returns what it would have printed. A usage error is
 /// [`Failure::Usage`] with clap's or the range check's message (naming the flag).
 pub fn run_captured(args: &[String], want_histories: bool) -> Result<Captured, Failure> {
-    let argv = std::iter::once("seat-testbed".to_string()).chain(args.iter().cloned()).chain(["--format".into(), "json".into()]);
-    let cli = Cli::try_parse_from(argv).map_err(|e| Failure::Usage(e.render().to_string()))?;
+    let cli = parse_study(args)?;
     let captured = std::cell::RefCell::new(Captured { want_histories, ..Default::default() });
     run(cli, Some(&captured))?;
     Ok(captured.into_inner())
+}
+
+/// [`parse_study`] without running anything: the flags' own range checks (a cluster checks its
+/// tasks' command lines before sending them).
+pub fn check_study(args: &[String]) -> Result<(), Failure> {
+    parse_study(args).map(|_| ())
+}
+
+/// `seat-testbed ARGS... --format json` parsed as the CLI parses it, and refused unless it is a
+/// study (what [`run_captured`] runs).
+fn parse_study(args: &[String]) -> Result<Cli, Failure> {
+    let argv = std::iter::once("seat-testbed".to_string()).chain(args.iter().cloned()).chain(["--format".into(), "json".into()]);
+    let cli = Cli::try_parse_from(argv).map_err(|e| Failure::Usage(e.render().to_string()))?;
+    // The studies print their result as JSON; the other subcommands write files or TOML.
+    if !matches!(
+        cli.command,
+        Some(
+            Command::Shock(_)
+                | Command::Sweep(_)
+                | Command::Vibration(_)
+                | Command::Compare(_)
+                | Command::Sensing(_)
+                | Command::MonteCarlo(_)
+        )
+    ) || cli.dump_config
+    {
+        return Err(Failure::Usage(
+            "only the studies run captured (shock, sweep, vibration, compare, sensing, monte-carlo); use the CLI for the others".into(),
+        ));
+    }
+    Ok(cli)
 }
 
 /// Loads the configuration, handles `config` / `--dump-config`, creates `--out`, and hands the

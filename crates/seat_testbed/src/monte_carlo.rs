@@ -71,6 +71,7 @@ pub(crate) fn run(cfg: &Config, a: &MonteCarloArgs, out: Out) -> Result<(), Fail
         max_yield_force_cv: a.max_yield_force_cv,
         tau_cv: a.tau_cv,
     };
+    seat_studies::monte_carlo::check(cfg, &spread).map_err(Failure::Usage)?;
     let runs = a.runs as usize;
     let range = a.shard.unwrap_or(Share::WHOLE).range(runs);
     let t0 = std::time::Instant::now();
@@ -158,6 +159,16 @@ pub fn merge_shares(values: Vec<(String, serde_json::Value)>) -> Result<serde_js
         }
         if (r.runs, r.seed, r.spread, r.nominal) != (first.runs, first.seed, first.spread, first.nominal) {
             return Err(bad("its runs, seed, spread or nominal values differ from the other shares'"));
+        }
+        let seats = |r: &MonteCarloReport| r.seats.iter().map(|s| s.suspension).collect::<Vec<_>>();
+        if seats(r) != seats(first) {
+            return Err(bad("its seats (--suspension) differ from the other shares'"));
+        }
+        if share.index >= share.count {
+            return Err(bad(&format!("share {} of {}: the index must be below the count", share.index, share.count)));
+        }
+        if r.seats.iter().any(|s| s.lumbar_load_kn.len() != r.draws.len() || s.seat_decel_g.len() != r.draws.len()) {
+            return Err(bad("a seat holds another number of runs than the share's draws"));
         }
         if shares.iter().filter(|(_, o)| o.shard.map(|s| s.index) == Some(share.index)).count() > 1 {
             return Err(bad(&format!("share {} of {count} given twice", share.index)));

@@ -55,6 +55,13 @@ fn merge(py: Python<'_>, shares: Vec<String>) -> PyResult<String> {
     py.allow_threads(|| seat_testbed::merge_shares(&labelled)).map_err(|e| PyValueError::new_err(e.to_string()))
 }
 
+/// Parses `seat-testbed ARGS... --format json` as the CLI does, without running it: a
+/// ValueError carries the CLI's message for a value out of its flag's range.
+#[pyfunction]
+fn check(args: Vec<String>) -> PyResult<()> {
+    seat_testbed::check_study(&args).map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
 /// The options of subcommand `command` as the CLI declares them: (long name, takes a value),
 /// the global ones (`--config`, `--out`) included; `--format` is the module's to set.
 #[pyfunction]
@@ -76,5 +83,6 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(options, m)?)?;
     m.add_function(wrap_pyfunction!(merge, m)?)?;
+    m.add_function(wrap_pyfunction!(check, m)?)?;
     Ok(())
 }

@@ -9,7 +9,7 @@ allowed range; an unknown keyword ``TypeError``.
 
     >>> import seat_testbed
     >>> r = seat_testbed.shock(v0=6.71, suspension="semi-active", history=True)
-    >>> r["suspensions"]["semi-active"]["measures"]["hic15"]
+    >>> r["suspensions"]["semi-active"]["hic15"]
     >>> h = r["history"]["semi-active"]        # numpy arrays: time, stroke, yield_force, ...
 """
 import json
@@ -34,22 +34,30 @@ def _argv(study, kwargs):
             allowed = ", ".join(sorted(f.replace("-", "_") for f in declared))
             raise TypeError(f"{study}() got an unexpected keyword argument '{key}' (allowed: {allowed})")
         if not declared[flag]:  # a switch: True sets it, False leaves it off
-            if not isinstance(value, bool):
+            if not isinstance(value, (bool, np.bool_)):
                 raise ValueError(f"{key}: must be True or False, got {value!r}")
             if value:
                 argv.append(f"--{flag}")
             continue
-        if isinstance(value, (list, tuple)):
+        if isinstance(value, (list, tuple, np.ndarray)):
             value = ",".join(_text(v) for v in value)
-        argv += [f"--{flag}", _text(value)]
+        else:
+            value = _text(value)
+        # One argument, `--flag=value`: a value starting with `-` is not read as a flag.
+        argv.append(f"--{flag}={value}")
     return argv
 
 
 def _text(v):
-    # repr of a float is its shortest round-trip form: the CLI parses the very same f64.
-    if isinstance(v, bool):
-        return str(v).lower()
-    return repr(v) if isinstance(v, float) else str(v)
+    # float's repr is its shortest round-trip form: the CLI parses the very same f64 (numpy's
+    # floats are floats, but repr as `np.float64(...)`).
+    if isinstance(v, (bool, np.bool_)):
+        return str(bool(v)).lower()
+    if isinstance(v, (float, np.floating)):
+        return float.__repr__(float(v))
+    if isinstance(v, np.integer):
+        return str(int(v))
+    return str(v)
 
 
 def _named(err, kwargs):
@@ -126,8 +134,11 @@ def _study(study, client, chunks, kwargs):
     if "shard" in kwargs:
         raise TypeError(f"{study.replace('-', '_')}(client=...) shards the study itself: give `shard` or `client`, not both")
     n = chunks or 4 * max(1, len(client.scheduler_info()["workers"]))
+    if not isinstance(n, int) or not 1 <= n <= 10_000:
+        raise ValueError(f"chunks: {n!r} is out of range: allowed a whole number in [1, 10000]")
     argvs = [_argv(study, {**kwargs, "shard": f"{i}/{n}"}) for i in range(n)]
     try:
+        _native.check(argvs[0])  # a flag's value out of range: said here, not by every task
         texts = client.gather(client.map(_share_json, argvs, pure=False))
     except ValueError as e:
         raise ValueError(_named(e, kwargs)) from None
