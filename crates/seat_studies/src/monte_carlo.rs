@@ -12,7 +12,7 @@ use seat_sim::{Recording, RunError, RunSpec, Suspension};
 use serde::{Deserialize, Serialize};
 
 use crate::closed_loop::offline_run;
-use crate::compare::{Share, LUMBAR_LIMIT_KN};
+use crate::compare::LUMBAR_LIMIT_KN;
 
 /// Spreads as log-normal coefficients of variation: value = nominal · exp(cv · z), z a
 /// standard normal truncated to |z| <= 3 (every draw positive, and within the model's ranges
@@ -183,21 +183,17 @@ pub fn summarise(seat: &SeatRuns) -> (Summary, Summary) {
     (Summary::of(&seat.lumbar_load_kn, LUMBAR_LIMIT_KN), Summary::of(&seat.seat_decel_g, f64::INFINITY))
 }
 
-/// The runs of `share` of a study of `runs` runs.
-pub fn share_range(runs: usize, share: Share) -> std::ops::Range<usize> {
-    share.range(runs)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::compare::Share;
 
     #[test]
     fn a_run_draws_the_same_values_in_any_share() {
         let cfg = Config::default();
         let s = Spread { mass_cv: 0.2, duration_cv: 0.1, sink_rate_cv: 0.1, max_yield_force_cv: 0.1, tau_cv: 0.3 };
         let whole = draws(&cfg, &s, 7, 0..100);
-        let parts: Vec<Draw> = (0..3).flat_map(|i| draws(&cfg, &s, 7, share_range(100, Share { index: i, count: 3 }))).collect();
+        let parts: Vec<Draw> = (0..3).flat_map(|i| draws(&cfg, &s, 7, Share { index: i, count: 3 }.range(100))).collect();
         assert_eq!(whole, parts);
         // Another seed draws otherwise; no spread draws the nominal values exactly.
         assert_ne!(draws(&cfg, &s, 8, 0..1)[0].body_mass_kg, whole[0].body_mass_kg);

@@ -46,11 +46,7 @@ struct ShardInfo {
 }
 
 pub(crate) fn run(cfg: &Config, a: &CompareArgs, out: Out) -> Result<(), Failure> {
-    if a.shard.is_some() && out.dir.is_some() {
-        return Err(Failure::Usage(
-            "--shard prints its share's JSON on stdout; --out is for the whole study (seat-testbed merge --out DIR)".into(),
-        ));
-    }
+    crate::shares::refuse_out_for_share(a.shard.is_some(), out)?;
     let grid =
         Grid { laws: a.laws.clone(), occupants: a.occupants.clone(), pulses: a.pulses.clone(), sink_rate_fractions: a.fractions.clone() };
     let occupants = check_names(cfg, &grid)?;
@@ -276,40 +272,21 @@ fn table(r: &CompareReport) -> String {
 /// the unsharded study's JSON (the same values; `wall_time_s` the shares' sum). Every share
 /// exactly once, all of one grid and one count; anything else is refused naming the share.
 pub fn merge_shares(values: Vec<(String, serde_json::Value)>) -> Result<serde_json::Value, Failure> {
-    let mut shares: Vec<(usize, serde_json::Value)> = Vec::new();
-    let mut count = None;
-    for (label, v) in values {
-        let bad = |why: String| Failure::Usage(format!("merge {label}: {why}"));
-        let (Some(i), Some(n)) = (v["shard"]["index"].as_u64(), v["shard"]["count"].as_u64()) else {
-            return Err(bad("has no `shard` (run compare with --shard I/N)".into()));
-        };
-        if i >= n {
-            return Err(bad(format!("share {i} of {n}: the index must be below the count")));
-        }
-        if *count.get_or_insert(n) != n {
-            return Err(bad(format!("is share {i} of {n}, the others of {}", count.unwrap_or(n))));
-        }
-        if shares.iter().any(|(j, _)| *j == i as usize) {
-            return Err(bad(format!("share {i} of {n} given twice")));
-        }
-        if let Some((_, first)) = shares.first() {
-            for key in ["grid", "lumbar_limit_kn", "bound_settings"] {
-                if first[key] != v[key] {
-                    return Err(bad(format!("its `{key}` differs from the other shares'")));
-                }
+    let header = |v: &serde_json::Value| Some((v["shard"]["index"].as_u64()? as usize, v["shard"]["count"].as_u64()? as usize));
+    let headers: Vec<(&str, Option<(usize, usize)>)> = values.iter().map(|(l, v)| (l.as_str(), header(v))).collect();
+    let order = crate::shares::share_order("compare", &headers)?;
+    let first = &values[order[0]].1;
+    for (label, v) in &values {
+        for key in ["grid", "lumbar_limit_kn", "bound_settings"] {
+            if first[key] != v[key] {
+                return Err(Failure::Usage(format!("merge {label}: its `{key}` differs from the other shares'")));
             }
         }
-        shares.push((i as usize, v));
     }
-    let n = count.unwrap_or(0) as usize;
-    if shares.len() != n {
-        let have: Vec<usize> = shares.iter().map(|s| s.0).collect();
-        return Err(Failure::Usage(format!("merge: {} of {n} shares given (have {have:?}): every share is needed once", shares.len())));
-    }
-    shares.sort_by_key(|s| s.0);
+    let shares: Vec<&serde_json::Value> = order.iter().map(|&k| &values[k].1).collect();
     let joined =
-        |key: &str| -> Vec<serde_json::Value> { shares.iter().flat_map(|(_, v)| v[key].as_array().cloned().unwrap_or_default()).collect() };
-    let mut merged = shares[0].1.clone();
+        |key: &str| -> Vec<serde_json::Value> { shares.iter().flat_map(|v| v[key].as_array().cloned().unwrap_or_default()).collect() };
+    let mut merged = shares[0].clone();
     let (cases, bounds) = (joined("cases"), joined("bounds"));
     for (key, got) in [("cases", cases.len()), ("bounds", bounds.len())] {
         let want = merged["shard"][key].as_u64().unwrap_or(0) as usize;
@@ -320,7 +297,7 @@ pub fn merge_shares(values: Vec<(String, serde_json::Value)>) -> Result<serde_js
     }
     merged["cases"] = cases.into();
     merged["bounds"] = bounds.into();
-    merged["wall_time_s"] = shares.iter().map(|(_, v)| v["wall_time_s"].as_f64().unwrap_or(0.0)).sum::<f64>().into();
+    merged["wall_time_s"] = shares.iter().map(|v| v["wall_time_s"].as_f64().unwrap_or(0.0)).sum::<f64>().into();
     if let Some(m) = merged.as_object_mut() {
         m.remove("shard");
     }

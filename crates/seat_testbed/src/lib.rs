@@ -19,6 +19,7 @@ mod plant_reports;
 mod plots;
 mod progress;
 mod report;
+mod shares;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;

@@ -59,11 +59,7 @@ fn summaries(seats: &[SeatRuns]) -> BTreeMap<String, SeatSummary> {
 }
 
 pub(crate) fn run(cfg: &Config, a: &MonteCarloArgs, out: Out) -> Result<(), Failure> {
-    if a.shard.is_some() && out.dir.is_some() {
-        return Err(Failure::Usage(
-            "--shard prints its share's JSON on stdout; --out is for the whole study (seat-testbed merge --out DIR)".into(),
-        ));
-    }
+    crate::shares::refuse_out_for_share(a.shard.is_some(), out)?;
     let spread = Spread {
         mass_cv: a.mass_cv,
         duration_cv: a.duration_cv,
@@ -149,37 +145,26 @@ pub fn merge_shares(values: Vec<(String, serde_json::Value)>) -> Result<serde_js
             serde_json::from_value(v).map_err(|e| Failure::Usage(format!("merge {label}: not a monte-carlo share: {e}")))?;
         shares.push((label, r));
     }
-    let count = shares.first().and_then(|(_, r)| r.shard).map_or(0, |s| s.count);
+    let headers: Vec<(&str, Option<(usize, usize)>)> =
+        shares.iter().map(|(l, r)| (l.as_str(), r.shard.map(|s| (s.index, s.count)))).collect();
+    let order = crate::shares::share_order("monte-carlo", &headers)?;
+    let seats = |r: &MonteCarloReport| r.seats.iter().map(|s| s.suspension).collect::<Vec<_>>();
+    let first = &shares[order[0]].1;
     for (label, r) in &shares {
         let bad = |why: &str| Failure::Usage(format!("merge {label}: {why}"));
-        let Some(share) = r.shard else { return Err(bad("has no `shard` (run monte-carlo with --shard I/N)")) };
-        let first = &shares[0].1;
-        if share.count != count {
-            return Err(bad(&format!("is share {} of {}, the others of {count}", share.index, share.count)));
-        }
         if (r.runs, r.seed, r.spread, r.nominal) != (first.runs, first.seed, first.spread, first.nominal) {
             return Err(bad("its runs, seed, spread or nominal values differ from the other shares'"));
         }
-        let seats = |r: &MonteCarloReport| r.seats.iter().map(|s| s.suspension).collect::<Vec<_>>();
         if seats(r) != seats(first) {
             return Err(bad("its seats (--suspension) differ from the other shares'"));
-        }
-        if share.index >= share.count {
-            return Err(bad(&format!("share {} of {}: the index must be below the count", share.index, share.count)));
         }
         if r.seats.iter().any(|s| s.lumbar_load_kn.len() != r.draws.len() || s.seat_decel_g.len() != r.draws.len()) {
             return Err(bad("a seat holds another number of runs than the share's draws"));
         }
-        if shares.iter().filter(|(_, o)| o.shard.map(|s| s.index) == Some(share.index)).count() > 1 {
-            return Err(bad(&format!("share {} of {count} given twice", share.index)));
-        }
-    }
-    if shares.len() != count {
-        return Err(Failure::Usage(format!("merge: {} of {count} shares given: every share is needed once", shares.len())));
     }
     shares.sort_by_key(|(_, r)| r.shard.map(|s| s.index));
     let mut it = shares.into_iter().map(|(_, r)| r);
-    let mut whole = it.next().expect("count >= 1");
+    let mut whole = it.next().expect("share_order refuses an empty set");
     for r in it {
         whole.draws.extend(r.draws);
         for (a, b) in whole.seats.iter_mut().zip(r.seats) {

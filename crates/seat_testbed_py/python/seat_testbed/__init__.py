@@ -136,7 +136,8 @@ def _study(study, client, chunks, kwargs):
     n = chunks or 4 * max(1, len(client.scheduler_info()["workers"]))
     if not isinstance(n, int) or not 1 <= n <= 10_000:
         raise ValueError(f"chunks: {n!r} is out of range: allowed a whole number in [1, 10000]")
-    argvs = [_argv(study, {**kwargs, "shard": f"{i}/{n}"}) for i in range(n)]
+    base = _argv(study, kwargs)  # the options looked up once, not once per task
+    argvs = [[*base, f"--shard={i}/{n}"] for i in range(n)]
     try:
         _native.check(argvs[0])  # a flag's value out of range: said here, not by every task
         texts = client.gather(client.map(_share_json, argvs, pure=False))
